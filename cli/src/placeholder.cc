@@ -1,0 +1,1 @@
+namespace tausynth::cli { int cli_anchor = 0; }

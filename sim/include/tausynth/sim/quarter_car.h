@@ -1,0 +1,35 @@
+#pragma once
+/// \file quarter_car.h
+/// The quarter-car physics (Eqs. 1-3, with the m_u correction of NOTES.md item 1).
+/// States x = [z_s − z_u, z_u − z_r, ż_s, ż_u] (Eq. 2), disturbance w = ż_r (road velocity),
+/// input u = actuator force in N, acting between the masses.
+
+#include <string>
+
+#include "tausynth/sim/delayed_plant.h"
+
+namespace tausynth::sim {
+
+/// Quarter-car parameters in SI units. Defaults are the paper's values (Section 5).
+struct QuarterCarParams {
+  double ms_kg = 972.2;         ///< sprung mass
+  double mu_kg = 113.6;         ///< unsprung mass
+  double ks_N_per_m = 42719.6;  ///< suspension stiffness
+  double cs_Ns_per_m = 1095.0;  ///< suspension damping
+  double kt_N_per_m = 101115.0; ///< tyre stiffness
+  double ct_Ns_per_m = 14.6;    ///< tyre damping
+  /// Masses and stiffnesses > 0, dampings >= 0, all finite.
+  bool IsValid(std::string* why) const;
+};
+
+/// A, B1, B2 of Eq. (3) with row 4 over m_u (NOTES.md item 1).
+DelayedPlant QuarterCarPlant(const QuarterCarParams& p);
+
+/// The physical outputs, in this order: accel (ẋ3, m/s²), susp_defl (x1, m), tyre_defl (x2, m),
+/// force (u(t − τ), N).
+PlantOutputs QuarterCarOutputs(const QuarterCarParams& p);
+
+/// The H∞ performance output of Eq. (5): z = [ẋ3; α x1; β x2] = C1 x + D12 u(t − τ).
+PlantOutputs QuarterCarPerformance(const QuarterCarParams& p, double alpha, double beta);
+
+}  // namespace tausynth::sim

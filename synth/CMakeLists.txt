@@ -1,0 +1,2 @@
+# tausynth::synth: matrix-variable modelling, NLP over Cholesky factors, Ipopt, NLopt searches.
+tausynth_add_library(synth DEPS Eigen3::Eigen PRIVATE_DEPS PkgConfig::IPOPT NLopt::nlopt)

@@ -1,0 +1,34 @@
+# One gtest executable per *_test.cc, mirroring the library folders.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(tausynth_add_tests folder)
+  file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  foreach(_t ${_tests})
+    get_filename_component(_name ${_t} NAME_WE)
+    set(_exe ${folder}_${_name})
+    add_executable(${_exe} ${_t})
+    target_link_libraries(${_exe} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${_exe} PRIVATE
+      TAUSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      TAUSYNTH_BINARY="$<TARGET_FILE:tausynth>")
+    gtest_discover_tests(${_exe} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endforeach()
+endfunction()
+
+# sim tests link sim (and roads) only: the validator is tested without the synthesizer.
+tausynth_add_tests(roads tausynth::roads)
+tausynth_add_tests(sim tausynth::sim)
+tausynth_add_tests(synth tausynth::synth)
+tausynth_add_tests(cli tausynth_cli_core)
+
+if(TAUSYNTH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB _benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cc)
+  foreach(_b ${_benches})
+    get_filename_component(_name ${_b} NAME_WE)
+    add_executable(${_name} ${_b})
+    target_link_libraries(${_name} PRIVATE tausynth_cli_core benchmark::benchmark)
+    target_compile_definitions(${_name} PRIVATE TAUSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()
