@@ -1,2 +1,0 @@
-// Placeholder translation unit, removed once roads has sources.
-namespace tausynth::roads { int road_library_anchor = 0; }
