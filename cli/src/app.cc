@@ -1,0 +1,83 @@
+#include "app.h"
+
+#include <iostream>
+
+#include "errors.h"
+#include "output.h"
+
+namespace tausynth::cli {
+
+void AddCommonOptions(CLI::App* sub, CommonOptions* o, bool config_required) {
+  auto* c = sub->add_option("-c,--config", o->config_path,
+                            "TOML config: [plant], [weights], [gain], [design], [simulation], [road] "
+                            "(see data/quarter_car.toml)");
+  if (config_required) c->required();
+  sub->add_option("-o,--output", o->output_path, "write the JSON result to this file (atomically)");
+  sub->add_flag("--json", o->json, "print the JSON result on stdout instead of a text summary");
+  sub->add_flag("-q,--quiet", o->quiet, "no progress lines on stderr");
+}
+
+int RunApp(int argc, char** argv) {
+  CLI::App app{
+      "tausynth: delay-dependent state-feedback H-infinity design for systems with an unknown\n"
+      "constant input delay tau in [0, tau_bar], certified from the matrices and validated in an\n"
+      "independent simulator.\n\n"
+      "Typical use:\n"
+      "  tausynth analyze --config data/quarter_car.toml --gain \"-3292,-6361,-10125,-20\"\n"
+      "  tausynth design  --config data/controller_I.toml -o design.json\n"
+      "  tausynth tables  --config data/quarter_car.toml --gain-file design.json\n"
+      "Exit codes: 0 ok; 1 ran but not certified / a check failed; 2 bad usage, config or input;\n"
+      "3 internal error.",
+      "tausynth"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("tausynth ") + TAUSYNTH_VERSION + " (" +
+                                        Versions().dump() + ")");
+  app.fallthrough(false);
+  CommandRunner run;
+  AddAnalyzeCommand(app, &run);
+  AddSimulateCommand(app, &run);
+  AddRmsCommand(app, &run);
+  AddTablesCommand(app, &run);
+  AddDesignCommand(app, &run);
+  AddSearchCommand(app, &run);
+  AddRoadCommand(app, &run);
+  AddCheckCommand(app, &run);
+  AddSweepCommand(app, &run);
+  AddReproduceCommand(app, &run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+  try {
+    if (!run) {
+      std::cerr << "tausynth: no command given; see tausynth --help\n";
+      return kExitBadInput;
+    }
+    return run();
+  } catch (const InputError& e) {
+    std::cerr << "tausynth: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const UsageError& e) {
+    std::cerr << "tausynth: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "tausynth: error: invalid input: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "tausynth: internal error: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (...) {
+    std::cerr << "tausynth: internal error (unknown exception)\n";
+    return kExitInternal;
+  }
+}
+
+}  // namespace tausynth::cli

@@ -1,0 +1,260 @@
+#include "config.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "errors.h"
+#include "sha256.h"
+#include "toml_reader.h"
+
+namespace tausynth::cli {
+namespace {
+
+int LineOfTable(const toml::table& root, const char* name) {
+  const toml::node* n = root.get(name);
+  return n ? static_cast<int>(n->source().begin.line) : 0;
+}
+
+TomlReader Section(const std::string& file, const toml::table& root, const char* name) {
+  const toml::node* n = root.get(name);
+  if (n && !n->is_table())
+    throw InputError(file, static_cast<int>(n->source().begin.line), name,
+                     "expected a table [" + std::string(name) + "]");
+  return TomlReader(file, name, n ? n->as_table() : nullptr, LineOfTable(root, name));
+}
+
+std::string ShapeOf(const Eigen::MatrixXd& M) {
+  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
+}
+
+void LoadQuarterCar(const TomlReader& plant, const TomlReader& weights, PlantConfig* out) {
+  sim::QuarterCarParams& q = out->quarter_car;
+  q.ms_kg = plant.Double("ms", q.ms_kg);
+  q.mu_kg = plant.Double("mu", q.mu_kg);
+  q.ks_N_per_m = plant.Double("ks", q.ks_N_per_m);
+  q.cs_Ns_per_m = plant.Double("cs", q.cs_Ns_per_m);
+  q.kt_N_per_m = plant.Double("kt", q.kt_N_per_m);
+  q.ct_Ns_per_m = plant.Double("ct", q.ct_Ns_per_m);
+  plant.RejectUnknown({"type", "ms", "mu", "ks", "cs", "kt", "ct"});
+  std::string why;
+  if (!q.IsValid(&why)) {
+    const std::string key = why.substr(0, why.find(' '));
+    plant.Fail(key, why.substr(why.find(' ') + 1) + " (SI units: kg, N/m, N s/m)");
+  }
+  out->alpha = weights.Double("alpha", out->alpha);
+  out->beta = weights.Double("beta", out->beta);
+  if (!(out->alpha > 0)) weights.Fail("alpha", "must be > 0 (Eq. 5)");
+  if (!(out->beta > 0)) weights.Fail("beta", "must be > 0 (Eq. 5)");
+  weights.RejectUnknown({"alpha", "beta"});
+  out->dynamics = sim::QuarterCarPlant(q);
+  out->physical = sim::QuarterCarOutputs(q);
+  out->performance = sim::QuarterCarPerformance(q, out->alpha, out->beta);
+}
+
+void LoadMatrices(const TomlReader& plant, const TomlReader& weights, PlantConfig* out) {
+  if (weights.present())
+    weights.Fail("", "[weights] applies to type = \"quarter_car\" only; for type = \"matrices\" "
+                     "put the weights into C1 and D12");
+  sim::DelayedPlant& g = out->dynamics;
+  g.A = plant.Matrix("A");
+  const int n = static_cast<int>(g.A.rows());
+  if (g.A.rows() != g.A.cols()) plant.Fail("A", "must be square (n x n), is " + ShapeOf(g.A));
+  g.B2 = plant.Matrix("B2");
+  if (g.B2.rows() != n) {
+    // A column vector written as one row is a common slip: accept a 1 x n row for n x 1.
+    if (g.B2.rows() == 1 && g.B2.cols() == n && n > 1) g.B2.transposeInPlace();
+    else plant.Fail("B2", "must have n = " + std::to_string(n) + " rows (n x m), is " + ShapeOf(g.B2));
+  }
+  const int m = static_cast<int>(g.B2.cols());
+  if (plant.Has("B1")) {
+    g.B1 = plant.Matrix("B1");
+    if (g.B1.rows() != n) {
+      if (g.B1.rows() == 1 && g.B1.cols() == n && n > 1) g.B1.transposeInPlace();
+      else plant.Fail("B1", "must have n = " + std::to_string(n) + " rows (n x p), is " + ShapeOf(g.B1));
+    }
+  } else {
+    g.B1 = Eigen::MatrixXd::Zero(n, 1);  // pure stability: no disturbance
+  }
+  const int p = static_cast<int>(g.B1.cols());
+  Eigen::MatrixXd C1, D12;
+  if (plant.Has("C1")) {
+    C1 = plant.Matrix("C1");
+    if (C1.cols() != n) plant.Fail("C1", "must have n = " + std::to_string(n) + " columns (q x n), is " + ShapeOf(C1));
+    if (plant.Has("D12")) {
+      D12 = plant.Matrix("D12");
+      if (D12.rows() != C1.rows() && D12.rows() == 1 && D12.cols() == C1.rows() && m == 1) D12.transposeInPlace();
+      if (D12.rows() != C1.rows() || D12.cols() != m)
+        plant.Fail("D12", "must be q x m = " + std::to_string(C1.rows()) + "x" + std::to_string(m) + ", is " + ShapeOf(D12));
+    } else {
+      D12 = Eigen::MatrixXd::Zero(C1.rows(), m);
+    }
+  } else {
+    if (plant.Has("D12")) plant.Fail("D12", "given without C1");
+    C1.resize(0, n);
+    D12.resize(0, m);
+  }
+  plant.RejectUnknown({"type", "A", "B1", "B2", "C1", "D12"});
+  sim::PlantOutputs& z = out->performance;
+  z.C = C1;
+  z.D = D12;
+  z.E = Eigen::MatrixXd::Zero(C1.rows(), p);
+  for (int i = 0; i < C1.rows(); ++i) {
+    z.names.push_back("z" + std::to_string(i + 1));
+    z.units.push_back("-");
+  }
+  // Physical outputs of a general plant: the performance outputs, then the states, then the inputs.
+  sim::PlantOutputs& y = out->physical;
+  y.C.resize(C1.rows() + n, n);
+  y.C << C1, Eigen::MatrixXd::Identity(n, n);
+  y.D.resize(C1.rows() + n, m);
+  y.D << D12, Eigen::MatrixXd::Zero(n, m);
+  y.E = Eigen::MatrixXd::Zero(C1.rows() + n, p);
+  y.names = z.names;
+  y.units = z.units;
+  for (int i = 0; i < n; ++i) {
+    y.names.push_back("x" + std::to_string(i + 1));
+    y.units.push_back("-");
+  }
+  Eigen::MatrixXd Cu = Eigen::MatrixXd::Zero(m, n), Du = Eigen::MatrixXd::Identity(m, m);
+  Eigen::MatrixXd C(y.C.rows() + m, n), D(y.D.rows() + m, m);
+  C << y.C, Cu;
+  D << y.D, Du;
+  y.C = C;
+  y.D = D;
+  y.E = Eigen::MatrixXd::Zero(y.C.rows(), p);
+  for (int i = 0; i < m; ++i) {
+    y.names.push_back("u" + std::to_string(i + 1));
+    y.units.push_back("-");
+  }
+}
+
+void LoadRoad(const std::string& file, const toml::table& root, RoadConfig* road) {
+  const TomlReader r = Section(file, root, "road");
+  road->line = LineOfTable(root, "road");
+  road->type = r.String("type", road->type);
+  if (road->type == "bump") {
+    road->bump_height_m = r.Double("a", road->bump_height_m);
+    road->bump_length_m = r.Double("l", road->bump_length_m);
+    road->bump_speed_m_s = r.Double("v0", road->bump_speed_m_s);
+    if (!(road->bump_length_m > 0)) r.Fail("l", "the bump length must be > 0 (m)");
+    if (!(road->bump_speed_m_s > 0)) r.Fail("v0", "the speed must be > 0 (m/s)");
+    r.RejectUnknown({"type", "a", "l", "v0"});
+  } else if (road->type == "random") {
+    road->psd.Sg0_m3 = r.Double("Sg0", road->psd.Sg0_m3);
+    road->psd.n1 = r.Double("n1", road->psd.n1);
+    road->psd.n2 = r.Double("n2", road->psd.n2);
+    road->psd.Omega0_rad_per_m = r.Double("Omega0", road->psd.Omega0_rad_per_m);
+    road->speed_m_s = r.Double("v0", road->speed_m_s);
+    road->segment_length_m = r.Double("l", road->segment_length_m);
+    road->harmonics = r.Int("Nf", road->harmonics);
+    road->duration_s = r.Double("T", road->duration_s);
+    std::string why;
+    if (!road->psd.IsValid(&why)) r.Fail(why.substr(0, why.find(' ')), why.substr(why.find(' ') + 1));
+    if (!(road->speed_m_s > 0)) r.Fail("v0", "the speed must be > 0 (m/s)");
+    if (!(road->segment_length_m > 0)) r.Fail("l", "the road segment length must be > 0 (m)");
+    if (road->harmonics < 1) r.Fail("Nf", "needs at least one harmonic");
+    if (!(road->duration_s > 0)) r.Fail("T", "the duration must be > 0 (s)");
+    r.RejectUnknown({"type", "Sg0", "n1", "n2", "Omega0", "v0", "l", "Nf", "T"});
+  } else if (road->type == "profile") {
+    road->profile_path = r.String("file");
+    road->speed_m_s = r.Double("v0", road->speed_m_s);
+    if (!(road->speed_m_s > 0)) r.Fail("v0", "the speed must be > 0 (m/s)");
+    // A relative path is relative to the config file.
+    if (!road->profile_path.empty() && road->profile_path[0] != '/') {
+      const auto slash = file.find_last_of('/');
+      if (slash != std::string::npos) road->profile_path = file.substr(0, slash + 1) + road->profile_path;
+    }
+    r.RejectUnknown({"type", "file", "v0"});
+  } else {
+    r.Fail("type", "unknown road type '" + road->type + "' (expected \"bump\", \"random\" or \"profile\")");
+  }
+}
+
+}  // namespace
+
+Config DefaultConfig() {
+  Config c;
+  c.path = "(defaults)";
+  c.plant.dynamics = sim::QuarterCarPlant(c.plant.quarter_car);
+  c.plant.physical = sim::QuarterCarOutputs(c.plant.quarter_car);
+  c.plant.performance = sim::QuarterCarPerformance(c.plant.quarter_car, c.plant.alpha, c.plant.beta);
+  c.sha256 = "";
+  return c;
+}
+
+Config LoadConfig(const std::string& path) {
+  const toml::table root = ParseTomlFile(path);
+  Config c;
+  c.path = path;
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream buf;
+    buf << in.rdbuf();
+    c.sha256 = Sha256Hex(buf.str());
+  }
+  for (auto&& [k, v] : root) {
+    static const std::set<std::string> kSections = {"plant", "weights", "gain", "design", "simulation", "road"};
+    const std::string key(k.str());
+    if (!kSections.count(key))
+      throw InputError(path, static_cast<int>(k.source().begin.line), key,
+                       "unknown section (expected plant, weights, gain, design, simulation, road)");
+  }
+
+  const TomlReader plant = Section(path, root, "plant");
+  const TomlReader weights = Section(path, root, "weights");
+  if (!plant.present()) throw InputError(path, 0, "plant", "missing section [plant]");
+  c.plant.type = plant.String("type");
+  if (c.plant.type == "quarter_car") {
+    LoadQuarterCar(plant, weights, &c.plant);
+  } else if (c.plant.type == "matrices") {
+    LoadMatrices(plant, weights, &c.plant);
+  } else {
+    plant.Fail("type", "unknown plant type '" + c.plant.type + "' (expected \"quarter_car\" or \"matrices\")");
+  }
+  std::string why;
+  if (!c.plant.dynamics.IsValid(&why)) plant.Fail("", why);
+
+  const TomlReader gain = Section(path, root, "gain");
+  if (gain.present()) {
+    Eigen::MatrixXd K = gain.Matrix("K");
+    const auto& g = c.plant.dynamics;
+    if (K.rows() != g.m() || K.cols() != g.n())
+      gain.Fail("K", "must be m x n = " + std::to_string(g.m()) + "x" + std::to_string(g.n()) +
+                         " (one row per input), is " + ShapeOf(K));
+    gain.RejectUnknown({"K"});
+    c.gain = K;
+  }
+
+  const TomlReader design = Section(path, root, "design");
+  if (design.present()) {
+    c.design.present = true;
+    c.design.method = design.String("method", c.design.method);
+    if (c.design.method != "theorem1" && c.design.method != "brl")
+      design.Fail("method", "unknown method '" + c.design.method + "' (expected \"theorem1\" or \"brl\")");
+    c.design.gamma = design.Double("gamma", c.design.gamma);
+    c.design.tau_bar_s = design.Double("tau_bar", c.design.tau_bar_s);
+    if (!(c.design.gamma > 0)) design.Fail("gamma", "must be > 0");
+    if (!(c.design.tau_bar_s >= 0)) design.Fail("tau_bar", "must be >= 0 (seconds)");
+    if (c.design.tau_bar_s > 10) design.Fail("tau_bar", "is in seconds; " + std::to_string(c.design.tau_bar_s) + " s looks like milliseconds");
+    design.RejectUnknown({"method", "gamma", "tau_bar"});
+  }
+
+  const TomlReader simulation = Section(path, root, "simulation");
+  c.simulation.dt_s = simulation.Double("dt", c.simulation.dt_s);
+  c.simulation.t_end_s = simulation.Double("t_end", c.simulation.t_end_s);
+  c.simulation.threads = simulation.Int("threads", c.simulation.threads);
+  c.simulation.runs = simulation.Int("runs", c.simulation.runs);
+  const int seed = simulation.Int("seed", static_cast<int>(c.simulation.seed));
+  if (seed < 0) simulation.Fail("seed", "must be >= 0");
+  c.simulation.seed = static_cast<uint64_t>(seed);
+  if (!(c.simulation.dt_s > 0) || c.simulation.dt_s > 0.1) simulation.Fail("dt", "must be in (0, 0.1] s");
+  if (c.simulation.t_end_s < 0) simulation.Fail("t_end", "must be >= 0 s (0 = the road's default)");
+  if (c.simulation.threads < 0) simulation.Fail("threads", "must be >= 0 (0 = all cores)");
+  if (c.simulation.runs < 1) simulation.Fail("runs", "must be >= 1");
+  simulation.RejectUnknown({"dt", "t_end", "threads", "runs", "seed"});
+
+  LoadRoad(path, root, &c.road);
+  return c;
+}
+
+}  // namespace tausynth::cli

@@ -1,0 +1,81 @@
+#pragma once
+// The TOML config: one file from which the CLI builds both sides, the simulator's physical plant
+// (sim) and the synthesizer's generalised plant (synth). Keys are those of DESIGN.md; see
+// data/quarter_car.toml for a commented example.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include <Eigen/Dense>
+#include <toml++/toml.h>
+
+#include "tausynth/roads/two_slope_psd.h"
+#include "tausynth/sim/delayed_plant.h"
+#include "tausynth/sim/quarter_car.h"
+
+namespace tausynth::cli {
+
+/// [plant] and [weights].
+struct PlantConfig {
+  std::string type = "quarter_car";  ///< "quarter_car" or "matrices"
+  sim::QuarterCarParams quarter_car; ///< used when type = "quarter_car"
+  double alpha = 21.0;               ///< Eq. (5) weight on the suspension deflection
+  double beta = 42.0;                ///< Eq. (5) weight on the tyre deflection
+  sim::DelayedPlant dynamics;        ///< A, B1, B2 (Eq. 3 or the config's matrices)
+  sim::PlantOutputs physical;        ///< outputs for simulate / rms / tables
+  sim::PlantOutputs performance;     ///< z = C1 x + D12 u(t − τ) (Eq. 5); q = 0 if none given
+};
+
+/// [design].
+struct DesignConfig {
+  bool present = false;
+  std::string method = "theorem1";  ///< "theorem1" or "brl"
+  double gamma = 11.0;              ///< H∞ level
+  double tau_bar_s = 0.026;         ///< delay bound, s
+};
+
+/// [simulation]: the time-domain runs.
+struct SimulationConfig {
+  double dt_s = 1e-3;     ///< fixed step
+  double t_end_s = 0.0;   ///< 0: a default per road (bump: 3 s; random: T)
+  int threads = 0;        ///< 0: all cores
+  uint64_t seed = 1;      ///< base seed of the random roads
+  int runs = 100;         ///< Monte Carlo draws (Section 5.2)
+};
+
+/// [road]: what drives simulate / rms / tables.
+struct RoadConfig {
+  std::string type = "random";        ///< "random" (Eq. 32), "bump" (Eq. 30) or "profile" (CSV)
+  // Eq. (30).
+  double bump_height_m = 0.1;
+  double bump_length_m = 2.0;
+  double bump_speed_m_s = 12.5;
+  // Eqs. (31)-(32).
+  roads::TwoSlopePsd psd;             ///< S_g(Ω0), n1, n2, Ω0
+  double speed_m_s = 20.0;            ///< v0
+  double segment_length_m = 100.0;    ///< l
+  int harmonics = 200;                ///< Nf
+  double duration_s = 100.0;          ///< T of Eqs. (33)-(35)
+  // A measured profile (type = "profile"): CSV of distance_m, elevation_m.
+  std::string profile_path;
+  int line = 0;                       ///< line of the [road] header, for messages
+};
+
+struct Config {
+  std::string path;
+  std::string sha256;                 ///< of the file's bytes
+  PlantConfig plant;
+  std::optional<Eigen::MatrixXd> gain;  ///< [gain] K, m x n
+  DesignConfig design;
+  SimulationConfig simulation;
+  RoadConfig road;
+};
+
+/// Load and validate a config; every problem is an InputError naming file, line and key.
+Config LoadConfig(const std::string& path);
+
+/// A config with every default (the paper's quarter car), for commands run without --config.
+Config DefaultConfig();
+
+}  // namespace tausynth::cli

@@ -1,1 +1,0 @@
-namespace tausynth::cli { int cli_anchor = 0; }

@@ -1,0 +1,128 @@
+// Config loading: every bad input is an InputError that names the file, the line and the key.
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "config.h"
+#include "errors.h"
+#include "gain_source.h"
+#include "sha256.h"
+
+namespace tausynth::cli {
+namespace {
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Expect an InputError at `line` whose key is `key`.
+void ExpectInputError(const std::string& toml, int line, const std::string& key,
+                      const std::string& fragment) {
+  const std::string path = WriteTemp("bad.toml", toml);
+  try {
+    LoadConfig(path);
+    FAIL() << "no error for:\n" << toml;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path + ":" + std::to_string(line)), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, PaperConfigLoadsWithTheCorrectedA) {
+  const Config c = LoadConfig(std::string(TAUSYNTH_SOURCE_DIR) + "/data/quarter_car.toml");
+  EXPECT_EQ(c.plant.type, "quarter_car");
+  EXPECT_EQ(c.plant.dynamics.n(), 4);
+  // NOTES.md item 1: row 4 of A is over m_u.
+  EXPECT_NEAR(c.plant.dynamics.A(3, 1), -101115.0 / 113.6, 1e-9);
+  EXPECT_NEAR(c.plant.dynamics.A(3, 3), -(1095.0 + 14.6) / 113.6, 1e-12);
+  ASSERT_TRUE(c.gain.has_value());
+  EXPECT_DOUBLE_EQ((*c.gain)(0, 2), -10125.0);
+  EXPECT_EQ(c.design.method, "theorem1");
+  EXPECT_DOUBLE_EQ(c.design.tau_bar_s, 0.026);
+  EXPECT_EQ(c.sha256.size(), 64u);
+  // Eq. (5): C1 row 2 is alpha e1', row 3 beta e2'; D12 = [1/ms; 0; 0].
+  EXPECT_DOUBLE_EQ(c.plant.performance.C(1, 0), 21.0);
+  EXPECT_DOUBLE_EQ(c.plant.performance.C(2, 1), 42.0);
+  EXPECT_NEAR(c.plant.performance.D(0, 0), 1.0 / 972.2, 1e-15);
+}
+
+TEST(Config, MatrixPlantKeepsItsSizes) {
+  const Config c = LoadConfig(std::string(TAUSYNTH_SOURCE_DIR) + "/data/examples/two_input_matrices.toml");
+  EXPECT_EQ(c.plant.dynamics.n(), 3);
+  EXPECT_EQ(c.plant.dynamics.m(), 2);
+  EXPECT_EQ(c.plant.performance.q(), 3);
+  std::string why;
+  EXPECT_TRUE(c.plant.physical.IsValid(c.plant.dynamics, &why)) << why;
+  EXPECT_TRUE(c.plant.performance.IsValid(c.plant.dynamics, &why)) << why;
+}
+
+TEST(Config, MissingKey) {
+  ExpectInputError("[plant]\nms = 900.0\n", 1, "plant.type", "missing required key");
+  ExpectInputError("[plant]\ntype = \"matrices\"\nB2 = [[0.0], [1.0]]\n", 1, "plant.A", "missing");
+}
+
+TEST(Config, WrongType) {
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\nms = \"heavy\"\n", 3, "plant.ms", "expected a number");
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\n[design]\ngamma = [1, 2]\n", 4, "design.gamma",
+                   "expected a number");
+}
+
+TEST(Config, NegativeMass) {
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\n\nmu = -113.6\n", 4, "plant.mu", "> 0");
+}
+
+TEST(Config, WrongMatrixSizes) {
+  ExpectInputError("[plant]\ntype = \"matrices\"\nA = [[0.0, 1.0], [2.0, 3.0]]\nB2 = [[0.0], [1.0], [2.0]]\n",
+                   4, "plant.B2", "must have n = 2 rows");
+  ExpectInputError("[plant]\ntype = \"matrices\"\nA = [[0.0, 1.0], [2.0]]\nB2 = [[0.0], [1.0]]\n", 3,
+                   "plant.A", "row 2 has 1 entries");
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\n[gain]\nK = [[1.0, 2.0, 3.0]]\n", 4, "gain.K",
+                   "must be m x n = 1x4");
+}
+
+TEST(Config, UnknownRoadType) {
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\n[road]\ntype = \"cobbles\"\n", 4, "road.type",
+                   "unknown road type");
+}
+
+TEST(Config, NonFiniteNumber) {
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\nks = nan\n", 3, "plant.ks", "finite");
+  ExpectInputError("[plant]\ntype = \"matrices\"\nA = [[0.0, inf], [0.0, 0.0]]\nB2 = [[0.0], [1.0]]\n", 3,
+                   "plant.A", "finite");
+}
+
+TEST(Config, UnknownKeyIsATypoNotADefault) {
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\n[design]\ngama = 11.0\n", 4, "design.gama", "unknown key");
+}
+
+TEST(Config, SyntaxErrorHasItsLine) {
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\nms = = 3\n", 3, "", "TOML syntax error");
+}
+
+TEST(GainString, ParsesRowsAndRejectsGarbage) {
+  const Eigen::MatrixXd K = ParseGainString("1, 2; 3 4");
+  ASSERT_EQ(K.rows(), 2);
+  ASSERT_EQ(K.cols(), 2);
+  EXPECT_DOUBLE_EQ(K(1, 1), 4.0);
+  EXPECT_THROW(ParseGainString("1,2;3"), UsageError);
+  EXPECT_THROW(ParseGainString("1,abc"), UsageError);
+  EXPECT_THROW(ParseGainString(""), UsageError);
+  EXPECT_THROW(ParseGainString("1,inf"), UsageError);
+}
+
+TEST(Sha256, KnownVectors) {
+  EXPECT_EQ(Sha256Hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(Sha256Hex(std::string(1000, 'a')),
+            "41edece42d63e8d9bf515a9ba6932e1c20cbc9f5a5d134645adb5db1b9737ea3");
+}
+
+}  // namespace
+}  // namespace tausynth::cli
