@@ -1,0 +1,119 @@
+// The NLopt-driven bracket search on oracles whose answer is known exactly.
+#include "tausynth/synth/bracket_search.h"
+
+#include <cmath>
+#include <iostream>
+
+#include <gtest/gtest.h>
+
+namespace tausynth::synth {
+namespace {
+
+// Certified exactly below `edge`, with a smooth margin (edge − x) · scale.
+BracketOracle SmoothEdge(double edge, double scale = 1.0) {
+  return [=](double x) { return BracketProbe{x < edge, (edge - x) * scale}; };
+}
+
+TEST(BracketSearch, LargestBracketsTheEdgeWithinTolerance) {
+  for (auto alg : {BracketAlgorithm::kNlopt, BracketAlgorithm::kBisection}) {
+    BracketSearchOptions o;
+    o.good = 0.0;
+    o.bad = 0.1;
+    o.abs_tol = 1e-4;
+    o.algorithm = alg;
+    const auto s = BracketSearch(SmoothEdge(0.0443), BracketGoal::kLargest, o);
+    ASSERT_EQ(s.termination, BracketTermination::kConverged) << s.BriefReport();
+    EXPECT_LT(s.best_certified, 0.0443);
+    EXPECT_GE(s.not_found_beyond, 0.0443);
+    EXPECT_LE(s.Width(), 1e-4);
+    // Every reported end was probed, with the stated result.
+    bool saw_good = false, saw_bad = false;
+    for (const auto& p : s.probes) {
+      if (p.value == s.best_certified) saw_good = p.result.certified;
+      if (p.value == s.not_found_beyond) saw_bad = !p.result.certified;
+    }
+    EXPECT_TRUE(saw_good && saw_bad);
+  }
+}
+
+TEST(BracketSearch, NloptNeedsNoMoreSolvesThanBisectionOnASmoothMargin) {
+  BracketSearchOptions o;
+  o.good = 0.0;
+  o.bad = 0.1;
+  o.abs_tol = 1e-4;
+  int solves[2];
+  for (int i = 0; i < 2; ++i) {
+    o.algorithm = i == 0 ? BracketAlgorithm::kNlopt : BracketAlgorithm::kBisection;
+    // A curved margin, as the NLP's is.
+    const BracketOracle f = [](double x) {
+      const double m = std::tanh(40.0 * (0.0517 - x));
+      return BracketProbe{m > 0, m};
+    };
+    const auto s = BracketSearch(f, BracketGoal::kLargest, o);
+    ASSERT_EQ(s.termination, BracketTermination::kConverged);
+    EXPECT_LE(s.Width(), 1e-4);
+    solves[i] = s.solves;
+  }
+  std::cout << "solves: nlopt " << solves[0] << ", bisection " << solves[1] << "\n";
+  EXPECT_LE(solves[0], solves[1]) << "nlopt " << solves[0] << " vs bisection " << solves[1];
+}
+
+TEST(BracketSearch, SmallestWithRelativeToleranceAndRangeExtension) {
+  BracketSearchOptions o;
+  o.good = 100.0;  // certified
+  o.bad = 50.0;    // also certified: the search must extend toward the limit
+  o.limit = 0.0;
+  o.abs_tol = 0.0;
+  o.rel_tol = 1e-3;
+  const auto s = BracketSearch([](double g) { return BracketProbe{g > 8.61, g - 8.61}; },
+                               BracketGoal::kSmallest, o);
+  ASSERT_EQ(s.termination, BracketTermination::kConverged) << s.BriefReport();
+  EXPECT_GT(s.best_certified, 8.61);
+  EXPECT_LE(s.not_found_beyond, 8.61);
+  EXPECT_LE(s.Width(), 1e-3 * s.best_certified + 1e-12);
+}
+
+TEST(BracketSearch, ReportsNoCertifiedPointAndAllCertified) {
+  BracketSearchOptions o;
+  o.good = 0.0;
+  o.bad = 1.0;
+  o.limit = 4.0;
+  auto none = BracketSearch([](double) { return BracketProbe{false, -1.0}; }, BracketGoal::kLargest, o);
+  EXPECT_EQ(none.termination, BracketTermination::kNoCertifiedPoint);
+  EXPECT_FALSE(none.IsUsable());
+  auto all = BracketSearch([](double) { return BracketProbe{true, 1.0}; }, BracketGoal::kLargest, o);
+  EXPECT_EQ(all.termination, BracketTermination::kAllCertified);
+  EXPECT_TRUE(all.has_certified);
+  EXPECT_FALSE(all.has_bound);
+  EXPECT_DOUBLE_EQ(all.best_certified, 4.0);
+}
+
+TEST(BracketSearch, AFailedProbeBelowTheBestIsNotABound) {
+  // A non-monotone oracle (a local solver that fails at one interior point): the bound must stay a
+  // probed uncertified point above the best certified one.
+  const BracketOracle f = [](double x) {
+    const bool hole = std::abs(x - 0.05) < 0.004;
+    return BracketProbe{x < 0.07 && !hole, 0.07 - x};
+  };
+  BracketSearchOptions o;
+  o.good = 0.0;
+  o.bad = 0.1;
+  o.abs_tol = 1e-4;
+  o.algorithm = BracketAlgorithm::kBisection;
+  const auto s = BracketSearch(f, BracketGoal::kLargest, o);
+  ASSERT_TRUE(s.has_certified && s.has_bound);
+  EXPECT_GT(s.not_found_beyond, s.best_certified);
+  EXPECT_TRUE(f(s.best_certified).certified);
+  EXPECT_FALSE(f(s.not_found_beyond).certified);
+}
+
+TEST(BracketSearch, InvalidOptionsThrow) {
+  BracketSearchOptions o;
+  o.good = o.bad = 1.0;
+  EXPECT_THROW(BracketSearch(SmoothEdge(1), BracketGoal::kLargest, o), std::invalid_argument);
+  o.bad = 0.5;  // below good for kLargest
+  EXPECT_THROW(BracketSearch(SmoothEdge(1), BracketGoal::kLargest, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tausynth::synth
