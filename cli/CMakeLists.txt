@@ -12,7 +12,8 @@ target_compile_definitions(tausynth_cli_core PUBLIC
   TAUSYNTH_NLOPT_VERSION="${TAUSYNTH_NLOPT_VERSION}"
   TAUSYNTH_CERES_VERSION="${TAUSYNTH_CERES_VERSION}"
   TAUSYNTH_EIGEN_VERSION="${TAUSYNTH_EIGEN_VERSION}"
-  TAUSYNTH_FFTW_VERSION="${TAUSYNTH_FFTW_VERSION}")
+  TAUSYNTH_FFTW_VERSION="${TAUSYNTH_FFTW_VERSION}"
+  TAUSYNTH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 target_compile_options(tausynth_cli_core PRIVATE -Wall -Wextra)
 add_executable(tausynth ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cc)
 target_link_libraries(tausynth PRIVATE tausynth_cli_core)

@@ -32,3 +32,13 @@ if(TAUSYNTH_BUILD_BENCHMARKS)
     target_compile_definitions(${_name} PRIVATE TAUSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
 endif()
+
+# The installable package: install into a scratch prefix, then configure, build and run a
+# downstream project against it.
+add_test(NAME consumer_find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600)

@@ -4,6 +4,7 @@
 
 #include "errors.h"
 #include "output.h"
+#include "tausynth/roads/road_profile_io.h"
 
 namespace tausynth::cli {
 
@@ -24,8 +25,10 @@ int RunApp(int argc, char** argv) {
       "independent simulator.\n\n"
       "Typical use:\n"
       "  tausynth analyze --config data/quarter_car.toml --gain \"-3292,-6361,-10125,-20\"\n"
-      "  tausynth design  --config data/controller_I.toml -o design.json\n"
+      "  tausynth design  --config data/quarter_car.toml -o design.json\n"
       "  tausynth tables  --config data/quarter_car.toml --gain-file design.json\n"
+      "  tausynth search  --config data/quarter_car.toml --max-tau-bar --gamma 11\n"
+      "Every command has --help.\n"
       "Exit codes: 0 ok; 1 ran but not certified / a check failed; 2 bad usage, config or input;\n"
       "3 internal error.",
       "tausynth"};
@@ -44,6 +47,20 @@ int RunApp(int argc, char** argv) {
   AddCheckCommand(app, &run);
   AddSweepCommand(app, &run);
   AddReproduceCommand(app, &run);
+  // The first line of a command's description is its summary in the list; the rest is shown
+  // under the command's own --help.
+  std::function<void(CLI::App*)> split = [&split](CLI::App* a) {
+    for (CLI::App* sub : a->get_subcommands({})) {
+      const std::string d = sub->get_description();
+      const auto nl = d.find('\n');
+      if (nl != std::string::npos) {
+        sub->description(d.substr(0, nl));
+        sub->footer("\n" + d.substr(nl + 1));
+      }
+      split(sub);
+    }
+  };
+  split(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -63,6 +80,9 @@ int RunApp(int argc, char** argv) {
     }
     return run();
   } catch (const InputError& e) {
+    std::cerr << "tausynth: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const roads::InputError& e) {
     std::cerr << "tausynth: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const UsageError& e) {

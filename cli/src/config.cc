@@ -1,6 +1,8 @@
 #include "config.h"
 
 #include <fstream>
+
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "errors.h"
@@ -155,6 +157,39 @@ void LoadRoad(const std::string& file, const toml::table& root, RoadConfig* road
     if (road->harmonics < 1) r.Fail("Nf", "needs at least one harmonic");
     if (!(road->duration_s > 0)) r.Fail("T", "the duration must be > 0 (s)");
     r.RejectUnknown({"type", "Sg0", "n1", "n2", "Omega0", "v0", "l", "Nf", "T"});
+  } else if (road->type == "fitted") {
+    // A road model fitted by `tausynth road fit --json -o fit.json`: Sg0, n1, n2, Omega0 from the
+    // file, the rest of Eq. (32) from this section.
+    std::string fit = r.String("file");
+    if (!fit.empty() && fit[0] != '/') {
+      const auto slash = file.find_last_of('/');
+      if (slash != std::string::npos) fit = file.substr(0, slash + 1) + fit;
+    }
+    std::ifstream in(fit);
+    if (!in) r.Fail("file", "cannot open the fitted road model '" + fit + "'");
+    nlohmann::json j;
+    try {
+      in >> j;
+      road->psd.Sg0_m3 = j.at("Sg0").get<double>();
+      road->psd.n1 = j.at("n1").get<double>();
+      road->psd.n2 = j.at("n2").get<double>();
+      road->psd.Omega0_rad_per_m = j.at("Omega0").get<double>();
+    } catch (const std::exception& e) {
+      r.Fail("file", "'" + fit + "' is not a road fit (needs Sg0, n1, n2, Omega0): " + e.what());
+    }
+    road->model_path = fit;
+    road->speed_m_s = r.Double("v0", road->speed_m_s);
+    road->segment_length_m = r.Double("l", road->segment_length_m);
+    road->harmonics = r.Int("Nf", road->harmonics);
+    road->duration_s = r.Double("T", road->duration_s);
+    std::string why;
+    if (!road->psd.IsValid(&why)) r.Fail("file", "fitted model: " + why);
+    if (!(road->speed_m_s > 0)) r.Fail("v0", "the speed must be > 0 (m/s)");
+    if (!(road->segment_length_m > 0)) r.Fail("l", "the road segment length must be > 0 (m)");
+    if (road->harmonics < 1) r.Fail("Nf", "needs at least one harmonic");
+    if (!(road->duration_s > 0)) r.Fail("T", "the duration must be > 0 (s)");
+    r.RejectUnknown({"type", "file", "v0", "l", "Nf", "T"});
+    road->type = "random";  // drives the plant as Eq. (32) with the fitted S_g
   } else if (road->type == "profile") {
     road->profile_path = r.String("file");
     road->speed_m_s = r.Double("v0", road->speed_m_s);
@@ -166,7 +201,7 @@ void LoadRoad(const std::string& file, const toml::table& root, RoadConfig* road
     }
     r.RejectUnknown({"type", "file", "v0"});
   } else {
-    r.Fail("type", "unknown road type '" + road->type + "' (expected \"bump\", \"random\" or \"profile\")");
+    r.Fail("type", "unknown road type '" + road->type + "' (expected \"bump\", \"random\", \"fitted\" or \"profile\")");
   }
 }
 
@@ -193,11 +228,11 @@ Config LoadConfig(const std::string& path) {
     c.sha256 = Sha256Hex(buf.str());
   }
   for (auto&& [k, v] : root) {
-    static const std::set<std::string> kSections = {"plant", "weights", "gain", "design", "simulation", "road"};
+    static const std::set<std::string> kSections = {"plant", "weights", "gain", "design", "simulation", "road", "sweep"};
     const std::string key(k.str());
     if (!kSections.count(key))
       throw InputError(path, static_cast<int>(k.source().begin.line), key,
-                       "unknown section (expected plant, weights, gain, design, simulation, road)");
+                       "unknown section (expected plant, weights, gain, design, simulation, road, sweep)");
   }
 
   const TomlReader plant = Section(path, root, "plant");
@@ -254,6 +289,31 @@ Config LoadConfig(const std::string& path) {
   simulation.RejectUnknown({"dt", "t_end", "threads", "runs", "seed"});
 
   LoadRoad(path, root, &c.road);
+
+  const TomlReader sweep = Section(path, root, "sweep");
+  if (sweep.present()) {
+    SweepConfig& s = c.sweep;
+    s.present = true;
+    auto list = [&](const char* key, std::vector<double>* out, bool positive) {
+      if (!sweep.Has(key)) return;
+      *out = sweep.DoubleList(key);
+      if (out->empty()) sweep.Fail(key, "empty list");
+      for (double v : *out)
+        if (positive ? !(v > 0) : !(v >= 0)) sweep.Fail(key, positive ? "every value must be > 0" : "every value must be >= 0");
+    };
+    list("gamma", &s.gamma, true);
+    list("alpha", &s.alpha, true);
+    list("beta", &s.beta, true);
+    list("tau_bar", &s.tau_bar_s, false);
+    for (double t : s.tau_bar_s)
+      if (t > 10) sweep.Fail("tau_bar", "is in seconds; " + std::to_string(t) + " s looks like milliseconds");
+    s.method = sweep.String("method", "");
+    if (!s.method.empty() && s.method != "theorem1" && s.method != "brl")
+      sweep.Fail("method", "unknown method '" + s.method + "' (expected \"theorem1\" or \"brl\")");
+    if ((!s.alpha.empty() || !s.beta.empty()) && c.plant.type != "quarter_car")
+      sweep.Fail(!s.alpha.empty() ? "alpha" : "beta", "alpha and beta sweeps need [plant] type = \"quarter_car\"");
+    sweep.RejectUnknown({"gamma", "alpha", "beta", "tau_bar", "method"});
+  }
   return c;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 #include <toml++/toml.h>
@@ -46,7 +47,7 @@ struct SimulationConfig {
 
 /// [road]: what drives simulate / rms / tables.
 struct RoadConfig {
-  std::string type = "random";        ///< "random" (Eq. 32), "bump" (Eq. 30) or "profile" (CSV)
+  std::string type = "random";        ///< "random" (Eq. 32), "bump" (Eq. 30), "profile" (CSV); "fitted" loads as "random"
   // Eq. (30).
   double bump_height_m = 0.1;
   double bump_length_m = 2.0;
@@ -59,7 +60,16 @@ struct RoadConfig {
   double duration_s = 100.0;          ///< T of Eqs. (33)-(35)
   // A measured profile (type = "profile"): CSV of distance_m, elevation_m.
   std::string profile_path;
+  std::string model_path;             ///< type = "fitted": the fit JSON the PSD came from
   int line = 0;                       ///< line of the [road] header, for messages
+};
+
+/// [sweep]: the grid of `tausynth sweep` (each list may be omitted: then the single value of
+/// [design] / [weights] is used).
+struct SweepConfig {
+  bool present = false;
+  std::vector<double> gamma, alpha, beta, tau_bar_s;
+  std::string method;  ///< empty: [design] method
 };
 
 struct Config {
@@ -70,6 +80,7 @@ struct Config {
   DesignConfig design;
   SimulationConfig simulation;
   RoadConfig road;
+  SweepConfig sweep;
 };
 
 /// Load and validate a config; every problem is an InputError naming file, line and key.

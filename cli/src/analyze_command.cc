@@ -1,0 +1,164 @@
+// tausynth analyze: what a given gain does under delay. The exact delay margin and the stability
+// intervals (crossing analysis, cross-checked with the rightmost characteristic roots), the true
+// H∞ norm of the delayed loop at each τ, and the closed-loop poles at τ = 0. With --certify, which
+// (τ̄, γ) Theorem 1 certifies for the gain (Eqs. 27 and 19 with K fixed).
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "app.h"
+#include "design_support.h"
+#include "command_support.h"
+#include "errors.h"
+#include "gain_source.h"
+#include "output.h"
+#include "tausynth/sim/characteristic_roots.h"
+#include "tausynth/sim/delay_margin.h"
+#include "tausynth/sim/hinf_norm.h"
+
+namespace tausynth::cli {
+namespace {
+
+struct AnalyzeOptions {
+  CommonOptions common;
+  std::string gain, gain_file;
+  std::vector<double> tau_s;
+  double tau_max_s = 0;
+  int points = 0;
+  bool certify = false;
+  double tau_bar_s = -1;
+  double gamma = -1;
+};
+
+nlohmann::json Complex(std::complex<double> z) { return {{"re", z.real()}, {"im", z.imag()}}; }
+
+int RunAnalyze(const AnalyzeOptions& o) {
+  const Config config = LoadConfigOrDefault(o.common.config_path);
+  const Eigen::MatrixXd K = RequireGain(o.gain, o.gain_file, config);
+  CheckDelays(o.tau_s, "--tau");
+  if (o.tau_max_s < 0 || !std::isfinite(o.tau_max_s)) throw UsageError("--tau-max: must be finite and >= 0 (s)");
+  const sim::DelayedPlant& g = config.plant.dynamics;
+
+  // The delay margin does not depend on the range; the range sets where intervals are listed.
+  sim::DelayMarginOptions mo;
+  mo.tau_max_s = 1.0;
+  sim::DelayMarginResult margin = sim::ComputeDelayMargin(g, K, mo);
+  double tau_max = o.tau_max_s;
+  if (tau_max <= 0) {
+    tau_max = 1.0;
+    if (std::isfinite(margin.delay_margin_s) && margin.delay_margin_s > 0) tau_max = std::max(tau_max, 2.0 * margin.delay_margin_s);
+    for (double t : o.tau_s) tau_max = std::max(tau_max, t);
+  }
+  if (tau_max != mo.tau_max_s) {
+    mo.tau_max_s = tau_max;
+    margin = sim::ComputeDelayMargin(g, K, mo);
+  }
+
+  std::vector<double> taus = o.tau_s;
+  if (taus.empty()) {
+    const double hi = std::isfinite(margin.delay_margin_s) && margin.delay_margin_s > 0 ? margin.delay_margin_s : tau_max;
+    taus = Linspace(0.0, hi, o.points > 0 ? o.points : 11);
+    if (taus.size() > 1) taus.back() = hi * 0.999;  // stay inside the stable interval
+  }
+
+  nlohmann::json j = Envelope("analyze", config);
+  j["K"] = MatrixToJson(K);
+  j["tau_max_s"] = tau_max;
+  j["delay_margin_s"] = std::isfinite(margin.delay_margin_s) ? nlohmann::json(margin.delay_margin_s) : nlohmann::json(nullptr);
+  nlohmann::json intervals = nlohmann::json::array();
+  for (const auto& iv : margin.stable_intervals_s) intervals.push_back({iv[0], iv[1]});
+  j["stable_intervals_s"] = intervals;
+  j["unstable_roots_at_zero"] = margin.unstable_roots_at_zero;
+  j["zero_frequency_root"] = margin.zero_frequency_root;
+  nlohmann::json crossings = nlohmann::json::array();
+  for (const auto& c : margin.crossings)
+    crossings.push_back({{"tau_s", c.tau_s}, {"omega_rad_s", c.omega_rad_s}, {"k", c.k}, {"direction", c.direction}});
+  j["crossings"] = crossings;
+  j["margin_summary"] = {{"termination", sim::ToString(margin.summary.termination)},
+                         {"message", margin.summary.message}};
+
+  // Cross-check: the rightmost characteristic roots just below and above the margin.
+  const sim::CharacteristicRootsResult at0 = sim::RightmostRoots(g, K, 0.0);
+  nlohmann::json poles = nlohmann::json::array();
+  Eigen::MatrixXd Acl = g.A + g.B2 * K;
+  Eigen::VectorXcd eig = Acl.eigenvalues();
+  for (int i = 0; i < eig.size(); ++i) poles.push_back(Complex(eig[i]));
+  j["closed_loop_poles_at_zero"] = poles;
+  nlohmann::json ol = nlohmann::json::array();
+  Eigen::VectorXcd eigA = g.A.eigenvalues();
+  for (int i = 0; i < eigA.size(); ++i) ol.push_back(Complex(eigA[i]));
+  j["open_loop_poles"] = ol;
+  if (std::isfinite(margin.delay_margin_s) && margin.delay_margin_s > 0) {
+    const double lo = 0.99 * margin.delay_margin_s, hi = 1.01 * margin.delay_margin_s;
+    const auto rlo = sim::RightmostRoots(g, K, lo), rhi = sim::RightmostRoots(g, K, hi);
+    j["roots_check"] = {{"tau_below_s", lo}, {"abscissa_below", rlo.spectral_abscissa},
+                        {"tau_above_s", hi}, {"abscissa_above", rhi.spectral_abscissa},
+                        {"agrees", rlo.spectral_abscissa < 0 && rhi.spectral_abscissa > 0}};
+  }
+
+  nlohmann::json hinf = nlohmann::json::array();
+  const bool has_z = config.plant.performance.q() > 0;
+  for (double tau : taus) {
+    nlohmann::json row = {{"tau_s", tau}};
+    const bool stable = margin.IsStableAt(tau) || (tau == 0 && margin.stable_at_zero);
+    row["stable"] = stable;
+    if (stable && has_z) {
+      const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(g, config.plant.performance, K, tau);
+      row["norm"] = NumberOrNull(h.norm);
+      row["peak_omega_rad_s"] = NumberOrNull(h.peak_omega_rad_s);
+    } else {
+      row["norm"] = nullptr;
+    }
+    hinf.push_back(row);
+  }
+  j["hinf"] = hinf;
+
+  int code = kExitOk;
+  if (o.certify) code = CertifyFixedGain(config, K, o.tau_bar_s, o.gamma, &j);
+
+  EmitJson(j, o.common.output_path, o.common.json);
+  if (!o.common.json) {
+    std::printf("gain K = %s\n", MatrixToJson(K).dump().c_str());
+    std::printf("closed loop at tau = 0: %s (%d unstable root(s))\n",
+                margin.stable_at_zero ? "stable" : "not stable", margin.unstable_roots_at_zero);
+    std::printf("delay margin: %s\n", std::isfinite(margin.delay_margin_s) ? Ms(margin.delay_margin_s, 3).c_str()
+                                                                            : "none (stable for every delay)");
+    std::printf("stable intervals in [0, %s]:", Ms(tau_max, 1).c_str());
+    if (margin.stable_intervals_s.empty()) std::printf(" none");
+    for (const auto& iv : margin.stable_intervals_s) std::printf(" [%s, %s]", Ms(iv[0], 3).c_str(), Ms(iv[1], 3).c_str());
+    std::printf("\n");
+    if (has_z) {
+      std::printf("H-inf norm w -> z of the delayed loop:\n");
+      for (const auto& row : hinf)
+        std::printf("  tau = %9s  %s\n", Ms(row["tau_s"].get<double>()).c_str(),
+                    row["norm"].is_null() ? "unstable" : std::to_string(row["norm"].get<double>()).c_str());
+    }
+    if (o.certify) PrintCertifySummary(j);
+  }
+  return code;
+}
+
+}  // namespace
+
+void AddAnalyzeCommand(CLI::App& app, CommandRunner* run) {
+  auto o = std::make_shared<AnalyzeOptions>();
+  CLI::App* sub = app.add_subcommand("analyze",
+      "Delay margin, stable tau intervals and H-inf norms of a gain (--certify: Theorem 1)\n"
+      "What a gain does under delay: exact delay margin, stable intervals of tau, the true H-inf norm\n"
+      "of the delayed loop at each tau, poles at tau = 0. With --certify: whether Theorem 1 (Eqs. 27,\n"
+      "19 with K fixed) certifies the gain at --tau-bar and --gamma.\n"
+      "Example: tausynth analyze -c data/quarter_car.toml --gain \"-3292,-6361,-10125,-20\" --json");
+  AddCommonOptions(sub, &o->common, false);
+  sub->add_option("--gain", o->gain, "gain K, rows separated by ';' (default: [gain] K of the config)");
+  sub->add_option("--gain-file", o->gain_file, "read K from a design JSON file");
+  sub->add_option("--tau", o->tau_s, "delays (s) at which to compute the H-inf norm, comma-separated")->delimiter(',');
+  sub->add_option("--tau-max", o->tau_max_s, "range [0, T] (s) for the stable intervals (default: max(1 s, 2 x margin))");
+  sub->add_option("--points", o->points, "number of tau points on [0, margin] when --tau is not given (default 11)");
+  sub->add_flag("--certify", o->certify, "also run the fixed-gain Theorem 1 analysis (needs --tau-bar, --gamma or [design])");
+  sub->add_option("--tau-bar", o->tau_bar_s, "delay bound for --certify, s (default: [design] tau_bar)");
+  sub->add_option("--gamma", o->gamma, "H-inf level for --certify (default: [design] gamma)");
+  sub->callback([run, o]() { *run = [o]() { return RunAnalyze(*o); }; });
+}
+
+}  // namespace tausynth::cli

@@ -1,0 +1,100 @@
+// tausynth design: synthesise a gain by Theorem 1 (Eqs. 7, 8) or the BRL, certify it from the
+// returned matrices alone, validate it in the simulator, and write design.json. Exit 0 only when
+// the design is certified (and validation agrees).
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "app.h"
+#include "command_support.h"
+#include "design_support.h"
+#include "errors.h"
+#include "output.h"
+
+namespace tausynth::cli {
+namespace {
+
+struct DesignCommandOptions {
+  CommonOptions common;
+  std::string method;
+  double gamma = -1;
+  double tau_bar_s = -1;
+  bool min_gamma = false;
+  SolverFlags solver;
+  bool no_paper_seeds = false;
+  bool no_validate = false;
+};
+
+void AddSolverFlags(CLI::App* sub, SolverFlags* f, bool* no_paper_seeds) {
+  sub->add_option("--max-iter", f->max_iterations, "Ipopt iteration limit per solve (default 300)");
+  sub->add_option("--random-starts", f->random_starts, "seeded random starts after the BRL and paper seeds (default 2)");
+  sub->add_option("--seed", f->seed, "seed of the random starts (default 1)");
+  sub->add_flag("--no-paper-seeds", *no_paper_seeds, "do not start from the published gains (quarter car)");
+  sub->add_option("--ipopt-print-level", f->print_level, "Ipopt's own output, 0-12 (default 0)");
+}
+
+int RunDesign(DesignCommandOptions o) {
+  const Config config = LoadConfigOrDefault(o.common.config_path);
+  const std::string method = !o.method.empty() ? o.method : config.design.method;
+  if (method != "theorem1" && method != "brl") throw UsageError("--method: expected theorem1 or brl, got '" + method + "'");
+  const double gamma = o.gamma > 0 ? o.gamma : config.design.gamma;
+  const double tau_bar = o.tau_bar_s >= 0 ? o.tau_bar_s : config.design.tau_bar_s;
+  if (o.gamma == 0 || !std::isfinite(gamma) || gamma <= 0) throw UsageError("--gamma: must be > 0");
+  if (method == "theorem1" && !(tau_bar > 0)) throw UsageError("--tau-bar: Theorem 1 needs tau_bar > 0 (s); use method brl for no delay");
+  if (!std::isfinite(tau_bar) || tau_bar > 10) throw UsageError("--tau-bar: in seconds, finite, <= 10");
+  o.solver.paper_seeds = !o.no_paper_seeds;
+  const synth::Plant plant = ToSynthPlant(config.plant);
+  const synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
+  const synth::Method m = synth::MethodFromString(method);
+  if (!o.common.quiet)
+    std::fprintf(stderr, "design: %s, %s at %s ...\n", method.c_str(),
+                 o.min_gamma ? "minimising gamma" : ("gamma = " + std::to_string(gamma)).c_str(),
+                 method == "brl" ? "no delay" : ("tau_bar = " + Ms(tau_bar, 3)).c_str());
+  const synth::DesignResult r = o.min_gamma ? synth::DesignMinGamma(plant, m, tau_bar, opts)
+                                            : synth::Design(plant, m, gamma, method == "brl" ? 0.0 : tau_bar, opts);
+  nlohmann::json j = Envelope("design", config, {o.solver.seed});
+  nlohmann::json d = DesignToJson(r);
+  bool consistent = true;
+  if (!o.no_validate) consistent = AttachValidation(config, r, &d);
+  j.update(d);
+  EmitJson(j, o.common.output_path, o.common.json);
+  if (!o.common.json) {
+    std::printf("%s\n", DesignBrief(d).c_str());
+    std::printf("solver: %s, %d Ipopt iterations (%d in all, %d solves, start %s), %.3f s\n",
+                r.summary.ipopt_status.c_str(), r.summary.ipopt_iterations, r.summary.total_ipopt_iterations,
+                r.summary.solves, r.summary.start.c_str(), r.summary.wall_time_s);
+    if (!r.certified && !r.certificate_message.empty()) std::printf("not certified: %s\n", r.certificate_message.c_str());
+    if (!d["validation"].is_null()) {
+      const auto& v = d["validation"];
+      std::printf("validation: delay margin %s, max H-inf norm over [0, tau_bar] %s, stable on grid %s, bump bounded %s\n",
+                  v["delay_margin_s"].is_null() ? "none (stable for all delays)" : Ms(v["delay_margin_s"].get<double>(), 3).c_str(),
+                  v["max_hinf_norm"].dump().c_str(), v["stable_on_grid"].get<bool>() ? "yes" : "no",
+                  v["bump_bounded"].get<bool>() ? "yes" : "no");
+    }
+  }
+  if (!consistent) return kExitNotCertified;
+  return r.certified ? kExitOk : kExitNotCertified;
+}
+
+}  // namespace
+
+void AddDesignCommand(CLI::App& app, CommandRunner* run) {
+  auto o = std::make_shared<DesignCommandOptions>();
+  CLI::App* sub = app.add_subcommand("design",
+      "Synthesise, certify and validate a gain (Theorem 1 or BRL)\n"
+      "Synthesise a state-feedback gain by Theorem 1 (delay-dependent, Eqs. 7-8) or the bounded\n"
+      "real lemma (delay ignored), certify it from the returned matrices (eigenvalues of every LMI),\n"
+      "and validate it in the simulator. Exit 0 only when certified.\n"
+      "Example: tausynth design -c data/quarter_car.toml -o design.json");
+  AddCommonOptions(sub, &o->common, false);
+  sub->add_option("--method", o->method, "theorem1 or brl (default: [design] method)");
+  sub->add_option("--gamma", o->gamma, "H-inf level (default: [design] gamma)");
+  sub->add_option("--tau-bar", o->tau_bar_s, "delay bound, s (default: [design] tau_bar)");
+  sub->add_flag("--min-gamma", o->min_gamma, "minimise gamma at tau_bar instead of maximising the margin at gamma");
+  sub->add_flag("--no-validate", o->no_validate, "skip the simulator validation (faster)");
+  AddSolverFlags(sub, &o->solver, &o->no_paper_seeds);
+  sub->callback([run, o]() { *run = [o]() { return RunDesign(*o); }; });
+}
+
+}  // namespace tausynth::cli

@@ -1,0 +1,136 @@
+#include "design_support.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "errors.h"
+#include "output.h"
+
+namespace tausynth::cli {
+
+synth::Plant ToSynthPlant(const PlantConfig& p) {
+  synth::Plant s;
+  s.A = p.dynamics.A;
+  s.B1 = p.dynamics.B1;
+  s.B2 = p.dynamics.B2;
+  s.C1 = p.performance.C;
+  s.D12 = p.performance.D;
+  if (s.C1.rows() == 0) {
+    // No performance output: pure stability (synth drops the z block when C1 = D12 = 0).
+    s.C1 = Eigen::MatrixXd::Zero(1, s.A.rows());
+    s.D12 = Eigen::MatrixXd::Zero(1, s.B2.cols());
+  }
+  return s;
+}
+
+synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& f) {
+  synth::DesignOptions o;
+  o.ipopt.max_iterations = f.max_iterations;
+  o.ipopt.print_level = f.print_level;
+  o.random_starts = f.random_starts;
+  o.random_seed = f.seed;
+  o.brl_seed = f.brl_seed;
+  if (f.paper_seeds && config.plant.type == "quarter_car") {
+    Eigen::MatrixXd k1(1, 4), k2(1, 4);
+    k1 << -3292, -6361, -10125, -20;    // Controller I (Section 5)
+    k2 << -89220, -1447, -36650, 1491;  // Controller II
+    o.seed_gains = {k1, k2};
+  }
+  if (config.gain && config.gain->rows() == config.plant.dynamics.m()) o.seed_gains.push_back(*config.gain);
+  return o;
+}
+
+nlohmann::json DesignToJson(const synth::DesignResult& r) {
+  nlohmann::json j;
+  j["certified"] = r.certified;
+  j["method"] = synth::ToString(r.method);
+  j["gamma"] = NumberOrNull(r.gamma);
+  j["tau_bar_s"] = NumberOrNull(r.tau_bar_s);
+  j["K"] = MatrixToJson(r.K);
+  j["margin"] = {{"raw", NumberOrNull(r.margin.raw)}, {"relative", NumberOrNull(r.margin.relative)}};
+  nlohmann::json cert = nlohmann::json::object();
+  for (const auto& [name, M] : r.certificate) cert[name] = MatrixToJson(M);
+  j["certificate"] = cert;
+  nlohmann::json checks = nlohmann::json::array();
+  double worst_scaled = -INFINITY, worst_rel = -INFINITY;
+  for (const auto& c : r.checks) {
+    checks.push_back({{"name", c.name}, {"size", c.size}, {"max_eig_raw", NumberOrNull(c.max_eig_raw)},
+                      {"max_eig_relative", NumberOrNull(c.max_eig_relative)},
+                      {"max_eig_scaled", NumberOrNull(c.max_eig_scaled)}, {"passed", c.passed}});
+    worst_scaled = std::max(worst_scaled, c.max_eig_scaled);
+    worst_rel = std::max(worst_rel, c.max_eig_relative);
+  }
+  j["checks"] = checks;
+  // The certificate margin recomputed from the matrices: how far the worst inequality is from 0.
+  j["certificate_margin"] = {{"scaled", NumberOrNull(r.checks.empty() ? NAN : -worst_scaled)},
+                             {"relative", NumberOrNull(r.checks.empty() ? NAN : -worst_rel)}};
+  j["gain_consistency"] = NumberOrNull(r.gain_consistency);
+  j["certificate_message"] = r.certificate_message;
+  j["solver"] = {{"termination", synth::ToString(r.summary.termination)},
+                 {"message", r.summary.message},
+                 {"ipopt_status", r.summary.ipopt_status},
+                 {"ipopt_iterations", r.summary.ipopt_iterations},
+                 {"total_ipopt_iterations", r.summary.total_ipopt_iterations},
+                 {"solves", r.summary.solves},
+                 {"start", r.summary.start},
+                 {"wall_s", r.summary.wall_time_s}};
+  return j;
+}
+
+bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohmann::json* j,
+                      GainValidation* out) {
+  if (r.K.size() == 0 || !r.K.allFinite()) {
+    (*j)["validation"] = nullptr;
+    return true;
+  }
+  const double tau_bar = std::isfinite(r.tau_bar_s) ? r.tau_bar_s : 0.0;
+  const double gamma = std::isfinite(r.gamma) ? r.gamma : INFINITY;
+  const GainValidation v = ValidateGain(config.plant, r.K, tau_bar, gamma);
+  (*j)["validation"] = v.ToJson();
+  if (out) *out = v;
+  const bool consistent = !r.certified || v.passed();
+  (*j)["validation"]["agrees_with_certificate"] = consistent;
+  if (!consistent) {
+    std::cerr << "tausynth: BUG: the design is certified but fails validation in the simulator "
+                 "(delay margin " << v.delay_margin_s << " s vs tau_bar " << tau_bar << " s; max H-inf norm "
+              << v.max_hinf_norm << " vs gamma " << gamma << "; bump bounded " << v.bump_bounded
+              << "). Please report this with the design file.\n";
+  }
+  return consistent;
+}
+
+int CertifyFixedGain(const Config& config, const Eigen::MatrixXd& K, double tau_bar_s, double gamma,
+                     nlohmann::json* j) {
+  if (tau_bar_s < 0) tau_bar_s = config.design.tau_bar_s;
+  if (gamma < 0) gamma = config.design.gamma;
+  if (!(tau_bar_s > 0) || !std::isfinite(tau_bar_s)) throw UsageError("--certify needs --tau-bar > 0 (s) or [design] tau_bar");
+  if (!(gamma > 0) || !std::isfinite(gamma)) throw UsageError("--certify needs --gamma > 0 or [design] gamma");
+  const synth::Plant plant = ToSynthPlant(config.plant);
+  synth::DesignOptions o = MakeDesignOptions(config, SolverFlags{});
+  const synth::DesignResult r = synth::AnalyzeFixedGain(plant, K, gamma, tau_bar_s, o);
+  nlohmann::json d = DesignToJson(r);
+  (*j)["certified"] = r.certified;
+  (*j)["margin"] = d["margin"];
+  (*j)["certify"] = d;
+  return r.certified ? 0 : 1;
+}
+
+void PrintCertifySummary(const nlohmann::json& j) {
+  const auto& c = j["certify"];
+  std::printf("Theorem 1 with K fixed at gamma = %g, tau_bar = %s: %s (margin raw %s, relative %s; %s)\n",
+              c["gamma"].get<double>(), (std::to_string(c["tau_bar_s"].get<double>() * 1e3) + " ms").c_str(),
+              c["certified"].get<bool>() ? "CERTIFIED" : "not certified", c["margin"]["raw"].dump().c_str(),
+              c["margin"]["relative"].dump().c_str(), c["solver"]["ipopt_status"].get<std::string>().c_str());
+}
+
+std::string DesignBrief(const nlohmann::json& d) {
+  std::ostringstream s;
+  s << d["method"].get<std::string>() << " gamma=" << d["gamma"].dump() << " tau_bar=" << d["tau_bar_s"].dump()
+    << " s: " << (d["certified"].get<bool>() ? "CERTIFIED" : "not certified") << ", margin raw "
+    << d["margin"]["raw"].dump() << " relative " << d["margin"]["relative"].dump() << ", K = " << d["K"].dump();
+  return s.str();
+}
+
+}  // namespace tausynth::cli

@@ -1,0 +1,47 @@
+#pragma once
+// The bridge between the config and synth, and the JSON form of a design (DESIGN.md fields:
+// certified, method, gamma, tau_bar_s, K, margin {raw, relative}, certificate {matrices},
+// validation {delay_margin_s, max_hinf_norm, stable_on_grid}).
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "config.h"
+#include "tausynth/synth/design.h"
+#include "validation.h"
+
+namespace tausynth::cli {
+
+/// The generalised plant of Eq. (4) from the config: A, B1, B2, and z = C1 x + D12 u(t − τ).
+synth::Plant ToSynthPlant(const PlantConfig& plant);
+
+/// Design options from the command line's solver flags.
+struct SolverFlags {
+  int max_iterations = 300;
+  int random_starts = 2;
+  uint64_t seed = 1;
+  bool brl_seed = true;
+  bool paper_seeds = true;  ///< quarter car: also start from the published gains
+  int print_level = 0;
+};
+synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& flags);
+
+/// The design's JSON object (no envelope). Validation is added by the caller.
+nlohmann::json DesignToJson(const synth::DesignResult& r);
+
+/// Validate a design in sim and attach `validation`; returns false when a certified design fails
+/// validation (a bug: printed loudly on stderr).
+bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohmann::json* j,
+                      GainValidation* out = nullptr);
+
+/// analyze --certify: run AnalyzeFixedGain at (tau_bar, gamma) (negative = from [design]) and
+/// add "certified", "margin", "certify" to *j. Returns the exit code (0 certified, 1 not).
+int CertifyFixedGain(const Config& config, const Eigen::MatrixXd& K, double tau_bar_s, double gamma,
+                     nlohmann::json* j);
+void PrintCertifySummary(const nlohmann::json& j);
+
+/// One-line text summary of a design for the terminal.
+std::string DesignBrief(const nlohmann::json& design);
+
+}  // namespace tausynth::cli

@@ -1,0 +1,137 @@
+// tausynth rms: the RMS values of Eqs. (33)-(35) on the random road of Eq. (32), open and closed
+// loop, at each delay: exactly (the steady-state expectation at the road's harmonics, NOTES.md
+// item 6) or by seeded Monte Carlo over N road draws (parallel; independent of the thread count).
+
+#include <cmath>
+#include <cstdio>
+
+#include "app.h"
+#include "command_support.h"
+#include "errors.h"
+#include "gain_source.h"
+#include "output.h"
+#include "tausynth/sim/exact_rms.h"
+#include "tausynth/sim/monte_carlo.h"
+
+namespace tausynth::cli {
+namespace {
+
+struct RmsOptions {
+  CommonOptions common;
+  std::string gain, gain_file, method = "exact";
+  std::vector<double> tau_s;
+  int runs = 0;
+  int threads = -1;
+  int64_t seed = -1;
+  double dt_s = 0;
+};
+
+nlohmann::json PerOutput(const std::vector<std::string>& names, const Eigen::VectorXd& v) {
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t i = 0; i < names.size(); ++i) j[names[i]] = NumberOrNull(v[i]);
+  return j;
+}
+
+int RunRms(const RmsOptions& o) {
+  const Config config = LoadConfigOrDefault(o.common.config_path);
+  const Eigen::MatrixXd K = RequireGain(o.gain, o.gain_file, config);
+  if (o.method != "exact" && o.method != "montecarlo")
+    throw UsageError("--method: expected exact or montecarlo, got '" + o.method + "'");
+  std::vector<double> taus = o.tau_s.empty() ? std::vector<double>{0.0} : o.tau_s;
+  CheckDelays(taus, "--tau");
+  const roads::HarmonicRoadParams road = HarmonicRoadFromConfig(config.road);
+  std::string why;
+  if (!road.IsValid(&why)) throw UsageError("[road]: " + why);
+  const auto& g = config.plant.dynamics;
+  const auto& out = config.plant.physical;
+  const Eigen::MatrixXd K0 = Eigen::MatrixXd::Zero(g.m(), g.n());
+
+  sim::MonteCarloOptions mc;
+  mc.runs = o.runs > 0 ? o.runs : config.simulation.runs;
+  mc.duration_s = config.road.duration_s;
+  mc.base_seed = o.seed >= 0 ? static_cast<uint64_t>(o.seed) : config.simulation.seed;
+  mc.threads = o.threads >= 0 ? o.threads : config.simulation.threads;
+  mc.simulator.dt_s = o.dt_s > 0 ? o.dt_s : config.simulation.dt_s;
+  if (!mc.IsValid(&why)) throw UsageError(why);
+
+  nlohmann::json j = Envelope("rms", config, o.method == "montecarlo" ? std::vector<uint64_t>{mc.base_seed} : std::vector<uint64_t>{});
+  j["method"] = o.method;
+  j["K"] = MatrixToJson(K);
+  j["road"] = {{"Sg0", road.psd.Sg0_m3}, {"n1", road.psd.n1}, {"n2", road.psd.n2}, {"Omega0", road.psd.Omega0_rad_per_m},
+               {"v0_m_s", road.v0_m_per_s}, {"l_m", road.length_m}, {"Nf", road.harmonics}, {"T_s", mc.duration_s}};
+  if (o.method == "montecarlo") j["runs"] = mc.runs;
+  nlohmann::json results = nlohmann::json::array();
+  nlohmann::json open;
+  if (o.method == "exact") {
+    const auto ol = sim::ExactSteadyStateRmsOpenLoop(g, out, road);
+    open = PerOutput(out.names, ol.rms);
+  } else {
+    mc.progress = ProgressPrinter("rms open loop", o.common.quiet);
+    const auto ol = sim::RunMonteCarlo(g, out, K0, 0.0, road, mc);
+    open = PerOutput(out.names, ol.rms);
+  }
+  j["open_loop"] = open;
+  int code = kExitOk;
+  for (double tau : taus) {
+    nlohmann::json row = {{"tau_s", tau}};
+    if (o.method == "exact") {
+      const auto r = sim::ExactSteadyStateRms(g, out, K, tau, road);
+      row["closed_loop"] = PerOutput(out.names, r.rms);
+      row["finite"] = r.finite;
+    } else {
+      mc.progress = ProgressPrinter("rms tau=" + Ms(tau, 1), o.common.quiet);
+      const auto r = sim::RunMonteCarlo(g, out, K, tau, road, mc);
+      row["closed_loop"] = PerOutput(out.names, r.rms);
+      row["closed_loop_rms_std"] = PerOutput(out.names, r.rms_std);
+      row["termination"] = sim::ToString(r.termination);
+      row["diverged"] = r.diverged;
+      row["wall_s"] = r.wall_s;
+      if (!r.IsUsable()) code = kExitNotCertified;
+    }
+    results.push_back(row);
+  }
+  j["results"] = results;
+  EmitJson(j, o.common.output_path, o.common.json);
+  if (!o.common.json) {
+    std::printf("RMS on the random road (Sg0 = %g m^3, %s)\n", road.psd.Sg0_m3, o.method.c_str());
+    std::printf("%-10s", "tau");
+    for (const auto& n : out.names) std::printf(" %14s", n.c_str());
+    std::printf("\n%-10s", "open loop");
+    for (const auto& n : out.names) std::printf(" %14.6g", open[n].is_null() ? NAN : open[n].get<double>());
+    std::printf("\n");
+    for (const auto& row : results) {
+      std::printf("%-10s", Ms(row["tau_s"].get<double>(), 1).c_str());
+      for (const auto& n : out.names) {
+        const auto& v = row["closed_loop"][n];
+        std::printf(" %14.6g", v.is_null() ? NAN : v.get<double>());
+      }
+      std::printf("\n");
+    }
+  }
+  return code;
+}
+
+}  // namespace
+
+void AddRmsCommand(CLI::App& app, CommandRunner* run) {
+  auto o = std::make_shared<RmsOptions>();
+  CLI::App* sub = app.add_subcommand("rms",
+      "RMS values of Eqs. (33)-(35), exact or Monte Carlo\n"
+      "RMS of every output on the random road of Eq. (32) (Eqs. 33-35), open and closed loop, at each\n"
+      "delay. --method exact: the steady-state expectation at the road's harmonics (exact over the\n"
+      "whole periods of Eq. 32); --method montecarlo: mean over --runs seeded road draws, simulated\n"
+      "from zero state over T. Non-finite values (an unstable loop) are null.\n"
+      "Example: tausynth rms -c data/quarter_car.toml --tau 0,0.02,0.04 --method montecarlo --runs 100");
+  AddCommonOptions(sub, &o->common, false);
+  sub->add_option("--gain", o->gain, "gain K, rows separated by ';' (default: [gain] K)");
+  sub->add_option("--gain-file", o->gain_file, "read K from a design JSON file");
+  sub->add_option("--tau", o->tau_s, "delays, s, comma-separated (default 0)")->delimiter(',');
+  sub->add_option("--method", o->method, "exact or montecarlo (default exact)");
+  sub->add_option("--runs", o->runs, "Monte Carlo draws (default: [simulation] runs = 100)");
+  sub->add_option("--threads", o->threads, "worker threads, 0 = all cores (default: [simulation] threads)");
+  sub->add_option("--seed", o->seed, "base seed of the road draws (default: [simulation] seed)");
+  sub->add_option("--dt", o->dt_s, "fixed step, s (default: [simulation] dt)");
+  sub->callback([run, o]() { *run = [o]() { return RunRms(*o); }; });
+}
+
+}  // namespace tausynth::cli

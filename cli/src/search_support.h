@@ -1,0 +1,44 @@
+#pragma once
+// The outer searches behind `tausynth search` (and `reproduce`): NLopt-driven brackets over
+// Theorem 1 designs or fixed-gain analyses, each probe a full solve + independent certificate,
+// warm-started from the nearest certified probe.
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "config.h"
+#include "design_support.h"
+#include "tausynth/synth/bracket_search.h"
+
+namespace tausynth::cli {
+
+struct SearchRequest {
+  std::optional<Eigen::MatrixXd> K;  ///< set: fixed-gain analysis (condition 3)
+  double gamma = 11.0;               ///< for the max-tau_bar search
+  double tau_bar_s = 0.026;          ///< for the min-gamma search
+  double tau_bar_max_s = 0.052;      ///< frontier range
+  int points = 20;                   ///< frontier points
+  double tol_s = 1e-4;               ///< tau_bar bracket width
+  double rel_tol = 1e-3;             ///< gamma relative bracket width
+  synth::BracketAlgorithm algorithm = synth::BracketAlgorithm::kNlopt;
+  SolverFlags solver;
+  bool quiet = false;
+  bool validate = true;
+};
+
+/// {"quantity": "tau_bar", "best_certified", "not_found_beyond", "design", "solves", "wall_s",
+///  "termination", "probes", "conservatism"}.
+nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req);
+/// {"quantity": "gamma", ...}, same fields.
+nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req);
+/// {"quantity": "frontier", "points": [{tau_bar_s, gamma_min, certified, design, validation,
+///  conservatism}], "certified_points", "solves", "wall_s"}.
+nlohmann::json Frontier(const Config& config, const SearchRequest& req);
+std::string FrontierCsv(const nlohmann::json& frontier);
+
+void PrintSearch(const nlohmann::json& j);
+
+}  // namespace tausynth::cli

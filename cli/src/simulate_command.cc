@@ -1,0 +1,121 @@
+// tausynth simulate: the time response x' = A x + B1 w + B2 u(t − τ), u = K x, zero history, on
+// the bump (Eq. 30), a random road (Eq. 32) or a measured profile, written as CSV:
+// t_s, zr_m, w_m_per_s, then the physical outputs (quarter car: accel, susp_defl, tyre_defl, force).
+
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <sstream>
+
+#include "app.h"
+#include "command_support.h"
+#include "errors.h"
+#include "gain_source.h"
+#include "output.h"
+#include "road_input.h"
+
+namespace tausynth::cli {
+namespace {
+
+struct SimulateOptions {
+  CommonOptions common;
+  std::string gain, gain_file, road;
+  bool open_loop = false;
+  double tau_s = 0.0;
+  double dt_s = 0.0;
+  double t_end_s = 0.0;
+  int stride = 1;
+  int64_t seed = -1;
+};
+
+int RunSimulate(const SimulateOptions& o) {
+  const Config config = LoadConfigOrDefault(o.common.config_path);
+  const sim::DelayedPlant& g = config.plant.dynamics;
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(g.m(), g.n());
+  if (!o.open_loop) K = RequireGain(o.gain, o.gain_file, config);
+  CheckDelays({o.tau_s}, "--tau");
+  const double dt = o.dt_s > 0 ? o.dt_s : config.simulation.dt_s;
+  if (!(dt > 0) || dt > 0.1) throw UsageError("--dt: must be in (0, 0.1] s");
+  if (o.stride < 1) throw UsageError("--stride: must be >= 1");
+  if (o.t_end_s < 0) throw UsageError("--t-end: must be >= 0 s");
+  const uint64_t seed = o.seed >= 0 ? static_cast<uint64_t>(o.seed) : config.simulation.seed;
+  const double t_end = o.t_end_s > 0 ? o.t_end_s : config.simulation.t_end_s;
+  const RoadInput road = MakeRoadInput(config, o.road, dt, t_end, seed, o.stride);
+
+  sim::SimulatorOptions so;
+  so.dt_s = dt;
+  so.duration_s = t_end > 0 ? t_end : road.default_duration_s;
+  so.output_stride = o.stride;
+  so.store_outputs = true;
+  const sim::SimulationResult r = sim::Simulate(g, config.plant.physical, K, o.tau_s, road.w, so);
+
+  // CSV: built in memory, written atomically.
+  std::ostringstream csv;
+  csv << std::setprecision(10);
+  csv << "t_s,zr_m,w_m_per_s";
+  for (const auto& n : config.plant.physical.names) csv << "," << n;
+  csv << "\n";
+  const double h = 0.5 * dt;
+  for (long k = 0; k < r.t_s.size(); ++k) {
+    const double t = r.t_s[k];
+    double w[64] = {0};
+    if (g.p() <= 64) road.w.Eval(std::min(t, so.duration_s), w);
+    csv << t << "," << (k < road.zr_m.size() ? road.zr_m[k] : NAN) << "," << w[0];
+    for (int i = 0; i < r.y.rows(); ++i) csv << "," << r.y(i, k);
+    csv << "\n";
+  }
+  (void)h;
+
+  nlohmann::json j = Envelope("simulate", config, road.type == "random" ? std::vector<uint64_t>{seed} : std::vector<uint64_t>{});
+  j["road"] = road.type;
+  j["tau_s"] = o.tau_s;
+  j["dt_s"] = dt;
+  j["duration_s"] = so.duration_s;
+  j["K"] = MatrixToJson(K);
+  j["termination"] = sim::ToString(r.termination);
+  j["message"] = r.message;
+  nlohmann::json metrics = nlohmann::json::object();
+  for (int i = 0; i < r.metrics.q(); ++i)
+    metrics[config.plant.physical.names[i]] = {{"rms", NumberOrNull(r.metrics.rms[i])},
+                                               {"peak_abs", NumberOrNull(r.metrics.peak_abs[i])}};
+  j["metrics"] = metrics;
+  j["csv"] = o.common.output_path;
+
+  if (!o.common.output_path.empty()) WriteFileAtomic(o.common.output_path, csv.str());
+  if (o.common.json) {
+    EmitJson(j, "", true);
+  } else {
+    if (o.common.output_path.empty()) std::fputs(csv.str().c_str(), stdout);
+    std::fprintf(stderr, "simulate: %s road, tau = %s, %s; %ld steps\n", road.type.c_str(), Ms(o.tau_s).c_str(),
+                 sim::ToString(r.termination).c_str(), r.steps);
+    for (int i = 0; i < r.metrics.q(); ++i)
+      std::fprintf(stderr, "  %-12s rms %.6g  peak %.6g %s\n", config.plant.physical.names[i].c_str(), r.metrics.rms[i],
+                   r.metrics.peak_abs[i], config.plant.physical.units.empty() ? "" : config.plant.physical.units[i].c_str());
+  }
+  return r.IsUsable() ? kExitOk : kExitNotCertified;
+}
+
+}  // namespace
+
+void AddSimulateCommand(CLI::App& app, CommandRunner* run) {
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::App* sub = app.add_subcommand("simulate",
+      "Time response on a bump, random road or profile, as CSV\n"
+      "Time response with u(t) = K x(t - tau) (zero history, fixed step RK4 with exact handling of a\n"
+      "fractional delay) on a road, as CSV: t_s, zr_m, w_m_per_s, then the plant's outputs.\n"
+      "Exit 1 if the run diverged.\n"
+      "Example: tausynth simulate -c data/quarter_car.toml --road bump --tau 0.024 -o bump.csv");
+  AddCommonOptions(sub, &o->common, false);
+  sub->add_option("--gain", o->gain, "gain K, rows separated by ';' (default: [gain] K)");
+  sub->add_option("--gain-file", o->gain_file, "read K from a design JSON file");
+  sub->add_flag("--open-loop", o->open_loop, "u = 0 (passive suspension)");
+  sub->add_option("--road", o->road, "bump (Eq. 30), random (Eq. 32) or profile (default: [road] type)");
+  sub->add_option("--tau", o->tau_s, "actuator delay, s (default 0)");
+  sub->add_option("--dt", o->dt_s, "fixed step, s (default: [simulation] dt = 1 ms)");
+  sub->add_option("--t-end", o->t_end_s, "duration, s (default: bump 3 s, random T, profile its length / v0)");
+  sub->add_option("--stride", o->stride, "write every k-th step (default 1)");
+  sub->add_option("--seed", o->seed, "seed of the random road (default: [simulation] seed)");
+  sub->callback([run, o]() { *run = [o]() { return RunSimulate(*o); }; });
+}
+
+}  // namespace tausynth::cli

@@ -1,0 +1,76 @@
+// tausynth tables: Tables 1-3 of the paper (RMS of acceleration in m/s², suspension and tyre
+// deflection in cm; S_g(Ω0) ∈ {16, 64, 256, 1024}·10⁻⁶ m³; τ ∈ {0, 20, 40} ms; open and closed
+// loop), side by side with the printed values and the difference.
+
+#include <cmath>
+#include <cstdio>
+
+#include "app.h"
+#include "command_support.h"
+#include "errors.h"
+#include "gain_source.h"
+#include "output.h"
+#include "tables_support.h"
+
+namespace tausynth::cli {
+namespace {
+
+struct TablesOptions {
+  CommonOptions common;
+  std::string gain, gain_file, method = "exact", printed;
+  int runs = 0;
+  int threads = -1;
+  int64_t seed = -1;
+  double tolerance = -1;
+};
+
+int RunTables(const TablesOptions& o) {
+  const Config config = LoadConfigOrDefault(o.common.config_path);
+  if (config.plant.type != "quarter_car")
+    throw UsageError("tables: the paper's tables need a quarter-car plant ([plant] type = \"quarter_car\")");
+  const Eigen::MatrixXd K = RequireGain(o.gain, o.gain_file, config);
+  TablesRequest req;
+  req.method = o.method;
+  req.runs = o.runs > 0 ? o.runs : config.simulation.runs;
+  req.threads = o.threads >= 0 ? o.threads : config.simulation.threads;
+  req.seed = o.seed >= 0 ? static_cast<uint64_t>(o.seed) : config.simulation.seed;
+  req.printed_path = o.printed.empty() ? DataDir() + "/paper/tables.csv" : o.printed;
+  req.quiet = o.common.quiet;
+  nlohmann::json j = Envelope("tables", config, o.method == "montecarlo" ? std::vector<uint64_t>{req.seed} : std::vector<uint64_t>{});
+  j.update(ComputeTablesJson(config, K, req));
+  int code = kExitOk;
+  if (o.tolerance >= 0) {
+    j["tolerance"] = o.tolerance;
+    const double worst = j["max_abs_closed_loop_difference"].get<double>();
+    j["within_tolerance"] = worst <= o.tolerance;
+    if (worst > o.tolerance) code = kExitNotCertified;
+  }
+  EmitJson(j, o.common.output_path, o.common.json);
+  if (!o.common.json) PrintTables(j);
+  return code;
+}
+
+}  // namespace
+
+void AddTablesCommand(CLI::App& app, CommandRunner* run) {
+  auto o = std::make_shared<TablesOptions>();
+  CLI::App* sub = app.add_subcommand("tables",
+      "Tables 1-3 of the paper beside the printed values\n"
+      "Tables 1-3 of the paper for a gain: RMS acceleration (m/s^2), suspension and tyre deflection\n"
+      "(cm) on the random road, Sg0 in {16, 64, 256, 1024}e-6 m^3, tau in {0, 20, 40} ms, open and\n"
+      "closed loop, beside the printed values. With --tolerance, exit 1 if a closed-loop cell\n"
+      "differs from print by more.\n"
+      "Example: tausynth tables -c data/quarter_car.toml --method montecarlo --json");
+  AddCommonOptions(sub, &o->common, false);
+  sub->add_option("--gain", o->gain, "gain K, rows separated by ';' (default: [gain] K)");
+  sub->add_option("--gain-file", o->gain_file, "read K from a design JSON file");
+  sub->add_option("--method", o->method, "exact or montecarlo (default exact)");
+  sub->add_option("--runs", o->runs, "Monte Carlo draws per cell (default: [simulation] runs = 100)");
+  sub->add_option("--threads", o->threads, "worker threads, 0 = all cores");
+  sub->add_option("--seed", o->seed, "base seed (default: [simulation] seed)");
+  sub->add_option("--printed", o->printed, "CSV of the printed tables (default: data/paper/tables.csv)");
+  sub->add_option("--tolerance", o->tolerance, "largest allowed |closed loop - print| (table units)");
+  sub->callback([run, o]() { *run = [o]() { return RunTables(*o); }; });
+}
+
+}  // namespace tausynth::cli

@@ -1,0 +1,94 @@
+#include "tables_support.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "command_support.h"
+#include "errors.h"
+#include "output.h"
+#include "tausynth/sim/paper_tables.h"
+
+namespace tausynth::cli {
+
+nlohmann::json ComputeTablesJson(const Config& config, const Eigen::MatrixXd& K, const TablesRequest& req) {
+  sim::PaperTablesOptions po;
+  if (req.method == "exact") po.method = sim::TableMethod::kExact;
+  else if (req.method == "montecarlo") po.method = sim::TableMethod::kMonteCarlo;
+  else throw UsageError("--method: expected exact or montecarlo, got '" + req.method + "'");
+  po.road = HarmonicRoadFromConfig(config.road);
+  po.monte_carlo.runs = req.runs;
+  po.monte_carlo.duration_s = config.road.duration_s;
+  po.monte_carlo.threads = req.threads;
+  po.monte_carlo.base_seed = req.seed;
+  po.monte_carlo.simulator.dt_s = config.simulation.dt_s;
+  if (po.method == sim::TableMethod::kMonteCarlo) po.progress = ProgressPrinter("tables (Monte Carlo draws)", req.quiet);
+  std::string why;
+  if (!po.IsValid(&why)) throw UsageError(why);
+  std::vector<sim::TableCell> printed;
+  try {
+    printed = sim::LoadPrintedTables(req.printed_path);
+  } catch (const std::exception& e) {
+    throw InputError(req.printed_path, 0, "", e.what());
+  }
+  const sim::PaperTables t = sim::ComputePaperTables(config.plant.dynamics, config.plant.physical, K, po);
+  nlohmann::json cells = nlohmann::json::array();
+  double worst_closed = 0, worst_open = 0;
+  for (const auto& c : t.cells) {
+    nlohmann::json cell = {{"table", c.table}, {"quantity", c.quantity}, {"Sg0", c.Sg0}, {"tau_s", c.tau_s},
+                           {"open_loop", NumberOrNull(c.open_loop)}, {"closed_loop", NumberOrNull(c.closed_loop)}};
+    const sim::TableCell* p = nullptr;
+    for (const auto& q : printed)
+      if (q.table == c.table && std::abs(q.Sg0 - c.Sg0) <= 1e-9 * c.Sg0 && std::abs(q.tau_s - c.tau_s) < 1e-9) p = &q;
+    if (p) {
+      cell["paper_open_loop"] = p->open_loop;
+      cell["paper_closed_loop"] = p->closed_loop;
+      const double dc = c.closed_loop - p->closed_loop;
+      const double dor = (c.open_loop - p->open_loop) / p->open_loop;
+      cell["closed_loop_difference"] = NumberOrNull(dc);
+      cell["open_loop_relative_difference"] = NumberOrNull(dor);
+      worst_closed = std::max(worst_closed, std::isfinite(dc) ? std::abs(dc) : INFINITY);
+      worst_open = std::max(worst_open, std::isfinite(dor) ? std::abs(dor) : INFINITY);
+    } else {
+      cell["paper_open_loop"] = nullptr;
+      cell["paper_closed_loop"] = nullptr;
+    }
+    cells.push_back(cell);
+  }
+  nlohmann::json j;
+  j["method"] = req.method;
+  j["K"] = MatrixToJson(K);
+  j["units"] = {{"accel", "m/s^2"}, {"susp_defl", "cm"}, {"tyre_defl", "cm"}};
+  j["cells"] = cells;
+  j["max_abs_closed_loop_difference"] = NumberOrNull(worst_closed);
+  j["max_open_loop_relative_difference"] = NumberOrNull(worst_open);
+  if (po.method == sim::TableMethod::kMonteCarlo) {
+    j["runs"] = req.runs;
+    j["runs_total"] = t.runs_total;
+    j["runs_diverged"] = t.runs_diverged;
+  }
+  j["wall_s"] = t.wall_s;
+  return j;
+}
+
+void PrintTables(const nlohmann::json& j) {
+  static const char* kTitle[] = {"", "Table 1: RMS sprung-mass acceleration (m/s^2)",
+                                 "Table 2: RMS suspension deflection (cm)", "Table 3: RMS tyre deflection (cm)"};
+  std::printf("method: %s\n", j["method"].get<std::string>().c_str());
+  int table = 0;
+  for (const auto& c : j["cells"]) {
+    if (c["table"].get<int>() != table) {
+      table = c["table"].get<int>();
+      std::printf("\n%s\n%-10s %6s | %8s %8s | %8s %8s %8s\n", kTitle[table], "Sg0", "tau", "open", "paper",
+                  "closed", "paper", "diff");
+    }
+    auto num = [](const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); };
+    std::printf("%-10.0e %4.0fms | %8.3f %8.2f | %8.3f %8.2f %+8.3f\n", c["Sg0"].get<double>(),
+                c["tau_s"].get<double>() * 1e3, num(c["open_loop"]), num(c["paper_open_loop"]), num(c["closed_loop"]),
+                num(c["paper_closed_loop"]), num(c["closed_loop"]) - num(c["paper_closed_loop"]));
+  }
+  std::printf("\nlargest |closed loop - print| = %.4f; largest open-loop relative difference = %.1f%%\n",
+              j["max_abs_closed_loop_difference"].get<double>(),
+              100 * j["max_open_loop_relative_difference"].get<double>());
+}
+
+}  // namespace tausynth::cli

@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""Plot the paper's figures from the files `tausynth reproduce --out DIR` writes.
+
+  Figs. 2-7   bump responses (tau = 0 and 24 ms): open loop, Controller I, Controller II,
+              and the re-designed Theorem 1 gain when present      -> DIR/fig_bump_*.png
+  Figs. 8-12  RMS ratios J_i(tau)/J_i(0) and J_i(tau)/J_i0 vs tau   -> DIR/fig_rms_ratio*.png
+  frontier    gamma_min(tau_bar) of Theorem 1                       -> DIR/fig_frontier.png
+
+Usage: scripts/plot_figures.py DIR
+Needs python3-matplotlib (Debian). Missing inputs are skipped with a note, never a crash.
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
+    head, body = rows[0], rows[1:]
+    cols = {h: [] for h in head}
+    for r in body:
+        for h, v in zip(head, r):
+            try:
+                cols[h].append(float(v))
+            except ValueError:
+                cols[h].append(float("nan"))
+    return cols
+
+
+QUANTITIES = [("accel", "sprung-mass acceleration (m/s$^2$)", 1.0),
+              ("susp_defl", "suspension deflection (cm)", 100.0),
+              ("tyre_defl", "tyre deflection (cm)", 100.0)]
+CASES = [("open_loop", "open loop", "k:"), ("controller_I", "Controller I", "b-"),
+         ("controller_II", "Controller II", "r--"), ("theorem1_design", "Theorem 1 (re-designed)", "g-.")]
+
+
+def plot_bump(out):
+    made = []
+    for tau_ms in (0, 24):
+        for q, label, scale in QUANTITIES:
+            fig, ax = plt.subplots(figsize=(6, 3.6))
+            any_line = False
+            for case, name, style in CASES:
+                path = os.path.join(out, f"bump_tau{tau_ms}ms_{case}.csv")
+                if not os.path.exists(path):
+                    continue
+                c = read_csv(path)
+                ax.plot(c["t_s"], [v * scale for v in c[q]], style, label=name, lw=1.2)
+                any_line = True
+            if not any_line:
+                plt.close(fig)
+                continue
+            ax.set_xlabel("time (s)")
+            ax.set_ylabel(label)
+            ax.set_title(f"Bump response, tau = {tau_ms} ms")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=8)
+            name = os.path.join(out, f"fig_bump_{q}_tau{tau_ms}ms.png")
+            fig.tight_layout()
+            fig.savefig(name, dpi=120)
+            plt.close(fig)
+            made.append(name)
+    return made
+
+
+def plot_ratios(out):
+    path = os.path.join(out, "rms_ratio_vs_tau.csv")
+    if not os.path.exists(path):
+        print(f"plot_figures: {path} missing, Figs. 8-12 skipped", file=sys.stderr)
+        return []
+    c = read_csv(path)
+    made = []
+    for kind, title in (("ratio0", "J_i(tau) / J_i(0)"), ("ratio_open", "J_i(tau) / J_i0")):
+        fig, ax = plt.subplots(figsize=(6, 3.6))
+        for q, label, _ in QUANTITIES:
+            ax.plot([t * 1e3 for t in c["tau_s"]], c[f"{q}_{kind}"], label=q)
+        ax.axhline(1.0, color="k", lw=0.8)
+        ax.set_xlabel("time delay tau (ms)")
+        ax.set_ylabel(title)
+        ax.set_ylim(0, 3)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        ax.set_title(f"Controller I, random road: {title}")
+        name = os.path.join(out, f"fig_rms_{kind}.png")
+        fig.tight_layout()
+        fig.savefig(name, dpi=120)
+        plt.close(fig)
+        made.append(name)
+    return made
+
+
+def plot_frontier(out):
+    path = os.path.join(out, "frontier.csv")
+    if not os.path.exists(path):
+        print(f"plot_figures: {path} missing, frontier skipped", file=sys.stderr)
+        return []
+    c = read_csv(path)
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    ax.plot([t * 1e3 for t in c["tau_bar_s"]], c["gamma_min"], "o-", label="Theorem 1, certified")
+    if "true_hinf_max" in c:
+        ax.plot([t * 1e3 for t in c["tau_bar_s"]], c["true_hinf_max"], "s--",
+                label="true H-inf norm over [0, tau_bar]")
+    ax.set_xlabel("tau_bar (ms)")
+    ax.set_ylabel("gamma")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("gamma_min(tau_bar) frontier")
+    name = os.path.join(out, "fig_frontier.png")
+    fig.tight_layout()
+    fig.savefig(name, dpi=120)
+    plt.close(fig)
+    return [name]
+
+
+def main(argv):
+    if len(argv) != 2 or not os.path.isdir(argv[1]):
+        print(__doc__, file=sys.stderr)
+        return 2
+    made = plot_bump(argv[1]) + plot_ratios(argv[1]) + plot_frontier(argv[1])
+    for m in made:
+        print(m)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,108 @@
+#pragma once
+/// \file certificate.h
+/// The independent certificate check. It never looks at the NLP: from the plant, the gain and
+/// the returned matrices alone it rebuilds every matrix inequality of the condition and computes
+/// its largest eigenvalue.
+///
+/// Theorem 1 (Eqs. 7, 8) in (L, R, W, M, N, V) and its equivalent form (27), (19) in
+/// (P, X, Y, Z, Q, K) are both checked: (7) ≺ 0, −(8) ≺ 0, (27) ≺ 0, −(19) ≺ 0 and −P, −L, −R, −W,
+/// −Z, −Q ≺ 0. The bounded real lemma: its LMI ≺ 0 and −L ≺ 0.
+///
+/// Strictness. Every inequality is certified strictly, (19) included. The paper states (19) as
+/// ≥ 0, and non-strict (19) with strict (27) suffices for the proof; but if (27) holds strictly
+/// and (19) non-strictly, adding ε I to X and Z keeps (27) strict for small ε and makes (19)
+/// strict, so asking for (19) ≻ 0 loses nothing and avoids a tolerance on the wrong side of zero.
+///
+/// Tolerance. For each symmetric G the check computes
+///  - max_eig_raw = λ_max(G),
+///  - max_eig_relative = λ_max(G) / max|G_ij| (dimensionless),
+///  - max_eig_scaled = λ_max(D G D) with D = diag(|G_ii|^{−1/2}) (|G_ii| = 0 → 1): a
+///    congruence, so D G D ≺ 0 exactly when G ≺ 0 (Sylvester's law of inertia), and the scaled
+///    value is insensitive to badly balanced coordinates (the quarter car's P spans many decades).
+/// A check passes when max_eig_scaled < −eps_scaled and max_eig_relative < −eps_floor: the first
+/// is the certificate, the second a floor that rejects an eigenvalue below the round-off level of
+/// the unscaled matrix (≈ 1e−16 · size · max|G_ij|).
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "tausynth/synth/plant.h"
+
+namespace tausynth::synth {
+
+/// Named matrices of a certificate, e.g. "P", "X", "L", "V".
+using MatrixMap = std::map<std::string, Eigen::MatrixXd>;
+
+/// Options of the certificate check.
+struct CertificateOptions {
+  /// A check passes only if λ_max(D G D) < −eps_scaled (D the Jacobi congruence above). > 0.
+  double eps_scaled = 1e-7;
+  /// … and λ_max(G) / max|G_ij| < −eps_floor (round-off floor). ≥ 0.
+  double eps_floor = 1e-13;
+  /// Theorem 1: the returned K must equal V L⁻¹ to this relative accuracy. > 0.
+  double gain_consistency_tol = 1e-6;
+
+  bool IsValid(std::string* why) const;
+};
+
+/// The eigenvalue test of one matrix inequality G ≺ 0.
+struct CertificateCheck {
+  std::string name;                ///< e.g. "(7)", "-(19)", "-P", "BRL"
+  int size = 0;                    ///< rows of G
+  double max_eig_raw = 0.0;        ///< λ_max(G)
+  double max_eig_relative = 0.0;   ///< λ_max(G) / max|G_ij|
+  double max_eig_scaled = 0.0;     ///< λ_max(D G D), D = diag(|G_ii|^{−1/2})
+  bool passed = false;
+};
+
+/// All checks of one condition.
+struct CertificateReport {
+  bool certified = false;
+  std::vector<CertificateCheck> checks;
+  /// ‖K − V L⁻¹‖ / max(1, ‖K‖) (Frobenius), NaN when not applicable.
+  double gain_consistency = 0.0;
+  /// Why it was not certified (empty when certified).
+  std::string message;
+};
+
+/// The eigenvalue test of G ≺ 0 (G is symmetrised first).
+CertificateCheck CheckNegativeDefinite(const std::string& name, const Eigen::MatrixXd& G,
+                                       const CertificateOptions& options);
+
+/// Whether the disturbance block w and the output block z take part in the inequalities:
+/// w iff B1 ≠ 0, z iff C1 ≠ 0 or D12 ≠ 0. Without either the problem is pure stability.
+bool HasDisturbanceBlock(const Plant& plant);
+bool HasOutputBlock(const Plant& plant);
+
+/// Eq. (27): the 5×5 block matrix in (P, X, Y, Z, Q) with K fixed (blocks w and z omitted when
+/// absent, see HasDisturbanceBlock). tau_bar_s > 0.
+Eigen::MatrixXd Lmi27(const Plant& plant, const Eigen::MatrixXd& K, double gamma,
+                      double tau_bar_s, const MatrixMap& m);
+/// Eq. (19): [X Y; Yᵀ Z].
+Eigen::MatrixXd Lmi19(const MatrixMap& m);
+/// Eq. (7) in (L, V, W, M, N, R).
+Eigen::MatrixXd Lmi7(const Plant& plant, double gamma, double tau_bar_s, const MatrixMap& m);
+/// Eq. (8): [M N; Nᵀ L R⁻¹ L].
+Eigen::MatrixXd Lmi8(const MatrixMap& m);
+/// The state-feedback bounded real lemma in (L, V), K = V L⁻¹:
+/// [A L + L Aᵀ + B2 V + Vᵀ B2ᵀ, B1, (C1 L + D12 V)ᵀ; *, −γ² I, 0; *, *, −I].
+Eigen::MatrixXd BrlLmi(const Plant& plant, double gamma, const MatrixMap& m);
+
+/// The matrices of (7)/(8) from those of (27)/(19): L = P⁻¹, V = K L, M = L X L, N = L Y L,
+/// W = L Q L, R = Z⁻¹ (inserted into *m next to P, X, Y, Z, Q).
+void AddTheorem1LForm(const Eigen::MatrixXd& K, MatrixMap* m);
+
+/// Theorem 1: (7), −(8), (27), −(19), −P, −L, −R, −W, −Z, −Q, and K = V L⁻¹. m must hold
+/// P, X, Y, Z, Q, L, R, W, M, N, V (throws std::invalid_argument naming a missing or mis-sized
+/// matrix).
+CertificateReport CheckTheorem1(const Plant& plant, const Eigen::MatrixXd& K, double gamma,
+                                double tau_bar_s, const MatrixMap& m,
+                                const CertificateOptions& options);
+/// The bounded real lemma: "BRL" and "-L", and K = V L⁻¹. m must hold L and V.
+CertificateReport CheckBrl(const Plant& plant, const Eigen::MatrixXd& K, double gamma,
+                           const MatrixMap& m, const CertificateOptions& options);
+
+}  // namespace tausynth::synth

@@ -1,0 +1,46 @@
+#pragma once
+/// \file plant.h
+/// The generalised plant of Eq. (4) of the paper, with the delayed input u(t − τ):
+///
+///   ẋ(t) = A x(t) + B1 w(t) + B2 u(t − τ),
+///   z(t) = C1 x(t) + D12 u(t − τ).
+///
+/// synth works on these matrices only; the physical model (e.g. the quarter car) lives elsewhere
+/// and is turned into a Plant by the caller. Units are whatever the caller's model uses (SI for
+/// the quarter car: states in m and m/s, u in N, w = ż_r in m/s).
+
+#include <string>
+
+#include <Eigen/Dense>
+
+namespace tausynth::synth {
+
+/// ẋ = A x + B1 w + B2 u(t − τ), z = C1 x + D12 u(t − τ)   (Eq. 4).
+///
+/// Sizes: A n×n, B1 n×p (p disturbances, may be 0 columns), B2 n×m (m inputs, m ≥ 1),
+/// C1 q×n (q performance outputs, may be 0 rows), D12 q×m. A plant with B1 = 0 and C1 = D12 = 0
+/// (or p = q = 0) is a pure stability problem; the conditions then normalise the Lyapunov
+/// variables (see design.h).
+struct Plant {
+  Eigen::MatrixXd A;    ///< n×n state matrix
+  Eigen::MatrixXd B1;   ///< n×p disturbance input matrix
+  Eigen::MatrixXd B2;   ///< n×m (delayed) control input matrix
+  Eigen::MatrixXd C1;   ///< q×n performance output matrix
+  Eigen::MatrixXd D12;  ///< q×m feedthrough of the (delayed) control to z
+
+  int n() const { return static_cast<int>(A.rows()); }   ///< number of states
+  int m() const { return static_cast<int>(B2.cols()); }  ///< number of control inputs
+  int p() const { return static_cast<int>(B1.cols()); }  ///< number of disturbances
+  int q() const { return static_cast<int>(C1.rows()); }  ///< number of performance outputs
+
+  /// True when the sizes are consistent (A square with n ≥ 1, m ≥ 1) and every entry is finite.
+  /// On false, *why (if not null) names the offending matrix.
+  bool IsValid(std::string* why) const;
+  /// True when B1 = 0 and C1 = D12 = 0 (or absent): no H∞ performance, only stability.
+  bool IsPureStability() const;
+};
+
+/// Throws std::invalid_argument naming the offending field if !plant.IsValid().
+void ThrowIfInvalid(const Plant& plant);
+
+}  // namespace tausynth::synth

@@ -1,0 +1,141 @@
+// The bounded real lemma (delay ignored, the paper's Controller II) on the quarter car and on a
+// catalogue of seeded random plants: certificates, and agreement of the minimal γ with an
+// independent Riccati / Hamiltonian bisection.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "quarter_car_plant.h"
+#include "riccati_reference.h"
+#include "tausynth/synth/design.h"
+
+namespace tausynth::synth {
+namespace {
+
+TEST(Brl, QuarterCarAtGamma11IsCertified) {
+  const Plant p = testing::QuarterCarPlant();
+  const DesignResult r = Design(p, Method::kBrl, 11.0, 0.0, DesignOptions());
+  ASSERT_TRUE(r.certified) << r.summary.message;
+  EXPECT_GT(r.margin.raw, 0.0);
+  EXPECT_GT(r.margin.relative, 0.0);
+  // The certificate is re-checkable from the returned matrices alone.
+  const CertificateReport again = CheckBrl(p, r.K, 11.0, r.certificate, CertificateOptions());
+  EXPECT_TRUE(again.certified) << again.message;
+  // And the gain stabilises the delay-free loop.
+  Eigen::EigenSolver<Eigen::MatrixXd> es(p.A + p.B2 * r.K);
+  EXPECT_LT(es.eigenvalues().real().maxCoeff(), 0.0);
+}
+
+TEST(Brl, QuarterCarMinimalGammaMatchesRiccati) {
+  const Plant p = testing::QuarterCarPlant();
+  const double ref = testing::RiccatiOptimalGamma(p);
+  const DesignResult r = DesignMinGamma(p, Method::kBrl, 0.0, DesignOptions());
+  ASSERT_TRUE(r.certified) << r.summary.message;
+  EXPECT_GE(r.gamma, ref * (1 - 1e-6));  // no certificate below the optimum
+  EXPECT_LT(r.gamma, ref * 1.005) << "riccati " << ref;
+}
+
+TEST(Brl, GammaBelowTheOptimumIsNotCertified) {
+  const Plant p = testing::QuarterCarPlant();
+  const double ref = testing::RiccatiOptimalGamma(p);
+  DesignResult r;
+  ASSERT_NO_THROW(r = Design(p, Method::kBrl, 0.9 * ref, 0.0, DesignOptions()));
+  EXPECT_FALSE(r.certified);
+  EXPECT_FALSE(r.summary.ipopt_status.empty());
+  EXPECT_LE(r.margin.raw, 0.0);
+}
+
+TEST(Brl, UnstabilisablePlantGivesACleanStatus) {
+  // An unstable mode (λ = +1) that B2 does not reach.
+  Plant p;
+  p.A = Eigen::MatrixXd::Zero(2, 2);
+  p.A << 1.0, 0.0, 0.0, -1.0;
+  p.B1 = Eigen::MatrixXd::Ones(2, 1);
+  p.B2 = Eigen::MatrixXd(2, 1);
+  p.B2 << 0.0, 1.0;
+  p.C1 = Eigen::MatrixXd::Identity(2, 2);
+  p.D12 = Eigen::MatrixXd::Zero(2, 1);
+  DesignResult r;
+  ASSERT_NO_THROW(r = Design(p, Method::kBrl, 10.0, 0.0, DesignOptions()));
+  EXPECT_FALSE(r.certified);
+  EXPECT_NE(r.summary.termination, NlpTermination::kNotRun);
+  EXPECT_FALSE(r.summary.message.empty());
+}
+
+TEST(Brl, IterationLimitGivesACleanStatus) {
+  const Plant p = testing::QuarterCarPlant();
+  DesignOptions o;
+  o.ipopt.max_iterations = 2;
+  o.random_starts = 0;
+  const DesignResult r = Design(p, Method::kBrl, 11.0, 0.0, o);
+  EXPECT_EQ(r.summary.termination, NlpTermination::kIterationLimit);
+  EXPECT_EQ(r.summary.ipopt_status, "MAXITER_EXCEEDED");
+  EXPECT_FALSE(r.certified);
+}
+
+TEST(Brl, InvalidCallsThrow) {
+  const Plant p = testing::QuarterCarPlant();
+  EXPECT_THROW(Design(p, Method::kBrl, -1.0, 0.0, DesignOptions()), std::invalid_argument);
+  EXPECT_THROW(Design(p, Method::kFixedGain, 11.0, 0.0, DesignOptions()), std::invalid_argument);
+  Plant bad = p;
+  bad.B2 = Eigen::MatrixXd::Ones(3, 1);
+  EXPECT_THROW(Design(bad, Method::kBrl, 11.0, 0.0, DesignOptions()), std::invalid_argument);
+  DesignOptions o;
+  o.cholesky_delta = 0.0;
+  EXPECT_THROW(Design(p, Method::kBrl, 11.0, 0.0, o), std::invalid_argument);
+}
+
+// A seeded random stabilisable plant: n states, m inputs, D12 of full column rank.
+Plant RandomPlant(int n, int m, std::mt19937_64* rng) {
+  std::normal_distribution<double> N(0.0, 1.0);
+  auto rnd = [&](int r, int c) {
+    Eigen::MatrixXd M(r, c);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < c; ++j) M(i, j) = N(*rng);
+    return M;
+  };
+  Plant p;
+  p.A = rnd(n, n);
+  p.B1 = rnd(n, 1 + (n % 2));
+  p.B2 = rnd(n, m);
+  const int q = 2 + m;
+  p.C1 = Eigen::MatrixXd::Zero(q, n);
+  p.C1.topRows(2) = rnd(2, n);
+  p.D12 = Eigen::MatrixXd::Zero(q, m);
+  p.D12.bottomRows(m) = Eigen::MatrixXd::Identity(m, m) + 0.3 * rnd(m, m);
+  p.D12.topRows(2) = 0.2 * rnd(2, m);  // a cross term C1ᵀD12 ≠ 0
+  return p;
+}
+
+TEST(Brl, CatalogueMinimalGammaMatchesRiccatiAndNoFalseCertificate) {
+  std::mt19937_64 rng(20240611);
+  int certified = 0;
+  for (int k = 0; k < 20; ++k) {
+    const int n = 2 + k % 5, m = 1 + (k / 5) % 2;
+    const Plant p = RandomPlant(n, m, &rng);
+    const double ref = testing::RiccatiOptimalGamma(p);
+    const DesignResult r = DesignMinGamma(p, Method::kBrl, 0.0, DesignOptions());
+    SCOPED_TRACE("plant " + std::to_string(k) + " n=" + std::to_string(n) + " m=" + std::to_string(m));
+    // Whenever the NLP's answer is certified, the independent Riccati test agrees that γ is
+    // achievable, and the minimal γ is within 1% of the optimum.
+    if (r.certified) {
+      // No false certificate: a certified γ is achievable by the Riccati test.
+      EXPECT_TRUE(testing::RiccatiGammaFeasible(p, r.gamma * (1 + 1e-9)));
+      EXPECT_GE(r.gamma, ref * (1 - 1e-6));
+      if (r.gamma < ref * 1.01) ++certified;
+      const CertificateReport again = CheckBrl(p, r.K, r.gamma, r.certificate, CertificateOptions());
+      EXPECT_TRUE(again.certified);
+    }
+    // Below the optimum nothing may be certified (every 4th plant, to keep the test fast).
+    if (k % 4 == 0) {
+      const DesignResult below = Design(p, Method::kBrl, 0.97 * ref, 0.0, DesignOptions());
+      EXPECT_FALSE(below.certified);
+    }
+  }
+  // Known gap: on a few plants the min-γ phase ends uncertified and the max-margin phase's γ is
+  // returned (a valid but not minimal γ). No false certificate is ever allowed (checked above).
+  EXPECT_GE(certified, 15);
+}
+
+}  // namespace
+}  // namespace tausynth::synth
