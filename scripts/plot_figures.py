@@ -13,7 +13,12 @@ import csv
 import os
 import sys
 
-import matplotlib
+try:
+    import matplotlib
+except ImportError:  # an interpreter without matplotlib first on PATH: use Debian's
+    if os.path.exists("/usr/bin/python3") and os.path.realpath(sys.executable) != "/usr/bin/python3":
+        os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
+    raise
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402

@@ -10,6 +10,7 @@
 #include "errors.h"
 #include "gain_source.h"
 #include "output.h"
+#include "road_input.h"
 #include "tausynth/sim/exact_rms.h"
 #include "tausynth/sim/monte_carlo.h"
 
@@ -32,6 +33,49 @@ nlohmann::json PerOutput(const std::vector<std::string>& names, const Eigen::Vec
   return j;
 }
 
+// A measured profile ([road] type = "profile"): one deterministic run over the whole profile at
+// speed v0 per delay (and open loop); the RMS over the run.
+int RunProfileRms(const RmsOptions& o, const Config& config, const Eigen::MatrixXd& K, const std::vector<double>& taus) {
+  const auto& g = config.plant.dynamics;
+  const auto& out = config.plant.physical;
+  const double dt = o.dt_s > 0 ? o.dt_s : config.simulation.dt_s;
+  const RoadInput road = MakeRoadInput(config, "profile", dt, 0.0, 0, 1);
+  sim::SimulatorOptions so;
+  so.dt_s = dt;
+  so.duration_s = road.default_duration_s;
+  so.store_outputs = false;
+  nlohmann::json j = Envelope("rms", config);
+  j["method"] = "profile";
+  j["profile"] = config.road.profile_path;
+  j["v0_m_s"] = config.road.speed_m_s;
+  j["duration_s"] = so.duration_s;
+  j["K"] = MatrixToJson(K);
+  const auto ol = sim::Simulate(g, out, Eigen::MatrixXd::Zero(g.m(), g.n()), 0.0, road.w, so);
+  j["open_loop"] = PerOutput(out.names, ol.metrics.rms);
+  nlohmann::json results = nlohmann::json::array();
+  int code = kExitOk;
+  for (double tau : taus) {
+    const auto r = sim::Simulate(g, out, K, tau, road.w, so);
+    nlohmann::json row = {{"tau_s", tau}, {"termination", sim::ToString(r.termination)}};
+    row["closed_loop"] = r.IsUsable() ? PerOutput(out.names, r.metrics.rms) : nlohmann::json(nullptr);
+    if (!r.IsUsable()) code = kExitNotCertified;
+    results.push_back(row);
+  }
+  j["results"] = results;
+  EmitJson(j, o.common.output_path, o.common.json);
+  if (!o.common.json) {
+    std::printf("RMS over the profile %s at %g m/s (%g s)\n", config.road.profile_path.c_str(), config.road.speed_m_s, so.duration_s);
+    for (size_t i = 0; i < out.names.size(); ++i) std::printf("  open loop %-12s %.6g\n", out.names[i].c_str(), ol.metrics.rms[i]);
+    for (const auto& row : results) {
+      std::printf("  tau = %s:", Ms(row["tau_s"].get<double>(), 1).c_str());
+      if (row["closed_loop"].is_null()) std::printf(" diverged");
+      else for (const auto& n : out.names) std::printf(" %s %.6g", n.c_str(), row["closed_loop"][n].get<double>());
+      std::printf("\n");
+    }
+  }
+  return code;
+}
+
 int RunRms(const RmsOptions& o) {
   const Config config = LoadConfigOrDefault(o.common.config_path);
   const Eigen::MatrixXd K = RequireGain(o.gain, o.gain_file, config);
@@ -39,6 +83,7 @@ int RunRms(const RmsOptions& o) {
     throw UsageError("--method: expected exact or montecarlo, got '" + o.method + "'");
   std::vector<double> taus = o.tau_s.empty() ? std::vector<double>{0.0} : o.tau_s;
   CheckDelays(taus, "--tau");
+  if (config.road.type == "profile") return RunProfileRms(o, config, K, taus);
   const roads::HarmonicRoadParams road = HarmonicRoadFromConfig(config.road);
   std::string why;
   if (!road.IsValid(&why)) throw UsageError("[road]: " + why);

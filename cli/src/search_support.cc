@@ -95,7 +95,8 @@ nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
     log.ipopt_solves += r->summary.solves;
     log.last = r;
     if (r->certified && (!log.best || tau_bar > log.best->tau_bar_s)) log.best = r;
-    if (progress) progress(++calls, calls + 1);
+    ++calls;
+    if (progress) progress(calls, calls + 1);
     if (!req.quiet)
       std::fprintf(stderr, "  tau_bar = %s: %s (margin %.3g)\n", Ms(tau_bar, 3).c_str(),
                    r->certified ? "certified" : "not certified", MarginForSearch(*r));

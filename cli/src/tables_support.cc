@@ -82,7 +82,7 @@ void PrintTables(const nlohmann::json& j) {
                   "closed", "paper", "diff");
     }
     auto num = [](const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); };
-    std::printf("%-10.0e %4.0fms | %8.3f %8.2f | %8.3f %8.2f %+8.3f\n", c["Sg0"].get<double>(),
+    std::printf("%5.0fe-6    %4.0fms | %8.3f %8.2f | %8.3f %8.2f %+8.3f\n", c["Sg0"].get<double>() * 1e6,
                 c["tau_s"].get<double>() * 1e3, num(c["open_loop"]), num(c["paper_open_loop"]), num(c["closed_loop"]),
                 num(c["paper_closed_loop"]), num(c["closed_loop"]) - num(c["paper_closed_loop"]));
   }

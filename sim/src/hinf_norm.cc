@@ -301,7 +301,8 @@ HinfDelaySweep HinfNormOverDelays(const DelayedPlant& g, const PlantOutputs& out
   sw.stable_on_grid = true;
   sw.max_norm = 0.0;
   for (int i = 0; i < points; ++i) {
-    const double tau = points == 1 ? 0.0 : tau_bar * i / (points - 1);
+    // The last point is exactly tau_bar (tau_bar * i / (points - 1) may round above it).
+    const double tau = points == 1 ? 0.0 : (i == points - 1 ? tau_bar : tau_bar * i / (points - 1));
     HinfDelayPoint p;
     p.tau_s = tau;
     // Stable at τ: inside a stable interval (an endpoint is a crossing, i.e. on the boundary).

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "tausynth/sim/exact_rms.h"
+#include "tausynth/sim/finite_horizon_rms.h"
 
 namespace tausynth::sim {
 
@@ -14,6 +15,7 @@ std::string ToString(TableMethod m) {
   switch (m) {
     case TableMethod::kExact: return "exact";
     case TableMethod::kMonteCarlo: return "monte_carlo";
+    case TableMethod::kExactFiniteHorizon: return "exact_finite";
   }
   return "unknown";
 }
@@ -21,8 +23,23 @@ std::string ToString(TableMethod m) {
 TableMethod TableMethodFromString(const std::string& s) {
   if (s == "exact") return TableMethod::kExact;
   if (s == "monte_carlo") return TableMethod::kMonteCarlo;
-  throw std::invalid_argument("TableMethod: unknown name '" + s + "' (exact, monte_carlo)");
+  if (s == "exact_finite") return TableMethod::kExactFiniteHorizon;
+  throw std::invalid_argument("TableMethod: unknown name '" + s + "' (exact, monte_carlo, exact_finite)");
 }
+
+namespace {
+
+// The finite-horizon settings of kExactFiniteHorizon, taken from the Monte Carlo's.
+FiniteHorizonRmsOptions FiniteHorizonOptionsOf(const PaperTablesOptions& o) {
+  FiniteHorizonRmsOptions f;
+  f.horizon_s = o.horizon_s > 0.0 ? o.horizon_s : o.monte_carlo.duration_s;
+  f.simulator = o.monte_carlo.simulator;
+  f.threads = o.monte_carlo.threads;
+  f.disturbance_index = o.monte_carlo.disturbance_index;
+  return f;
+}
+
+}  // namespace
 
 bool PaperTablesOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
@@ -38,6 +55,9 @@ bool PaperTablesOptions::IsValid(std::string* why) const {
   std::string w;
   if (!road.IsValid(&w)) return fail("road: " + w);
   if (method == TableMethod::kMonteCarlo && !monte_carlo.IsValid(&w)) return fail("monte_carlo: " + w);
+  if (!(horizon_s >= 0.0) || !std::isfinite(horizon_s)) return fail("horizon_s must be finite and >= 0");
+  if (method == TableMethod::kExactFiniteHorizon && !FiniteHorizonOptionsOf(*this).IsValid(&w))
+    return fail("finite horizon (horizon_s, monte_carlo.simulator, threads, disturbance_index): " + w);
   return true;
 }
 
@@ -91,6 +111,10 @@ PaperTables ComputePaperTables(const DelayedPlant& plant, const PlantOutputs& ou
   const int runs_per = options.monte_carlo.runs;
   const int total = 2 * nS * nT * runs_per;
   int done_before = 0;
+  // kExactFiniteHorizon: J = Σ a_n² g_n with g_n independent of the amplitudes (linearity), and
+  // S_g(Ω0) changes only the amplitudes, so each loop is simulated once (the open loop once, the
+  // closed loop once per τ) and every roughness reuses its g_n. Index 0: open, 1 + iT: closed.
+  std::vector<Eigen::MatrixXd> unit_ms(nT + 1);
   for (int iS = 0; iS < nS; ++iS) {
     roads::HarmonicRoadParams road = options.road;
     road.psd.Sg0_m3 = options.Sg0_m3[iS];
@@ -102,6 +126,18 @@ PaperTables ComputePaperTables(const DelayedPlant& plant, const PlantOutputs& ou
           const ExactRmsResult e = loop == 0 ? ExactSteadyStateRmsOpenLoop(plant, sel, road, options.monte_carlo.disturbance_index)
                                              : ExactSteadyStateRms(plant, sel, K, tau, road, options.monte_carlo.disturbance_index);
           at(loop, iS, iT) = e.rms;
+        } else if (options.method == TableMethod::kExactFiniteHorizon) {
+          const int key = loop == 0 ? 0 : 1 + iT;
+          if (unit_ms[key].size() == 0) {
+            const FiniteHorizonRmsResult f =
+                FiniteHorizonRms(plant, sel, G, loop == 0 ? 0.0 : tau, road, FiniteHorizonOptionsOf(options));
+            unit_ms[key] = f.unit_mean_square;  // NaN columns if a run diverged
+            out.runs_total += f.simulations;
+            out.runs_diverged += f.diverged;
+          }
+          // w = ż_r: amplitude s_n · n ω0 (Eq. 32).
+          const Eigen::VectorXd a = roads::HarmonicAmplitudes(road).cwiseProduct(roads::HarmonicFrequencies(road));
+          at(loop, iS, iT) = (unit_ms[key] * a.cwiseAbs2()).cwiseSqrt();
         } else {
           MonteCarloOptions mc = options.monte_carlo;
           const int combo = (iS * nT + iT) * 2 + loop;

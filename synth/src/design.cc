@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "tausynth/synth/lmi_barrier.h"
 #include "tausynth/synth/lmi_problem.h"
 #include "tausynth/synth/plant_scaling.h"
 
@@ -31,6 +32,9 @@ struct Spec {
   double gamma_ref = 1.0;   // block scaling of the disturbance row: 1/γ_ref
   double tau = 0.0;
   MatrixXd K_fixed;         // scaled, kFixedGain only
+  // Theorem 1 "K step" of the alternating method: P and Z fixed (scaled), so that (27), (19)
+  // are affine in (K, X, Y, Q). Empty otherwise.
+  MatrixXd P_fixed, Z_fixed;
 };
 
 // A start in balanced coordinates. Empty matrices are filled by defaults.
@@ -61,14 +65,19 @@ class ConditionProblem {
       V_ = v.AddFull("V", m_, n_);
       BuildBrl();
     } else {
-      P_ = v.AddPositiveDefinite("P", n_);
+      // With K fixed every block is affine when P is a free symmetric matrix (its definiteness
+      // is the inequality −P ≺ 0): the convex problem is then solved by the barrier method
+      // (lmi_barrier.h). With K free, P = C Cᵀ.
+      pz_fixed_ = spec.method == Method::kTheorem1 && spec.P_fixed.size() > 0;
+      if (!pz_fixed_)
+        P_ = spec.method == Method::kFixedGain ? v.AddSymmetric("P", n_) : v.AddPositiveDefinite("P", n_);
       X_ = v.AddSymmetric("X", n_);
       Y_ = v.AddFull("Y", n_, n_);
       // Z and Q are free symmetric; their definiteness is the inequalities −Z ≺ 0, −Q ≺ 0
       // (sharing the margin). As Cholesky products Z = D Dᵀ they let Ipopt stall at D → 0,
       // a spurious stationary point of the parameterisation (∂(D Dᵀ)/∂D = 0 at D = 0), which
       // the max-margin iterates of (27) were seen to reach (Z → 0, t → 0).
-      Z_ = v.AddSymmetric("Z", n_);
+      if (!pz_fixed_) Z_ = v.AddSymmetric("Z", n_);
       Q_ = v.AddSymmetric("Q", n_);
       if (spec.method == Method::kTheorem1) K_ = v.AddFull("K", m_, n_);
       BuildTheorem1();
@@ -83,6 +92,7 @@ class ConditionProblem {
   }
 
   const LmiProblem& lmi() const { return lmi_; }
+  const Plant& plant() const { return plant_; }
 
   Eigen::VectorXd StartVector(const Start& s) const {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(lmi_.variables().size());
@@ -92,11 +102,18 @@ class ConditionProblem {
       v.SetValue(L_, s.L.size() ? s.L : Eye(n_), &x);
       v.SetValue(V_, s.V.size() ? s.V : MatrixXd::Zero(m_, n_), &x);
     } else {
-      v.SetValue(P_, s.P, &x);
-      v.SetValue(X_, s.X, &x);
-      v.SetValue(Y_, s.Y, &x);
-      v.SetValue(Z_, s.Z, &x);
-      v.SetValue(Q_, s.Q, &x);
+      // Homogeneous inequalities: scale the (linear) Lyapunov variables into the trace bound.
+      double f = 1.0;
+      if (homogeneous_) {
+        const double tr = s.P.trace() + s.Z.trace() + s.Q.trace();
+        if (tr > 0.0 && std::isfinite(tr)) f = 1.5 * n_ / tr;
+      }
+      if (pz_fixed_) f = 1.0;
+      if (!pz_fixed_) v.SetValue(P_, f * s.P, &x);
+      v.SetValue(X_, f * s.X, &x);
+      v.SetValue(Y_, f * s.Y, &x);
+      if (!pz_fixed_) v.SetValue(Z_, f * s.Z, &x);
+      v.SetValue(Q_, f * s.Q, &x);
       if (spec_.method == Method::kTheorem1) v.SetValue(K_, s.K, &x);
     }
     lmi_.CompleteStart(&x);
@@ -112,10 +129,10 @@ class ConditionProblem {
       v.SetValue(L_, s.L, &x);
       v.SetValue(V_, s.V, &x);
     } else {
-      v.SetValue(P_, s.P, &x);
+      if (!pz_fixed_) v.SetValue(P_, s.P, &x);
       v.SetValue(X_, s.X, &x);
       v.SetValue(Y_, s.Y, &x);
-      v.SetValue(Z_, s.Z, &x);
+      if (!pz_fixed_) v.SetValue(Z_, s.Z, &x);
       v.SetValue(Q_, s.Q, &x);
       if (spec_.method == Method::kTheorem1) v.SetValue(K_, s.K, &x);
     }
@@ -148,10 +165,10 @@ class ConditionProblem {
       s.L = Get(L_, x);
       s.V = Get(V_, x);
     } else {
-      s.P = Get(P_, x);
+      s.P = pz_fixed_ ? spec_.P_fixed : Get(P_, x);
       s.X = Get(X_, x);
       s.Y = Get(Y_, x);
-      s.Z = Get(Z_, x);
+      s.Z = pz_fixed_ ? spec_.Z_fixed : Get(Z_, x);
       s.Q = Get(Q_, x);
     }
     return s;
@@ -203,8 +220,9 @@ class ConditionProblem {
     const Plant& pl = plant_;
     const int p = has_w_ ? pl.p() : 0, q = has_z_ ? pl.q() : 0;
     const double tau = spec_.tau, st = std::sqrt(tau);
-    const PolyMatrix P = v.Expression(P_), X = v.Expression(X_), Y = v.Expression(Y_),
-                     Z = v.Expression(Z_), Q = v.Expression(Q_);
+    const PolyMatrix P = pz_fixed_ ? PolyMatrix::Constant(spec_.P_fixed) : v.Expression(P_);
+    const PolyMatrix Z = pz_fixed_ ? PolyMatrix::Constant(spec_.Z_fixed) : v.Expression(Z_);
+    const PolyMatrix X = v.Expression(X_), Y = v.Expression(Y_), Q = v.Expression(Q_);
     const PolyMatrix K = spec_.method == Method::kTheorem1 ? v.Expression(K_)
                                                            : PolyMatrix::Constant(spec_.K_fixed);
     const PolyMatrix B2K = pl.B2 * K;
@@ -253,7 +271,7 @@ class ConditionProblem {
   Spec spec_;
   LmiProblem lmi_;
   int n_ = 0, m_ = 0;
-  bool has_w_ = false, has_z_ = false, homogeneous_ = false;
+  bool has_w_ = false, has_z_ = false, homogeneous_ = false, pz_fixed_ = false;
   MatrixVariable P_, X_, Y_, Z_, Q_, K_, L_, V_, g_;
 };
 
@@ -375,16 +393,103 @@ struct Attempt {
   bool valid = false;
 };
 
+// The result of the alternating convex method.
+struct ConvexPoint {
+  Start s;
+  double t = -kInf;  // margin at s
+  bool ok = false;   // s is a (strictly feasible in min mode) point of the barrier
+  int steps = 0;     // Newton steps
+  int solves = 0;    // barrier solves
+  std::string message;
+};
+
+// Theorem 1 by alternating convex problems, each solved to its global optimum by the barrier
+// method: with K fixed, (27), (19) are affine in (P, X, Y, Z, Q); with P and Z fixed, in
+// (K, X, Y, Q). Each step starts from the previous point, so the objective (the margin t, or γ²
+// in min mode) improves monotonically; every iterate is exactly feasible, so the result is a
+// consistent start for the NLP. This replaces the slack-factor NLP's spurious stationary points
+// by a method whose only weakness is slow progress near a BMI's (local) optimum.
+ConvexPoint Alternate(const Plant& sp, const Spec& spec, const Start& s0, const DesignOptions& o) {
+  ConvexPoint best;
+  Start cur = s0;
+  const bool minm = spec.min_gamma;
+  auto objective = [&](const ConvexPoint& p) { return minm ? p.s.gamma : -p.t; };
+  for (int round = 0; round < o.alternating_rounds; ++round) {
+    const double before = best.ok ? objective(best) : kInf;
+    for (int step = 0; step < 2; ++step) {
+      Spec sub = spec;
+      if (step == 0) {
+        sub.method = Method::kFixedGain;
+        sub.K_fixed = cur.K;
+      } else {
+        sub.P_fixed = cur.P;
+        sub.Z_fixed = cur.Z;
+      }
+      const ConditionProblem cp(sp, sub, o);
+      const Eigen::VectorXd x0 = cp.StartVector(cur);
+      Eigen::VectorXd x;
+      const LmiBarrierSummary bs = SolveLmiBarrier(cp.lmi(), x0, o.barrier, &x);
+      best.steps += bs.newton_steps;
+      best.solves += 1;
+      if (bs.termination == NlpTermination::kLocallyInfeasible ||
+          bs.termination == NlpTermination::kNumericalFailure || !x.allFinite()) {
+        best.message = bs.message;
+        return best;
+      }
+      ConvexPoint p;
+      p.s = cp.AsStart(x);
+      if (step == 0) p.s.K = cur.K;
+      p.t = cp.lmi().Margin(x);
+      p.ok = true;
+      if (!best.ok || objective(p) <= objective(best)) {
+        const int steps = best.steps, solves = best.solves;
+        best = p;
+        best.steps = steps;
+        best.solves = solves;
+      }
+      cur = best.s;
+    }
+    const double after = objective(best);
+    if (!(before - after > o.alternating_tolerance * (1.0 + std::abs(after)))) break;
+  }
+  best.s.label = s0.label;
+  return best;
+}
+
 // Solves one start and certifies the result in the original coordinates.
 Attempt SolveStart(const ConditionProblem& cp, const Spec& spec, const Start& start,
                    const Plant& plant, const PlantScaling& sc, const DesignOptions& o,
                    bool warm) {
   Attempt a;
   const Eigen::VectorXd x0 = cp.StartVector(start);
-  IpoptOptions io = o.ipopt;
-  io.warm_start = io.warm_start || warm;
-  const NlpSummary ns = SolveWithIpopt(cp.lmi().nlp(), x0, io, &a.x);
+  NlpSummary ns;
+  int newton_steps = 0;
+  if (spec.method == Method::kFixedGain) {
+    // Convex: the barrier method finds the global optimum (no spurious stationary points).
+    const LmiBarrierSummary bs = SolveLmiBarrier(cp.lmi(), x0, o.barrier, &a.x);
+    ns.termination = bs.termination;
+    ns.message = "barrier: " + bs.message;
+    newton_steps = bs.newton_steps;
+  } else if (spec.method == Method::kTheorem1 && o.alternating_rounds > 0 && start.K.size()) {
+    const ConvexPoint cvx = Alternate(cp.plant(), spec, start, o);
+    newton_steps = cvx.steps;
+    if (cvx.ok) {
+      a.x = cp.StartVector(cvx.s);
+      cp.lmi().SetMarginAndSlacks(cvx.t, &a.x);
+      ns.termination = NlpTermination::kConverged;
+      ns.message = "alternating barrier (" + std::to_string(cvx.solves) + " convex solves)";
+    } else {
+      ns.termination = NlpTermination::kLocallyInfeasible;
+      ns.message = "alternating barrier: " + cvx.message;
+      a.x = x0;
+    }
+  } else {
+    IpoptOptions io = o.ipopt;
+    io.warm_start = io.warm_start || warm;
+    ns = SolveWithIpopt(cp.lmi().nlp(), x0, io, &a.x);
+  }
   DesignResult& r = a.result;
+  r.summary.barrier_newton_steps = newton_steps;
   r.method = spec.method;
   r.tau_bar_s = spec.method == Method::kBrl ? 0.0 : spec.tau;
   r.summary.termination = ns.termination;
@@ -462,6 +567,7 @@ Attempt RunStarts(const ConditionProblem& cp, const Spec& spec, const std::vecto
     Attempt a = SolveStart(cp, spec, s, plant, sc, o, s.label == "warm");
     total->solves += 1;
     total->total_ipopt_iterations += a.result.summary.ipopt_iterations;
+    total->barrier_newton_steps += a.result.summary.barrier_newton_steps;
     if (Better(a, best, spec.min_gamma) || !best.valid) {
       if (!best.valid || Better(a, best, spec.min_gamma)) best = std::move(a);
     }
@@ -482,6 +588,7 @@ DesignResult Finalize(Attempt best, const DesignSummary& total, Clock::time_poin
   }
   r.summary.solves = total.solves;
   r.summary.total_ipopt_iterations = total.total_ipopt_iterations;
+  r.summary.barrier_newton_steps = total.barrier_newton_steps;
   r.summary.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!r.certified) {
     r.summary.message += r.certificate_message.empty() ? "" : "; not certified: " + r.certificate_message;
@@ -493,13 +600,17 @@ DesignResult Finalize(Attempt best, const DesignSummary& total, Clock::time_poin
 std::vector<Start> Theorem1Starts(const ConditionProblem& cp, const Plant& plant, const Plant& sp,
                                   const PlantScaling& sc, const Spec& spec,
                                   const DesignOptions& o, const DesignResult* warm,
-                                  DesignSummary* total) {
+                                  DesignSummary* total, bool late) {
+  // Two batches, so that the BRL seed is only designed when the cheap starts fail: the early
+  // one (warm start, seed gains; every start of the fixed-gain analysis) and the late one (BRL
+  // seed, random starts).
   std::vector<Start> starts;
   auto margin = [&](const Start& s) { return cp.StartMargin(s); };
   const int n = sp.n(), m = sp.m();
   Start w;
-  if (warm && StartFromResult(*warm, sc, sp, spec.method, spec.tau, margin, &w)) starts.push_back(w);
+  if (!late && warm && StartFromResult(*warm, sc, sp, spec.method, spec.tau, margin, &w)) starts.push_back(w);
   if (spec.method == Method::kFixedGain) {
+    if (late) return starts;
     starts.push_back(Theorem1Start(sp, spec.K_fixed, MatrixXd(), spec.tau, "lyapunov", margin));
     std::mt19937_64 rng(o.random_seed);
     for (int k = 0; k < o.random_starts; ++k)
@@ -507,13 +618,14 @@ std::vector<Start> Theorem1Starts(const ConditionProblem& cp, const Plant& plant
                                      "random " + std::to_string(k), margin));
     return starts;
   }
-  for (size_t k = 0; k < o.seed_gains.size(); ++k) {
+  for (size_t k = 0; k < (late ? 0 : o.seed_gains.size()); ++k) {
     const MatrixXd& K = o.seed_gains[k];
     if (K.rows() != m || K.cols() != n)
       throw std::invalid_argument("options.seed_gains[" + std::to_string(k) + "] must be m x n");
     starts.push_back(Theorem1Start(sp, sc.GainToScaled(K), MatrixXd(), spec.tau,
                                    "seed " + std::to_string(k), margin));
   }
+  if (!late) return starts;
   MatrixXd Kbrl;
   if (o.brl_seed) {
     DesignOptions ob = o;
@@ -587,8 +699,13 @@ DesignResult Solve(const Plant& plant, Spec spec, const DesignOptions& o, const 
   const ConditionProblem cp(sp, spec, o);
   std::vector<Start> starts = spec.method == Method::kBrl
                                   ? BrlStarts(cp, sp, sc, o, warm)
-                                  : Theorem1Starts(cp, plant, sp, sc, spec, o, warm, total);
+                                  : Theorem1Starts(cp, plant, sp, sc, spec, o, warm, total, false);
   Attempt best = RunStarts(cp, spec, starts, plant, sc, o, total);
+  if (spec.method != Method::kBrl && !(best.valid && best.result.certified && o.stop_at_first_certified)) {
+    const std::vector<Start> more = Theorem1Starts(cp, plant, sp, sc, spec, o, warm, total, true);
+    Attempt b2 = RunStarts(cp, spec, more, plant, sc, o, total);
+    if (Better(b2, best, spec.min_gamma)) best = std::move(b2);
+  }
   return Finalize(std::move(best), *total, t0, spec);
 }
 
@@ -618,6 +735,7 @@ DesignResult MinGamma(const Plant& plant, Spec spec, const DesignOptions& o,
     phase1 = Solve(plant, s1, o, k == 0 ? warm : nullptr, t0, &t1);
     total.solves += t1.solves;
     total.total_ipopt_iterations += t1.total_ipopt_iterations;
+    total.barrier_newton_steps += phase1.summary.barrier_newton_steps;
     if (std::isfinite(phase1.margin.raw) && phase1.margin.raw > 0.0) break;
     gamma *= 10.0;
   }
@@ -638,6 +756,7 @@ DesignResult MinGamma(const Plant& plant, Spec spec, const DesignOptions& o,
     DesignResult cand = Solve(plant, spec, o2, &last, t0, &t2);
     total.solves += t2.solves;
     total.total_ipopt_iterations += t2.total_ipopt_iterations;
+    total.barrier_newton_steps += cand.summary.barrier_newton_steps;
     if (cand.certified && (!r.certified || cand.gamma <= r.gamma)) r = cand;
     if (!std::isfinite(cand.gamma) || !(cand.gamma > 0.0)) break;
     const bool settled = std::abs(cand.gamma - ref) < 1e-3 * ref;
@@ -645,9 +764,31 @@ DesignResult MinGamma(const Plant& plant, Spec spec, const DesignOptions& o,
     ref = cand.gamma;
     if (settled && cand.certified) break;
   }
+  // The min-γ point sits on the margin floor, where the (7), (8) form of the certificate can be
+  // too tight: re-centre it by a max-margin solve at a slightly larger γ.
+  if (std::isfinite(last.gamma) && last.gamma > 0.0 && !(r.certified && r.gamma <= last.gamma * 1.001)) {
+    for (double up : {1e-3, 3e-3, 1e-2, 3e-2}) {
+      const double g = last.gamma * (1.0 + up);
+      if (r.certified && g >= r.gamma) break;
+      Spec s3 = spec;
+      s3.min_gamma = false;
+      s3.gamma = g;
+      s3.gamma_ref = g;
+      DesignSummary t3;
+      DesignResult c3 = Solve(plant, s3, o2, &last, t0, &t3);
+      total.solves += t3.solves;
+      total.total_ipopt_iterations += t3.total_ipopt_iterations;
+      total.barrier_newton_steps += c3.summary.barrier_newton_steps;
+      if (c3.certified) {
+        r = c3;
+        break;
+      }
+    }
+  }
   if (!r.certified && phase1.certified) r = phase1;
   r.summary.solves = total.solves;
   r.summary.total_ipopt_iterations = total.total_ipopt_iterations;
+  r.summary.barrier_newton_steps = total.barrier_newton_steps;
   r.summary.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return r;
 }
@@ -677,10 +818,13 @@ bool DesignOptions::IsValid(std::string* why) const {
   std::string sub;
   if (!ipopt.IsValid(&sub)) return fail("options." + sub);
   if (!certificate.IsValid(&sub)) return fail("options." + sub);
+  if (!barrier.IsValid(&sub)) return fail("options.barrier." + sub);
   if (!(cholesky_delta > 0.0) || !std::isfinite(cholesky_delta)) return fail("options.cholesky_delta must be > 0");
   if (!(min_gamma_margin > 0.0) || !std::isfinite(min_gamma_margin)) return fail("options.min_gamma_margin must be > 0");
   if (!(min_gamma_start >= 0.0) || !std::isfinite(min_gamma_start)) return fail("options.min_gamma_start must be >= 0");
   if (random_starts < 0) return fail("options.random_starts must be >= 0");
+  if (alternating_rounds < 0) return fail("options.alternating_rounds must be >= 0");
+  if (!(alternating_tolerance > 0.0) || !std::isfinite(alternating_tolerance)) return fail("options.alternating_tolerance must be > 0");
   for (const auto& K : seed_gains)
     if (!K.allFinite()) return fail("options.seed_gains has a non-finite entry");
   return true;

@@ -114,4 +114,16 @@ void LmiProblem::CompleteStart(Eigen::VectorXd* x, double pad) const {
   }
 }
 
+void LmiProblem::SetMarginAndSlacks(double t, Eigen::VectorXd* x) const {
+  if (!transcribed_) throw std::invalid_argument("LmiProblem::SetMarginAndSlacks before Transcribe");
+  if (x->size() != vars_.size()) throw std::invalid_argument("LmiProblem::SetMarginAndSlacks: x size");
+  (*x)[t_.offset] = t;
+  for (int k = 0; k < num_inequalities(); ++k) {
+    const Eigen::MatrixXd G = InequalityValue(k, *x);
+    const int m = static_cast<int>(G.rows());
+    const Eigen::MatrixXd R = -G - t * Eigen::MatrixXd::Identity(m, m);
+    vars_.SetValue(ineq_[k].S, CholeskyFactor(R, 1e-12), x);
+  }
+}
+
 }  // namespace tausynth::synth

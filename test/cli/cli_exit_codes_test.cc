@@ -14,7 +14,7 @@
 
 namespace {
 
-struct Run {
+struct RunResult {
   int code = -1;
   std::string out, err;
 };
@@ -28,11 +28,11 @@ std::string Slurp(const std::string& path) {
   return s.str();
 }
 
-Run Exec(const std::string& args) {
+RunResult Exec(const std::string& args) {
   const std::string out = Tmp("stdout"), err = Tmp("stderr");
   const std::string cmd = std::string(TAUSYNTH_BINARY) + " " + args + " >" + out + " 2>" + err;
   const int st = std::system(cmd.c_str());
-  Run r;
+  RunResult r;
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   r.out = Slurp(out);
   r.err = Slurp(err);
@@ -56,7 +56,7 @@ const std::string kSrc = TAUSYNTH_SOURCE_DIR;
 void ExpectBadInput(const std::string& args, const std::string& fragment) {
   const std::string out = Tmp("never_written.json");
   std::remove(out.c_str());
-  const Run r = Exec(args + " -o " + out);
+  const RunResult r = Exec(args + " -o " + out);
   EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
   EXPECT_NE(r.err.find(fragment), std::string::npos) << "stderr: " << r.err;
   EXPECT_FALSE(Exists(out)) << "partial output left behind by: " << args;
@@ -82,7 +82,7 @@ TEST(CliExitCodes, MalformedGainAndUsage) {
   ExpectBadInput("analyze -c " + qc + " --gain 1,2,x,4", "--gain: 'x' is not a number");
   ExpectBadInput("analyze -c " + qc + " --gain 1,2,3", "the gain must be m x n = 1x4");
   ExpectBadInput("simulate -c " + qc + " --road cobbles", "unknown road type 'cobbles'");
-  const Run r = Exec("analyze --no-such-flag");
+  const RunResult r = Exec("analyze --no-such-flag");
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(Exec("").code, 2);
   EXPECT_EQ(Exec("--help").code, 0);
@@ -91,7 +91,7 @@ TEST(CliExitCodes, MalformedGainAndUsage) {
 
 TEST(CliExitCodes, AnalyzeWritesTheContractFields) {
   const std::string out = Tmp("analyze.json");
-  const Run r = Exec("analyze -c " + kSrc + "/data/quarter_car.toml --tau 0,0.02 -o " + out);
+  const RunResult r = Exec("analyze -c " + kSrc + "/data/quarter_car.toml --tau 0,0.02 -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(Slurp(out));
   for (const char* k : {"schema", "tausynth_version", "versions", "config_hash", "seeds", "delay_margin_s",
@@ -108,7 +108,7 @@ TEST(CliExitCodes, AnalyzeWritesTheContractFields) {
 
 TEST(CliExitCodes, SimulateWritesCsvAtomically) {
   const std::string out = Tmp("bump.csv");
-  const Run r = Exec("simulate -c " + kSrc + "/data/quarter_car.toml --road bump --tau 0.024 -o " + out);
+  const RunResult r = Exec("simulate -c " + kSrc + "/data/quarter_car.toml --road bump --tau 0.024 -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   std::ifstream in(out);
   std::string header;

@@ -211,5 +211,19 @@ TEST(HinfNorm, OptionsAndInputsAreValidated) {
   EXPECT_EQ(HinfNormTerminationFromString("unstable"), HinfNormTermination::kUnstable);
 }
 
+TEST(HinfNorm, GridEndingExactlyAtTauBarCountsAsStable) {
+  // tau_bar * i / (points - 1) can round above tau_bar at the last point; the grid's last point
+  // must be tau_bar itself, which closes the range examined (not a crossing).
+  const QuarterCarParams p;
+  const DelayedPlant g = QuarterCarPlant(p);
+  const PlantOutputs z = QuarterCarPerformance(p, 21.0, 42.0);
+  for (double tau_bar : {0.026, 0.03, 0.07, 0.1}) {
+    const HinfDelaySweep s = HinfNormOverDelays(g, z, kKI, tau_bar, 11);
+    EXPECT_TRUE(s.stable_on_grid) << tau_bar;
+    EXPECT_EQ(s.points.back().tau_s, tau_bar);
+    EXPECT_TRUE(std::isfinite(s.max_norm));
+  }
+}
+
 }  // namespace
 }  // namespace tausynth::sim

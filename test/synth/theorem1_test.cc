@@ -1,6 +1,8 @@
 // Theorem 1 (Eqs. 7, 8 ⇔ 27, 19) on the quarter car and the fixed-gain analysis (condition 3).
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "quarter_car_plant.h"
 #include "tausynth/synth/design.h"
 
@@ -27,6 +29,37 @@ TEST(Theorem1, QuarterCarGamma11Tau26msIsCertified) {
   ExpectIndependentlyCertified(p, r);
 }
 
+// The largest τ̄ the outer search needs: warm-started from the 26 ms design (a τ̄ continuation
+// in one step), Theorem 1 certifies γ = 11 at τ̄ = 44 ms.
+TEST(Theorem1, QuarterCarGamma11Tau44msIsCertifiedFromThe26msDesign) {
+  const Plant p = testing::QuarterCarPlant();
+  DesignOptions o;
+  o.random_starts = 0;
+  o.seed_gains.push_back(testing::ControllerI());
+  const DesignResult r26 = Design(p, Method::kTheorem1, 11.0, 0.026, o);
+  ASSERT_TRUE(r26.certified) << r26.summary.message;
+  const DesignResult r = Design(p, Method::kTheorem1, 11.0, 0.044, o, &r26);
+  ASSERT_TRUE(r.certified) << r.summary.message;
+  EXPECT_DOUBLE_EQ(r.tau_bar_s, 0.044);
+  EXPECT_GT(r.margin.raw, 0.0);
+  ExpectIndependentlyCertified(p, r);
+}
+
+// Min γ at τ̄ = 26 ms: below the paper's γ = 11, and at most 8.7 (local optimum ≈ 8.66).
+TEST(Theorem1, QuarterCarMinGammaAtTau26msIsAtMost8p7) {
+  const Plant p = testing::QuarterCarPlant();
+  DesignOptions o;
+  o.random_starts = 0;
+  o.seed_gains.push_back(testing::ControllerI());
+  const DesignResult r26 = Design(p, Method::kTheorem1, 11.0, 0.026, o);
+  ASSERT_TRUE(r26.certified) << r26.summary.message;
+  const DesignResult g = DesignMinGamma(p, Method::kTheorem1, 0.026, o, &r26);
+  ASSERT_TRUE(g.certified) << g.summary.message;
+  EXPECT_LE(g.gamma, 8.7);
+  EXPECT_GT(g.gamma, 5.0);  // above the delay-free BRL optimum (≈ 5.16): Theorem 1 is a bound
+  ExpectIndependentlyCertified(p, g);
+}
+
 TEST(FixedGain, ControllerIIsCertifiedAtGamma11Tau20ms) {
   const Plant p = testing::QuarterCarPlant();
   const DesignResult r = AnalyzeFixedGain(p, testing::ControllerI(), 11.0, 0.020, DesignOptions());
@@ -35,13 +68,31 @@ TEST(FixedGain, ControllerIIsCertifiedAtGamma11Tau20ms) {
   ExpectIndependentlyCertified(p, r);
 }
 
-// Known gap: at τ̄ = 26 ms the fixed-gain NLP stalls at a spurious t = 0 point from every start
-// tried (Theorem 1 with K free does certify γ = 11, τ̄ = 26 ms, starting from this gain).
-TEST(FixedGain, DISABLED_ControllerIIsCertifiedAtGamma11Tau26ms) {
+// The published gain, at the published design point (the convex barrier solve; no stall).
+TEST(FixedGain, ControllerIIsCertifiedAtGamma11Tau26ms) {
   const Plant p = testing::QuarterCarPlant();
   const DesignResult r = AnalyzeFixedGain(p, testing::ControllerI(), 11.0, 0.026, DesignOptions());
   ASSERT_TRUE(r.certified) << r.summary.message;
   ExpectIndependentlyCertified(p, r);
+}
+
+// The fixed-gain analysis is convex (an LMI); its margin at the paper's gain is well positive at
+// every τ̄ up to 26 ms and decreases with τ̄ (the feasible sets are nested: (27) at τ̄ and the
+// same P, …, with Z scaled covers smaller τ̄). Min γ is certified below 11 at 26 ms.
+TEST(FixedGain, ControllerIMarginIsPositiveAndDecreasingInTau) {
+  const Plant p = testing::QuarterCarPlant();
+  double previous = std::numeric_limits<double>::infinity();
+  for (double tau : {0.005, 0.010, 0.015, 0.020, 0.026}) {
+    const DesignResult r = AnalyzeFixedGain(p, testing::ControllerI(), 11.0, tau, DesignOptions());
+    ASSERT_TRUE(r.certified) << tau << ": " << r.summary.message;
+    EXPECT_GT(r.margin.raw, 0.0);
+    EXPECT_LE(r.margin.raw, previous * (1.0 + 1e-6)) << tau;
+    previous = r.margin.raw;
+  }
+  const DesignResult g = AnalyzeFixedGainMinGamma(p, testing::ControllerI(), 0.026, DesignOptions());
+  ASSERT_TRUE(g.certified) << g.summary.message;
+  EXPECT_LT(g.gamma, 11.0);
+  ExpectIndependentlyCertified(p, g);
 }
 
 TEST(FixedGain, StateDelaySystemPureStability) {

@@ -4,7 +4,9 @@
 /// and tyre deflection (cm) on the random road of Eq. (32), for S_g(Ω0) ∈ {16, 64, 256, 1024}e−6
 /// m³ and τ ∈ {0, 20, 40} ms, open and closed loop. The printed values are the mean of 100 Monte
 /// Carlo runs of T = 100 s (Section 5.2); kExact gives the expectation they estimate
-/// (exact_rms.h), kMonteCarlo repeats the paper's experiment (monte_carlo.h).
+/// (exact_rms.h), kMonteCarlo repeats the paper's experiment (monte_carlo.h), and
+/// kExactFiniteHorizon gives that experiment's expectation over a finite T from rest
+/// (finite_horizon_rms.h).
 ///
 /// Like the paper, every (S_g(Ω0), τ, open/closed) combination draws its own roads, so the
 /// open-loop column scatters between τ although the passive system does not depend on τ
@@ -27,8 +29,11 @@ namespace tausynth::sim {
 enum class TableMethod {
   kExact,       ///< steady-state expectation at the harmonics of Eq. (32)
   kMonteCarlo,  ///< mean over seeded draws of the road, simulated from zero state
+  /// Exact expectation over a finite T from zero state (finite_horizon_rms.h): what kMonteCarlo
+  /// estimates, without its sampling error. T = PaperTablesOptions::horizon_s.
+  kExactFiniteHorizon,
 };
-std::string ToString(TableMethod m);  ///< "exact", "monte_carlo"
+std::string ToString(TableMethod m);  ///< "exact", "monte_carlo", "exact_finite"
 /// Throws std::invalid_argument for an unknown name.
 TableMethod TableMethodFromString(const std::string& s);
 
@@ -57,6 +62,11 @@ struct PaperTablesOptions {
   MonteCarloOptions monte_carlo;
   /// kMonteCarlo only: called with (draws done, draws total) over the whole table. May be empty.
   std::function<void(int done, int total)> progress;
+  /// kExactFiniteHorizon only: T of Eqs. (33)–(35), s; 0 = monte_carlo.duration_s. The step,
+  /// threads and disturbance channel come from monte_carlo (simulator, threads,
+  /// disturbance_index). T = l/v0 = 5 s (the period defined under Eq. 35) reproduces the printed
+  /// closed-loop cells. Must be finite and >= 0.
+  double horizon_s = 0.0;
 
   bool IsValid(std::string* why) const;
 };
@@ -66,8 +76,10 @@ struct PaperTables {
   TableMethod method = TableMethod::kExact;
   /// Table 1, then 2, then 3; in each, S_g(Ω0) ascending, then τ (the order of tables.csv).
   std::vector<TableCell> cells;
-  int runs_total = 0;     ///< simulated draws (0 for kExact)
-  int runs_diverged = 0;  ///< draws that diverged (unstable loop at that τ)
+  /// Simulated draws (0 for kExact; for kExactFiniteHorizon the simulations, 2 N_f for the open
+  /// loop and for each τ, shared by every S_g(Ω0)).
+  int runs_total = 0;
+  int runs_diverged = 0;  ///< draws (or simulations) that diverged (unstable loop at that τ)
   double wall_s = 0.0;
   /// The cell for (table, Sg0, tau), or nullptr. Sg0 and τ match to 1e−9 relative.
   const TableCell* Find(int table, double Sg0, double tau_s) const;

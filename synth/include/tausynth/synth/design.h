@@ -39,6 +39,7 @@
 
 #include "tausynth/synth/certificate.h"
 #include "tausynth/synth/ipopt_adapter.h"
+#include "tausynth/synth/lmi_barrier.h"
 #include "tausynth/synth/plant.h"
 
 namespace tausynth::synth {
@@ -59,6 +60,8 @@ struct DesignOptions {
   IpoptOptions ipopt;
   /// The independent check.
   CertificateOptions certificate;
+  /// The barrier method of the convex problems (fixed-gain analysis; Theorem 1 starts).
+  LmiBarrierOptions barrier;
   /// Lower bound on diag of every Cholesky factor, in balanced coordinates. > 0.
   double cholesky_delta = 1e-7;
   /// Balance states and inputs before solving (strongly recommended; false for tests).
@@ -74,6 +77,12 @@ struct DesignOptions {
   std::vector<Eigen::MatrixXd> seed_gains;
   /// Theorem 1: also start from the BRL design at the same γ (solved first).
   bool brl_seed = true;
+  /// Theorem 1: rounds of the alternating convex method (K fixed, then P and Z fixed; each a
+  /// barrier solve) run from each start; 0 = solve the slack-factor NLP with Ipopt instead.
+  int alternating_rounds = 30;
+  /// Stop alternating when a round improves the objective (−t, or γ in min mode) by less than
+  /// this, relative to 1 + |objective|. > 0.
+  double alternating_tolerance = 1e-4;
   /// Number of seeded random starts tried after the others (perturbed BRL gain, random P).
   int random_starts = 2;
   /// Seed of the random starts.
@@ -96,7 +105,8 @@ struct DesignSummary {
   std::string message;
   int ipopt_iterations = 0;        ///< of the returned solve
   int total_ipopt_iterations = 0;  ///< over all solves (starts, BRL seed, phases)
-  int solves = 0;                  ///< number of Ipopt runs
+  int solves = 0;                  ///< number of Ipopt / barrier runs
+  int barrier_newton_steps = 0;    ///< Newton steps of the barrier method, over all solves
   double wall_time_s = 0.0;        ///< the whole call
   std::string ipopt_status;        ///< Ipopt's SolverReturn name of the returned solve
   IpoptDetails details;            ///< of the returned solve

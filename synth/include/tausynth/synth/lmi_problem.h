@@ -68,6 +68,22 @@ class LmiProblem {
   /// −G_k − t I, so that the equalities hold exactly whenever t was not clipped. pad ≥ 0 is
   /// relative: pad · (1 + |min_k λ_max(G_k)|).
   void CompleteStart(Eigen::VectorXd* x, double pad = 0.05) const;
+  /// Sets the margin to t and every S_k to the Cholesky factor of −G_k − t I (a tiny floor on
+  /// the diagonal where that is not positive definite), leaving the other variables as they are.
+  void SetMarginAndSlacks(double t, Eigen::VectorXd* x) const;
+
+  /// The scalar constraints lower ≤ g(x) ≤ upper.
+  int num_scalar_constraints() const { return static_cast<int>(scalar_.size()); }
+  const Polynomial& scalar_constraint(int i) const { return scalar_.at(i).g; }
+  double scalar_lower(int i) const { return scalar_.at(i).lower; }
+  double scalar_upper(int i) const { return scalar_.at(i).upper; }
+  /// True for the objective −t; false for Minimize(f, t_min).
+  bool maximizes_margin() const { return maximize_margin_; }
+  /// f of Minimize (zero polynomial in max-margin mode).
+  const Polynomial& objective() const { return objective_; }
+  /// Bounds of the margin t (t_min in min mode).
+  double margin_lower() const { return t_lower_; }
+  double margin_upper() const { return t_upper_; }
 
  private:
   struct Inequality {

@@ -1,0 +1,327 @@
+#include "tausynth/synth/lmi_barrier.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+namespace tausynth::synth {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// F(y) = F0 + Σ_i y[vars[i]] Fi[i] ≻ 0 (symmetric m×m).
+struct Block {
+  int m = 0;
+  MatrixXd F0;
+  std::vector<int> vars;
+  std::vector<MatrixXd> Fi;
+};
+
+// Maps the NLP's variable indices to the compact y of the barrier.
+class VarMap {
+ public:
+  int Index(int global) {
+    auto it = map_.find(global);
+    if (it != map_.end()) return it->second;
+    const int k = static_cast<int>(globals_.size());
+    map_[global] = k;
+    globals_.push_back(global);
+    return k;
+  }
+  const std::vector<int>& globals() const { return globals_; }
+
+ private:
+  std::map<int, int> map_;
+  std::vector<int> globals_;
+};
+
+// Adds sign · p (affine) to entry (i, j) and (j, i) of block b; var coefficients go to
+// per-variable matrices (created on demand).
+void AddAffine(const Polynomial& p, double sign, int i, int j, VarMap* vm, Block* b,
+               std::map<int, int>* slot, const std::string& what) {
+  for (const Monomial& mo : p.monomials()) {
+    if (mo.degree == 0) {
+      b->F0(i, j) += sign * mo.coef;
+      if (i != j) b->F0(j, i) += sign * mo.coef;
+      continue;
+    }
+    if (mo.degree != 1) throw std::invalid_argument("SolveLmiBarrier: " + what + " is not affine");
+    const int y = vm->Index(mo.vars[0]);
+    auto it = slot->find(y);
+    int s;
+    if (it == slot->end()) {
+      s = static_cast<int>(b->vars.size());
+      (*slot)[y] = s;
+      b->vars.push_back(y);
+      b->Fi.push_back(MatrixXd::Zero(b->m, b->m));
+    } else {
+      s = it->second;
+    }
+    b->Fi[s](i, j) += sign * mo.coef;
+    if (i != j) b->Fi[s](j, i) += sign * mo.coef;
+  }
+}
+
+}  // namespace
+
+bool LmiBarrierOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (max_newton_steps < 1) return fail("max_newton_steps must be >= 1");
+  if (!(gap_tolerance > 0.0) || !std::isfinite(gap_tolerance)) return fail("gap_tolerance must be > 0");
+  if (!(weight_growth > 1.0) || !std::isfinite(weight_growth)) return fail("weight_growth must be > 1");
+  if (!(ball_radius_factor > 1.0) || !std::isfinite(ball_radius_factor)) return fail("ball_radius_factor must be > 1");
+  if (!(centring_tolerance > 0.0) || !std::isfinite(centring_tolerance)) return fail("centring_tolerance must be > 0");
+  return true;
+}
+
+bool LmiBarrierSummary::IsUsable() const {
+  return termination == NlpTermination::kConverged || termination == NlpTermination::kAcceptable;
+}
+
+std::string LmiBarrierSummary::BriefReport() const {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%s, %d Newton steps, %d centrings, objective %.6g, margin %.6g, %.1f ms",
+                ToString(termination).c_str(), newton_steps, centrings, objective, margin,
+                1e3 * wall_time_s);
+  return buf;
+}
+
+LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
+                                  const LmiBarrierOptions& options, VectorXd* x) {
+  const auto t_start = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("LmiBarrierOptions: " + why);
+  if (!lmi.transcribed()) throw std::invalid_argument("SolveLmiBarrier: LmiProblem not transcribed");
+  if (x0.size() != lmi.variables().size()) throw std::invalid_argument("SolveLmiBarrier: x0 size");
+  if (x == nullptr) throw std::invalid_argument("SolveLmiBarrier: x is null");
+  LmiBarrierSummary sum;
+  *x = x0;
+  const bool maxm = lmi.maximizes_margin();
+  const int t_global = lmi.margin_variable().offset;
+
+  // Blocks F_k = −G_k(x) − t I (t a variable in max-margin mode, t_min otherwise).
+  VarMap vm;
+  std::vector<Block> blocks;
+  for (int k = 0; k < lmi.num_inequalities(); ++k) {
+    const PolyMatrix& G = lmi.inequality(k);
+    Block b;
+    b.m = G.rows();
+    b.F0 = MatrixXd::Zero(b.m, b.m);
+    std::map<int, int> slot;
+    for (int i = 0; i < b.m; ++i)
+      for (int j = 0; j <= i; ++j) AddAffine(G(i, j), -1.0, i, j, &vm, &b, &slot, lmi.inequality_name(k));
+    blocks.push_back(std::move(b));
+  }
+  for (int i = 0; i < lmi.num_scalar_constraints(); ++i) {
+    const Polynomial& g = lmi.scalar_constraint(i);
+    for (double sign : {1.0, -1.0}) {
+      const double bound = sign > 0 ? lmi.scalar_lower(i) : lmi.scalar_upper(i);
+      if (!std::isfinite(bound)) continue;
+      Block b;  // sign (g − bound) > 0
+      b.m = 1;
+      b.F0 = MatrixXd::Constant(1, 1, -sign * bound);
+      std::map<int, int> slot;
+      AddAffine(g, sign, 0, 0, &vm, &b, &slot, "scalar constraint");
+      blocks.push_back(std::move(b));
+    }
+  }
+  // Finite simple bounds of the variables that appear (not t, whose bounds are the mode).
+  {
+    const auto& lo = lmi.variables().lower_bounds();
+    const auto& up = lmi.variables().upper_bounds();
+    const std::vector<int> present = vm.globals();
+    for (int yi = 0; yi < static_cast<int>(present.size()); ++yi) {
+      const int gi = present[yi];
+      for (double sign : {1.0, -1.0}) {
+        const double bound = sign > 0 ? lo[gi] : up[gi];
+        if (!std::isfinite(bound)) continue;
+        Block b;
+        b.m = 1;
+        b.F0 = MatrixXd::Constant(1, 1, -sign * bound);
+        b.vars.push_back(yi);
+        b.Fi.push_back(MatrixXd::Constant(1, 1, sign));
+        blocks.push_back(std::move(b));
+      }
+    }
+  }
+  // Objective c (and the t column).
+  int ty = -1;
+  if (maxm) {
+    ty = vm.Index(t_global);
+    for (int k = 0; k < lmi.num_inequalities(); ++k) {
+      Block& b = blocks[k];
+      b.vars.push_back(ty);
+      b.Fi.push_back(-MatrixXd::Identity(b.m, b.m));
+    }
+  } else {
+    for (int k = 0; k < lmi.num_inequalities(); ++k)
+      blocks[k].F0 -= lmi.margin_lower() * MatrixXd::Identity(blocks[k].m, blocks[k].m);
+  }
+  // Objective terms may name variables that appear nowhere else (then the problem is unbounded
+  // but for the ball); register them before sizing y.
+  std::vector<std::pair<int, double>> obj;
+  if (maxm) {
+    obj.push_back({ty, -1.0});
+  } else {
+    for (const Monomial& mo : lmi.objective().monomials()) {
+      if (mo.degree == 0) continue;
+      if (mo.degree != 1) throw std::invalid_argument("SolveLmiBarrier: the objective is not affine");
+      obj.push_back({vm.Index(mo.vars[0]), mo.coef});
+    }
+  }
+  const int N = static_cast<int>(vm.globals().size());
+  VectorXd c = VectorXd::Zero(N);
+  for (auto& [i, v] : obj) c[i] += v;
+  int total_m = 0;
+  for (const auto& b : blocks) total_m += b.m;
+
+  // Start.
+  VectorXd y(N);
+  for (int i = 0; i < N; ++i) y[i] = x0[vm.globals()[i]];
+  auto value = [&](const Block& b, const VectorXd& yy) {
+    MatrixXd F = b.F0;
+    for (size_t i = 0; i < b.vars.size(); ++i) F += yy[b.vars[i]] * b.Fi[i];
+    return F;
+  };
+  if (maxm) {
+    // t below every −λ_max(G_k) (blocks with t have it set to 0 in the evaluation).
+    y[ty] = 0.0;
+    double worst = -kInf;
+    for (int k = 0; k < lmi.num_inequalities(); ++k) {
+      Eigen::SelfAdjointEigenSolver<MatrixXd> es(value(blocks[k], y), Eigen::EigenvaluesOnly);
+      worst = std::max(worst, -es.eigenvalues().minCoeff());  // λ_max(G_k)
+    }
+    y[ty] = -worst - 0.1 * (1.0 + std::abs(worst));
+  }
+  const VectorXd yc = y;
+  const double R = options.ball_radius_factor * (1.0 + y.norm());
+  const double R2 = R * R;
+
+  // f_s(y) = s cᵀy − Σ log det F_k − log(R² − ‖y − yc‖²); +∞ outside the domain.
+  std::vector<Eigen::LLT<MatrixXd>> llt(blocks.size());
+  auto barrier = [&](const VectorXd& yy, double s) {
+    const double r2 = (yy - yc).squaredNorm();
+    if (!(r2 < R2)) return kInf;
+    double f = s * c.dot(yy) - std::log(R2 - r2);
+    for (size_t k = 0; k < blocks.size(); ++k) {
+      llt[k].compute(value(blocks[k], yy));
+      if (llt[k].info() != Eigen::Success) return kInf;
+      const auto d = llt[k].matrixLLT().diagonal();
+      for (int i = 0; i < d.size(); ++i) {
+        if (!(d[i] > 0.0)) return kInf;
+        f -= 2.0 * std::log(d[i]);
+      }
+    }
+    return std::isfinite(f) ? f : kInf;
+  };
+
+  double s = 1.0;
+  double f = barrier(y, s);
+  if (!std::isfinite(f)) {
+    sum.termination = NlpTermination::kLocallyInfeasible;
+    sum.message = "the start is not strictly feasible";
+    sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return sum;
+  }
+  // Weight: balances the objective against the barrier at the start.
+  s = std::max(1e-6, static_cast<double>(total_m) / (1.0 + std::abs(c.dot(y))));
+  f = barrier(y, s);
+
+  VectorXd g(N), dy(N);
+  MatrixXd H(N, N);
+  std::vector<MatrixXd> stacked(blocks.size());
+  bool done = false;
+  sum.termination = NlpTermination::kIterationLimit;
+  while (!done && sum.newton_steps < options.max_newton_steps) {
+    // One centring.
+    for (int it = 0; it < 100 && sum.newton_steps < options.max_newton_steps; ++it) {
+      // Gradient and Hessian at y (the LLTs of the last barrier() call are at y).
+      g = s * c;
+      H.setZero();
+      for (size_t k = 0; k < blocks.size(); ++k) {
+        const Block& b = blocks[k];
+        const int m = b.m, nv = static_cast<int>(b.vars.size());
+        if (nv == 0) continue;
+        // A_i = L⁻¹ F_i L⁻ᵀ: ∂(−log det F)/∂y_i = −tr A_i, ∂² = tr(A_i A_j).
+        MatrixXd& M = stacked[k];
+        M.resize(m * m, nv);
+        const auto L = llt[k].matrixL();
+        for (int i = 0; i < nv; ++i) {
+          const MatrixXd T = L.solve(b.Fi[i]);                // L⁻¹ F_i
+          const MatrixXd Ai = L.solve(MatrixXd(T.transpose()));  // L⁻¹ F_i L⁻ᵀ (no aliasing)
+          g[b.vars[i]] -= Ai.trace();
+          M.col(i) = Eigen::Map<const VectorXd>(Ai.data(), m * m);
+        }
+        const MatrixXd Hk = M.transpose() * M;
+        for (int i = 0; i < nv; ++i)
+          for (int j = 0; j < nv; ++j) H(b.vars[i], b.vars[j]) += Hk(i, j);
+      }
+      const VectorXd d = y - yc;
+      const double q = R2 - d.squaredNorm();
+      g += (2.0 / q) * d;
+      H += (2.0 / q) * MatrixXd::Identity(N, N) + (4.0 / (q * q)) * d * d.transpose();
+      // Jacobi-scaled solve: the variables differ in size by orders of magnitude.
+      const VectorXd dh = H.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+      const MatrixXd Hs = dh.asDiagonal() * H * dh.asDiagonal();
+      Eigen::LLT<MatrixXd> hl(Hs);
+      if (hl.info() == Eigen::Success) {
+        dy = -(dh.asDiagonal() * hl.solve(dh.asDiagonal() * g));
+      } else {
+        dy = -(dh.asDiagonal() * Hs.ldlt().solve(dh.asDiagonal() * g));
+      }
+      if (!dy.allFinite()) {
+        sum.termination = NlpTermination::kNumericalFailure;
+        sum.message = "singular Newton system";
+        done = true;
+        break;
+      }
+      const double dec = -g.dot(dy);  // λ²
+      ++sum.newton_steps;
+      if (dec / 2.0 <= options.centring_tolerance) break;
+      // Backtracking into the domain with Armijo's condition.
+      double alpha = 1.0, fn = kInf;
+      VectorXd yn;
+      for (int ls = 0; ls < 60; ++ls) {
+        yn = y + alpha * dy;
+        fn = barrier(yn, s);
+        if (std::isfinite(fn) && fn <= f - 0.25 * alpha * dec) break;
+        alpha *= 0.5;
+        fn = kInf;
+      }
+      if (!std::isfinite(fn)) {
+        f = barrier(y, s);  // restore the factorizations at y
+        break;
+      }
+      y = yn;
+      f = fn;
+    }
+    if (done) break;
+    ++sum.centrings;
+    if (static_cast<double>(total_m) / s < options.gap_tolerance * (1.0 + std::abs(c.dot(y)))) {
+      sum.termination = NlpTermination::kConverged;
+      break;
+    }
+    s *= options.weight_growth;
+    f = barrier(y, s);
+  }
+  for (int i = 0; i < N; ++i) (*x)[vm.globals()[i]] = y[i];
+  const double t = maxm ? y[ty] : lmi.margin_lower();
+  lmi.SetMarginAndSlacks(t, x);
+  sum.margin = t;
+  sum.objective = maxm ? -t : lmi.objective().Evaluate(*x);
+  if (sum.message.empty()) sum.message = sum.termination == NlpTermination::kConverged ? "converged" : "Newton step limit";
+  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return sum;
+}
+
+}  // namespace tausynth::synth
