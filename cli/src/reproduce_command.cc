@@ -133,10 +133,13 @@ int RunReproduce(const ReproduceOptions& o) {
 
   // 2. Tables 1-3.
   md << "\n## Tables 1-3 (RMS; accel m/s^2, deflections cm)\n\n";
-  for (const char* method : {"exact", "montecarlo"}) {
+  const double period_s = config.road.segment_length_m / config.road.speed_m_s;  // l / v0
+  for (const char* method : {"exact", "exact_finite", "montecarlo"}) {
     rep.Step(std::string("Tables 1-3, ") + method);
     TablesRequest req;
     req.method = method;
+    // The printed tables match the expectation over one road period T = l/v0 (Eq. 35's text).
+    if (std::string(method) == "exact_finite") req.horizon_s = period_s;
     req.runs = o.runs;
     req.seed = config.simulation.seed;
     req.printed_path = DataDir() + "/paper/tables.csv";
@@ -144,9 +147,12 @@ int RunReproduce(const ReproduceOptions& o) {
     nlohmann::json t = Envelope("tables", config, {req.seed});
     t.update(ComputeTablesJson(config, K1, req));
     rep.Json(std::string("tables_") + method + ".json", t);
-    md << "- " << method << ": largest |closed loop - print| = " << Num(t["max_abs_closed_loop_difference"])
+    md << "- " << method << (std::string(method) == "exact" ? " (steady state)" : std::string(method) == "exact_finite" ? " (T = l/v0 = 5 s, from rest)" : " (100 runs, T = 100 s)") << ": largest |closed loop - print| = " << Num(t["max_abs_closed_loop_difference"])
        << ", largest open-loop relative difference = " << 100 * Num(t["max_open_loop_relative_difference"])
        << " %, " << Num(t["wall_s"]) << " s\n";
+    if (std::string(method) == "exact_finite") {
+      if (Num(t["max_abs_closed_loop_difference"]) > 0.011) ++failures;
+    }
     if (std::string(method) == "exact") {
       md << "\n| table | Sg0 (m^3) | tau (ms) | open | paper | closed | paper | diff |\n|---|---|---|---|---|---|---|---|\n";
       for (const auto& c : t["cells"]) {
@@ -157,7 +163,6 @@ int RunReproduce(const ReproduceOptions& o) {
         md << row;
       }
       md << "\n";
-      if (Num(t["max_abs_closed_loop_difference"]) > 0.011) ++failures;
     }
   }
 

@@ -22,6 +22,7 @@ struct TablesOptions {
   int threads = -1;
   int64_t seed = -1;
   double tolerance = -1;
+  double horizon_s = 0;
 };
 
 int RunTables(const TablesOptions& o) {
@@ -31,6 +32,7 @@ int RunTables(const TablesOptions& o) {
   const Eigen::MatrixXd K = RequireGain(o.gain, o.gain_file, config);
   TablesRequest req;
   req.method = o.method;
+  req.horizon_s = o.horizon_s;
   req.runs = o.runs > 0 ? o.runs : config.simulation.runs;
   req.threads = o.threads >= 0 ? o.threads : config.simulation.threads;
   req.seed = o.seed >= 0 ? static_cast<uint64_t>(o.seed) : config.simulation.seed;
@@ -59,12 +61,18 @@ void AddTablesCommand(CLI::App& app, CommandRunner* run) {
       "Tables 1-3 of the paper for a gain: RMS acceleration (m/s^2), suspension and tyre deflection\n"
       "(cm) on the random road, Sg0 in {16, 64, 256, 1024}e-6 m^3, tau in {0, 20, 40} ms, open and\n"
       "closed loop, beside the printed values. With --tolerance, exit 1 if a closed-loop cell\n"
-      "differs from print by more.\n"
+      "differs from print by more. The steady state (exact) lies up to 0.015 above three printed\n"
+      "cells; the exact expectation over T = l/v0 = 5 s (the paper's definition under Eq. 35) is\n"
+      "within 0.005 of every printed closed-loop cell: --method exact_finite --horizon 5.\n"
       "Example: tausynth tables -c data/quarter_car.toml --method montecarlo --json");
   AddCommonOptions(sub, &o->common, false);
   sub->add_option("--gain", o->gain, "gain K, rows separated by ';' (default: [gain] K)");
   sub->add_option("--gain-file", o->gain_file, "read K from a design JSON file");
-  sub->add_option("--method", o->method, "exact or montecarlo (default exact)");
+  sub->add_option("--method", o->method,
+                  "exact (steady state at the harmonics of Eq. 32), exact_finite (the exact expectation over a\n"
+                  "finite T from rest, --horizon), or montecarlo (default exact)");
+  sub->add_option("--horizon", o->horizon_s,
+                  "T for exact_finite, s (default [road] T = 100 s; the printed tables match T = l/v0 = 5 s)");
   sub->add_option("--runs", o->runs, "Monte Carlo draws per cell (default: [simulation] runs = 100)");
   sub->add_option("--threads", o->threads, "worker threads, 0 = all cores");
   sub->add_option("--seed", o->seed, "base seed (default: [simulation] seed)");

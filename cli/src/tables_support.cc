@@ -13,8 +13,11 @@ namespace tausynth::cli {
 nlohmann::json ComputeTablesJson(const Config& config, const Eigen::MatrixXd& K, const TablesRequest& req) {
   sim::PaperTablesOptions po;
   if (req.method == "exact") po.method = sim::TableMethod::kExact;
+  else if (req.method == "exact_finite") po.method = sim::TableMethod::kExactFiniteHorizon;
   else if (req.method == "montecarlo") po.method = sim::TableMethod::kMonteCarlo;
-  else throw UsageError("--method: expected exact or montecarlo, got '" + req.method + "'");
+  else throw UsageError("--method: expected exact, exact_finite or montecarlo, got '" + req.method + "'");
+  if (req.horizon_s < 0 || !std::isfinite(req.horizon_s)) throw UsageError("--horizon: must be >= 0 s");
+  po.horizon_s = req.horizon_s;
   po.road = HarmonicRoadFromConfig(config.road);
   po.monte_carlo.runs = req.runs;
   po.monte_carlo.duration_s = config.road.duration_s;
@@ -56,6 +59,10 @@ nlohmann::json ComputeTablesJson(const Config& config, const Eigen::MatrixXd& K,
   }
   nlohmann::json j;
   j["method"] = req.method;
+  if (po.method == sim::TableMethod::kExactFiniteHorizon)
+    j["horizon_s"] = req.horizon_s > 0 ? req.horizon_s : config.road.duration_s;
+  else if (po.method == sim::TableMethod::kMonteCarlo)
+    j["horizon_s"] = config.road.duration_s;
   j["K"] = MatrixToJson(K);
   j["units"] = {{"accel", "m/s^2"}, {"susp_defl", "cm"}, {"tyre_defl", "cm"}};
   j["cells"] = cells;
@@ -73,7 +80,8 @@ nlohmann::json ComputeTablesJson(const Config& config, const Eigen::MatrixXd& K,
 void PrintTables(const nlohmann::json& j) {
   static const char* kTitle[] = {"", "Table 1: RMS sprung-mass acceleration (m/s^2)",
                                  "Table 2: RMS suspension deflection (cm)", "Table 3: RMS tyre deflection (cm)"};
-  std::printf("method: %s\n", j["method"].get<std::string>().c_str());
+  std::printf("method: %s%s\n", j["method"].get<std::string>().c_str(),
+              j.contains("horizon_s") ? (", T = " + j["horizon_s"].dump() + " s").c_str() : " (steady state)");
   int table = 0;
   for (const auto& c : j["cells"]) {
     if (c["table"].get<int>() != table) {

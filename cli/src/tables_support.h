@@ -12,7 +12,8 @@
 namespace tausynth::cli {
 
 struct TablesRequest {
-  std::string method = "exact";  ///< "exact" or "montecarlo"
+  std::string method = "exact";  ///< "exact", "exact_finite" or "montecarlo"
+  double horizon_s = 0;          ///< exact_finite: T of Eqs. (33)-(35); 0 = [road] T
   int runs = 100;
   int threads = 0;
   uint64_t seed = 1;

@@ -74,8 +74,13 @@ struct Search {
 
   double ToX(double y) const { return goal == BracketGoal::kLargest ? y : -y; }
 
+  int poor_steps = 0;  // NLopt steps that did not halve the bracket
+
   BracketProbe Probe(double y) {
     const double x = ToX(y);
+    // A value already probed (COBYLA may return to one) costs no second solve.
+    for (const auto& q : sum->probes)
+      if (std::abs(q.value - x) <= 1e-12 * std::max(1.0, std::abs(x))) return q.result;
     BracketProbe p = (*oracle)(x);
     sum->solves++;
     sum->probes.push_back({x, p});
@@ -104,14 +109,20 @@ double NloptConstraint(unsigned, const double* y, double* grad, void* data) {
   auto* s = static_cast<Search*>(data);
   if (grad) grad[0] = 0.0;  // unused: COBYLA is derivative-free
   s->sum->nlopt_evaluations++;
+  const double width_before = s->have_bad ? s->bad_y - s->good_y : INFINITY;
   const BracketProbe p = s->Probe(y[0]);
-  if (s->Closed() || s->OutOfSolves()) nlopt_force_stop(s->nl);
+  const double width_after = s->have_bad ? s->bad_y - s->good_y : INFINITY;
+  // An uncertified step that does not at least halve the bracket did worse than bisection would
+  // have; after two (a margin without information beyond the edge) bisection takes over.
+  if (!p.certified && !(width_after <= 0.5 * width_before)) s->poor_steps++;
+  if (s->Closed() || s->OutOfSolves() || s->poor_steps >= 2) nlopt_force_stop(s->nl);
   // Constraint c(y) <= 0 means feasible: c = −margin, but a certified point is feasible
   // whatever its margin says, and an uncertified one is not.
   double c = -p.margin;
+  if (!std::isfinite(c)) c = p.certified ? -1e-12 : 1.0;
   if (p.certified && c > 0) c = -1e-12;
   if (!p.certified && c <= 0) c = 1e-12;
-  return std::isfinite(c) ? c : 1e3;
+  return c;
 }
 
 }  // namespace

@@ -58,6 +58,33 @@ TEST(BracketSearch, NloptNeedsNoMoreSolvesThanBisectionOnASmoothMargin) {
   EXPECT_LE(solves[0], solves[1]) << "nlopt " << solves[0] << " vs bisection " << solves[1];
 }
 
+TEST(BracketSearch, UninformativeMarginBeyondTheEdgeCostsAtMostTwoSolvesMore) {
+  // A degenerate NLP returns a margin of ~0- wherever it fails; only the certified side is
+  // informative. NLopt must not be pulled to the far end, and repeated values are not re-solved.
+  const BracketOracle f = [](double x) {
+    const bool ok = x < 0.0461;
+    return BracketProbe{ok, ok ? 2e-4 * (0.0461 - x) / 0.0461 : -1e-11};
+  };
+  int solves[2];
+  for (int i = 0; i < 2; ++i) {
+    BracketSearchOptions o;
+    o.good = 0.001;
+    o.bad = 0.1;
+    o.abs_tol = 1e-4;
+    o.algorithm = i == 0 ? BracketAlgorithm::kNlopt : BracketAlgorithm::kBisection;
+    const auto s = BracketSearch(f, BracketGoal::kLargest, o);
+    ASSERT_EQ(s.termination, BracketTermination::kConverged);
+    EXPECT_LT(s.best_certified, 0.0461);
+    EXPECT_GE(s.not_found_beyond, 0.0461);
+    solves[i] = s.solves;
+    for (size_t a = 0; a < s.probes.size(); ++a)
+      for (size_t b = a + 1; b < s.probes.size(); ++b) EXPECT_NE(s.probes[a].value, s.probes[b].value);
+  }
+  std::cout << "uninformative margin: nlopt " << solves[0] << ", bisection " << solves[1] << " solves\n";
+  // The hand-over bounds the overhead of a useless margin at two solves.
+  EXPECT_LE(solves[0], solves[1] + 2);
+}
+
 TEST(BracketSearch, SmallestWithRelativeToleranceAndRangeExtension) {
   BracketSearchOptions o;
   o.good = 100.0;  // certified

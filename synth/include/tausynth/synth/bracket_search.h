@@ -12,8 +12,11 @@
 ///
 /// Algorithm kNlopt runs NLopt's COBYLA on  max x  s.t.  margin(x) >= 0  inside the bracket: in
 /// one dimension its linear models of the margin make secant steps toward the boundary, which
-/// needs fewer solves than bisection when the margin is smooth. Whatever COBYLA leaves, safeguarded
-/// bisection closes the bracket to the tolerance. Algorithm kBisection is the baseline.
+/// needs fewer solves than bisection when the margin is smooth. Two uncertified COBYLA steps that fail to
+/// halve the bracket (a margin without information beyond the edge, as a degenerate local NLP gives)
+/// hand over to safeguarded bisection, which closes the bracket to the tolerance; so kNlopt costs
+/// at most about two solves more than kBisection. A value already probed is never solved again.
+/// Algorithm kBisection is the baseline.
 
 #include <functional>
 #include <string>
