@@ -32,6 +32,9 @@ void AddSolverFlags(CLI::App* sub, SolverFlags* f, bool* no_paper_seeds) {
   sub->add_option("--seed", f->seed, "seed of the random starts (default 1)");
   sub->add_flag("--no-paper-seeds", *no_paper_seeds, "do not start from the published gains (quarter car)");
   sub->add_option("--ipopt-print-level", f->print_level, "Ipopt's own output, 0-12 (default 0)");
+  sub->add_option("--solver", f->solver,
+                  "barrier (default: LMI log-barrier Newton, Theorem 1 by alternating convex steps) or ipopt\n"
+                  "(the NLP over Cholesky/slack factors of DESIGN.md)");
 }
 
 int RunDesign(DesignCommandOptions o) {

@@ -32,6 +32,12 @@ synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& 
   o.random_starts = f.random_starts;
   o.random_seed = f.seed;
   o.brl_seed = f.brl_seed;
+  if (f.solver == "ipopt") {
+    o.convex_by_barrier = false;
+    o.alternating_rounds = 0;
+  } else if (f.solver != "barrier") {
+    throw UsageError("--solver: expected barrier or ipopt, got '" + f.solver + "'");
+  }
   if (f.paper_seeds && config.plant.type == "quarter_car") {
     Eigen::MatrixXd k1(1, 4), k2(1, 4);
     k1 << -3292, -6361, -10125, -20;    // Controller I (Section 5)

@@ -24,6 +24,9 @@ struct SolverFlags {
   bool brl_seed = true;
   bool paper_seeds = true;  ///< quarter car: also start from the published gains
   int print_level = 0;
+  /// "barrier" (default): convex subproblems by the dense log-barrier Newton method, Theorem 1 by
+  /// alternating them; "ipopt": the NLP over Cholesky and slack factors, solved by Ipopt.
+  std::string solver = "barrier";
 };
 synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& flags);
 

@@ -105,6 +105,7 @@ void AddSearchCommand(CLI::App& app, CommandRunner* run) {
   sub->add_option("--max-iter", o->solver.max_iterations, "Ipopt iteration limit per solve (default 300)");
   sub->add_option("--random-starts", o->solver.random_starts, "seeded random starts per probe (default 2)");
   sub->add_option("--seed", o->solver.seed, "seed of the random starts (default 1)");
+  sub->add_option("--solver", o->solver.solver, "barrier (default) or ipopt");
   sub->add_flag("--no-paper-seeds", o->no_paper_seeds, "do not start from the published gains");
   sub->callback([run, o]() { *run = [o]() { return RunSearch(*o); }; });
 }

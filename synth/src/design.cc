@@ -61,7 +61,8 @@ class ConditionProblem {
       // Measured: the BRL converges in ~30 iterations with free slack diagonals and needs ~10x
       // more with diag(S) ≥ 0; Theorem 1 is the other way round (free diagonals stall at t = 0).
       lmi_.set_slack_diagonal_lower(-kInf);
-      L_ = v.AddPositiveDefinite("L", n_);
+      // Affine in (L, V, γ²) with L free symmetric (−L ≺ 0 below): convex, solved by the barrier.
+      L_ = o.convex_by_barrier ? v.AddSymmetric("L", n_) : v.AddPositiveDefinite("L", n_);
       V_ = v.AddFull("V", m_, n_);
       BuildBrl();
     } else {
@@ -275,10 +276,6 @@ class ConditionProblem {
   MatrixVariable P_, X_, Y_, Z_, Q_, K_, L_, V_, g_;
 };
 
-bool IsHurwitz(const MatrixXd& A) {
-  Eigen::EigenSolver<MatrixXd> es(A, false);
-  return es.eigenvalues().real().maxCoeff() < 0.0;
-}
 
 // A Theorem 1 start from a gain (balanced coordinates) and a Lyapunov shape P (normalised to
 // max |entry| 1), with P, Y, Q scaled by c and Z = c r P.
@@ -414,6 +411,9 @@ ConvexPoint Alternate(const Plant& sp, const Spec& spec, const Start& s0, const 
   Start cur = s0;
   const bool minm = spec.min_gamma;
   auto objective = [&](const ConvexPoint& p) { return minm ? p.s.gamma : -p.t; };
+  // The intermediate steps need not be solved to the final accuracy: each is a start of the next.
+  LmiBarrierOptions ob = o.barrier;
+  ob.gap_tolerance = std::max(ob.gap_tolerance, o.alternating_gap_tolerance);
   for (int round = 0; round < o.alternating_rounds; ++round) {
     const double before = best.ok ? objective(best) : kInf;
     for (int step = 0; step < 2; ++step) {
@@ -428,7 +428,7 @@ ConvexPoint Alternate(const Plant& sp, const Spec& spec, const Start& s0, const 
       const ConditionProblem cp(sp, sub, o);
       const Eigen::VectorXd x0 = cp.StartVector(cur);
       Eigen::VectorXd x;
-      const LmiBarrierSummary bs = SolveLmiBarrier(cp.lmi(), x0, o.barrier, &x);
+      const LmiBarrierSummary bs = SolveLmiBarrier(cp.lmi(), x0, ob, &x);
       best.steps += bs.newton_steps;
       best.solves += 1;
       if (bs.termination == NlpTermination::kLocallyInfeasible ||
@@ -464,12 +464,47 @@ Attempt SolveStart(const ConditionProblem& cp, const Spec& spec, const Start& st
   const Eigen::VectorXd x0 = cp.StartVector(start);
   NlpSummary ns;
   int newton_steps = 0;
-  if (spec.method == Method::kFixedGain) {
+  if (spec.method == Method::kFixedGain || (spec.method == Method::kBrl && o.convex_by_barrier)) {
     // Convex: the barrier method finds the global optimum (no spurious stationary points).
-    const LmiBarrierSummary bs = SolveLmiBarrier(cp.lmi(), x0, o.barrier, &a.x);
+    LmiBarrierSummary bs = SolveLmiBarrier(cp.lmi(), x0, o.barrier, &a.x);
+    newton_steps = bs.newton_steps;
+    // The certificate tests the Jacobi-scaled eigenvalues λ_max(D G D), D = diag|G_ii|^{−1/2}.
+    // When the blocks differ in size by orders of magnitude a positive margin t can still be
+    // below that test's resolution: re-solve for the margin weighted by |diag G_k| at this point.
+    // Re-weighted up to a few times (the weights move with the point); kept while it helps.
+    auto jacobi = [&](const Eigen::VectorXd& x, std::vector<Eigen::VectorXd>* w) {
+      double worst = -kInf;
+      w->clear();
+      for (int k = 0; k < cp.lmi().num_inequalities(); ++k) {
+        const MatrixXd G = cp.lmi().InequalityValue(k, x);
+        Eigen::VectorXd d = G.diagonal().cwiseAbs();
+        d = d.cwiseMax(1e-300 + 1e-12 * d.maxCoeff());
+        const Eigen::VectorXd is = d.cwiseSqrt().cwiseInverse();
+        Eigen::SelfAdjointEigenSolver<MatrixXd> es(is.asDiagonal() * G * is.asDiagonal(), Eigen::EigenvaluesOnly);
+        worst = std::max(worst, es.eigenvalues().maxCoeff());
+        w->push_back(d);
+      }
+      return worst;
+    };
+    if (!spec.min_gamma && bs.IsUsable() && cp.lmi().Margin(a.x) > 0.0) {
+      std::vector<Eigen::VectorXd> w;
+      double worst = jacobi(a.x, &w);
+      for (int round = 0; round < 4 && worst > -1e3 * o.certificate.eps_scaled; ++round) {
+        Eigen::VectorXd x2;
+        const LmiBarrierSummary b2 = SolveLmiBarrier(cp.lmi(), a.x, o.barrier, &x2, &w);
+        newton_steps += b2.newton_steps;
+        if (!(b2.IsUsable() && x2.allFinite() && cp.lmi().Margin(x2) > 0.0)) break;
+        std::vector<Eigen::VectorXd> w2;
+        const double worst2 = jacobi(x2, &w2);
+        if (!(worst2 < worst)) break;
+        a.x = x2;
+        w = std::move(w2);
+        worst = worst2;
+        if (round == 0) bs.message += "; Jacobi-weighted margin";
+      }
+    }
     ns.termination = bs.termination;
     ns.message = "barrier: " + bs.message;
-    newton_steps = bs.newton_steps;
   } else if (spec.method == Method::kTheorem1 && o.alternating_rounds > 0 && start.K.size()) {
     const ConvexPoint cvx = Alternate(cp.plant(), spec, start, o);
     newton_steps = cvx.steps;
@@ -700,8 +735,12 @@ DesignResult Solve(const Plant& plant, Spec spec, const DesignOptions& o, const 
   std::vector<Start> starts = spec.method == Method::kBrl
                                   ? BrlStarts(cp, sp, sc, o, warm)
                                   : Theorem1Starts(cp, plant, sp, sc, spec, o, warm, total, false);
+  // A convex problem has one optimum: the first start is enough (every start is feasible in
+  // max-margin mode, and in min mode the first one is the feasible warm start).
+  const bool convex = spec.method == Method::kFixedGain || (spec.method == Method::kBrl && o.convex_by_barrier);
+  if (convex && starts.size() > 1) starts.resize(1);
   Attempt best = RunStarts(cp, spec, starts, plant, sc, o, total);
-  if (spec.method != Method::kBrl && !(best.valid && best.result.certified && o.stop_at_first_certified)) {
+  if (spec.method != Method::kBrl && !convex && !(best.valid && best.result.certified && o.stop_at_first_certified)) {
     const std::vector<Start> more = Theorem1Starts(cp, plant, sp, sc, spec, o, warm, total, true);
     Attempt b2 = RunStarts(cp, spec, more, plant, sc, o, total);
     if (Better(b2, best, spec.min_gamma)) best = std::move(b2);
@@ -745,6 +784,11 @@ DesignResult MinGamma(const Plant& plant, Spec spec, const DesignOptions& o,
   o2.brl_seed = false;
   o2.random_starts = 0;
   o2.seed_gains.clear();
+  // The margin floor must leave the first phase's point strictly feasible, and it must be small
+  // against the margins the problem can reach at all: some plants (large γ, small L) have
+  // margins ~1e-5 even well above the optimal γ. The point on the floor is re-centred below.
+  if (std::isfinite(phase1.margin.raw) && phase1.margin.raw > 0.0)
+    o2.min_gamma_margin = std::min(o.min_gamma_margin, 1e-3 * phase1.margin.raw);
   // Minimise γ², then again with the disturbance row rescaled by the γ found (γ_ref = γ), so
   // that the margin floor t_min is relative to the final γ² and not to the first phase's.
   DesignResult r = phase1;
@@ -767,7 +811,7 @@ DesignResult MinGamma(const Plant& plant, Spec spec, const DesignOptions& o,
   // The min-γ point sits on the margin floor, where the (7), (8) form of the certificate can be
   // too tight: re-centre it by a max-margin solve at a slightly larger γ.
   if (std::isfinite(last.gamma) && last.gamma > 0.0 && !(r.certified && r.gamma <= last.gamma * 1.001)) {
-    for (double up : {1e-3, 3e-3, 1e-2, 3e-2}) {
+    for (double up : {1e-3, 2e-3, 3e-3, 5e-3, 1e-2, 3e-2, 0.1, 0.3}) {
       const double g = last.gamma * (1.0 + up);
       if (r.certified && g >= r.gamma) break;
       Spec s3 = spec;
@@ -824,6 +868,7 @@ bool DesignOptions::IsValid(std::string* why) const {
   if (!(min_gamma_start >= 0.0) || !std::isfinite(min_gamma_start)) return fail("options.min_gamma_start must be >= 0");
   if (random_starts < 0) return fail("options.random_starts must be >= 0");
   if (alternating_rounds < 0) return fail("options.alternating_rounds must be >= 0");
+  if (!(alternating_gap_tolerance > 0.0) || !std::isfinite(alternating_gap_tolerance)) return fail("options.alternating_gap_tolerance must be > 0");
   if (!(alternating_tolerance > 0.0) || !std::isfinite(alternating_tolerance)) return fail("options.alternating_tolerance must be > 0");
   for (const auto& K : seed_gains)
     if (!K.allFinite()) return fail("options.seed_gains has a non-finite entry");

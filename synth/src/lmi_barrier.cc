@@ -97,7 +97,8 @@ std::string LmiBarrierSummary::BriefReport() const {
 }
 
 LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
-                                  const LmiBarrierOptions& options, VectorXd* x) {
+                                  const LmiBarrierOptions& options, VectorXd* x,
+                                  const std::vector<VectorXd>* margin_weights) {
   const auto t_start = std::chrono::steady_clock::now();
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("LmiBarrierOptions: " + why);
@@ -107,6 +108,14 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
   LmiBarrierSummary sum;
   *x = x0;
   const bool maxm = lmi.maximizes_margin();
+  if (margin_weights) {
+    if (!maxm) throw std::invalid_argument("SolveLmiBarrier: margin_weights need max-margin mode");
+    if (static_cast<int>(margin_weights->size()) != lmi.num_inequalities())
+      throw std::invalid_argument("SolveLmiBarrier: margin_weights: one vector per inequality");
+    for (int k = 0; k < lmi.num_inequalities(); ++k)
+      if ((*margin_weights)[k].size() != lmi.inequality(k).rows() || !((*margin_weights)[k].minCoeff() > 0.0))
+        throw std::invalid_argument("SolveLmiBarrier: margin_weights[" + std::to_string(k) + "] must be positive, of the inequality's size");
+  }
   const int t_global = lmi.margin_variable().offset;
 
   // Blocks F_k = −G_k(x) − t I (t a variable in max-margin mode, t_min otherwise).
@@ -161,7 +170,11 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
     for (int k = 0; k < lmi.num_inequalities(); ++k) {
       Block& b = blocks[k];
       b.vars.push_back(ty);
-      b.Fi.push_back(-MatrixXd::Identity(b.m, b.m));
+      if (margin_weights) {
+        b.Fi.push_back(-MatrixXd((*margin_weights)[k].asDiagonal()));
+      } else {
+        b.Fi.push_back(-MatrixXd::Identity(b.m, b.m));
+      }
     }
   } else {
     for (int k = 0; k < lmi.num_inequalities(); ++k)
@@ -199,7 +212,9 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
     double worst = -kInf;
     for (int k = 0; k < lmi.num_inequalities(); ++k) {
       Eigen::SelfAdjointEigenSolver<MatrixXd> es(value(blocks[k], y), Eigen::EigenvaluesOnly);
-      worst = std::max(worst, -es.eigenvalues().minCoeff());  // λ_max(G_k)
+      double w = 1.0;
+      if (margin_weights) w = (*margin_weights)[k].minCoeff();
+      worst = std::max(worst, -es.eigenvalues().minCoeff() / w);  // λ_max(G_k) / min w
     }
     y[ty] = -worst - 0.1 * (1.0 + std::abs(worst));
   }
@@ -227,6 +242,11 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
 
   double s = 1.0;
   double f = barrier(y, s);
+  // With weights the first guess of t may be too high: lower it until the start is interior.
+  for (int k = 0; maxm && !std::isfinite(f) && k < 60; ++k) {
+    y[ty] -= 1.0 + std::abs(y[ty]);
+    f = barrier(y, s);
+  }
   if (!std::isfinite(f)) {
     sum.termination = NlpTermination::kLocallyInfeasible;
     sum.message = "the start is not strictly feasible";
@@ -315,7 +335,10 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
     f = barrier(y, s);
   }
   for (int i = 0; i < N; ++i) (*x)[vm.globals()[i]] = y[i];
-  const double t = maxm ? y[ty] : lmi.margin_lower();
+  double wmin = margin_weights ? kInf : 1.0;
+  if (margin_weights)
+    for (const auto& w : *margin_weights) wmin = std::min(wmin, w.minCoeff());
+  const double t = maxm ? y[ty] * (y[ty] > 0.0 ? wmin : 1.0) : lmi.margin_lower();
   lmi.SetMarginAndSlacks(t, x);
   sum.margin = t;
   sum.objective = maxm ? -t : lmi.objective().Evaluate(*x);

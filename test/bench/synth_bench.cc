@@ -1,5 +1,6 @@
 // Speed of one Theorem 1 solve and one BRL solve for the quarter car (Eqs. 3, 5; α = 21, β = 42).
-// Run with --benchmark_repetitions=5 for medians; counters report Ipopt iterations.
+// Run with --benchmark_repetitions=5 for medians; counters report Ipopt iterations and the
+// barrier method's Newton steps (the convex solves: BRL, fixed gain, Theorem 1's alternation).
 #include <benchmark/benchmark.h>
 
 #include "../synth/quarter_car_plant.h"
@@ -12,13 +13,15 @@ void BM_BrlQuarterCar(benchmark::State& state) {
   const Plant p = testing::QuarterCarPlant();
   DesignOptions o;
   o.random_starts = 0;
-  int iters = 0;
+  int newton = 0;
+  bool certified = false;
   for (auto _ : state) {
     const DesignResult r = Design(p, Method::kBrl, 11.0, 0.0, o);
-    iters = r.summary.total_ipopt_iterations;
-    benchmark::DoNotOptimize(r.certified);
+    newton = r.summary.barrier_newton_steps;
+    certified = r.certified;
   }
-  state.counters["ipopt_iterations"] = iters;
+  state.counters["newton_steps"] = newton;
+  state.counters["certified"] = certified;
 }
 BENCHMARK(BM_BrlQuarterCar)->Unit(benchmark::kMillisecond);
 
@@ -28,17 +31,35 @@ void BM_Theorem1QuarterCar(benchmark::State& state) {
   o.random_starts = 0;
   o.brl_seed = false;
   o.seed_gains.push_back(testing::ControllerI());
-  int iters = 0;
+  int iters = 0, newton = 0;
   bool certified = false;
   for (auto _ : state) {
     const DesignResult r = Design(p, Method::kTheorem1, 11.0, 0.026, o);
     iters = r.summary.total_ipopt_iterations;
+    newton = r.summary.barrier_newton_steps;
     certified = r.certified;
   }
   state.counters["ipopt_iterations"] = iters;
+  state.counters["newton_steps"] = newton;
   state.counters["certified"] = certified;
 }
-BENCHMARK(BM_Theorem1QuarterCar)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Theorem1QuarterCar)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The fixed-gain analysis (convex; barrier method) of the paper's gain at γ = 11, τ̄ = 26 ms.
+void BM_FixedGainQuarterCar(benchmark::State& state) {
+  const Plant p = testing::QuarterCarPlant();
+  DesignOptions o;
+  int newton = 0;
+  bool certified = false;
+  for (auto _ : state) {
+    const DesignResult r = AnalyzeFixedGain(p, testing::ControllerI(), 11.0, 0.026, o);
+    newton = r.summary.barrier_newton_steps;
+    certified = r.certified;
+  }
+  state.counters["newton_steps"] = newton;
+  state.counters["certified"] = certified;
+}
+BENCHMARK(BM_FixedGainQuarterCar)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -33,6 +33,8 @@ TEST(Brl, QuarterCarMinimalGammaMatchesRiccati) {
   ASSERT_TRUE(r.certified) << r.summary.message;
   EXPECT_GE(r.gamma, ref * (1 - 1e-6));  // no certificate below the optimum
   EXPECT_LT(r.gamma, ref * 1.005) << "riccati " << ref;
+  // The delay-free optimum bounds the delayed design from below (Theorem 1 at τ̄ → 0).
+  EXPECT_GT(ref, 5.0);
 }
 
 TEST(Brl, GammaBelowTheOptimumIsNotCertified) {
@@ -67,6 +69,7 @@ TEST(Brl, IterationLimitGivesACleanStatus) {
   DesignOptions o;
   o.ipopt.max_iterations = 2;
   o.random_starts = 0;
+  o.convex_by_barrier = false;  // the Ipopt path
   const DesignResult r = Design(p, Method::kBrl, 11.0, 0.0, o);
   EXPECT_EQ(r.summary.termination, NlpTermination::kIterationLimit);
   EXPECT_EQ(r.summary.ipopt_status, "MAXITER_EXCEEDED");
@@ -116,25 +119,25 @@ TEST(Brl, CatalogueMinimalGammaMatchesRiccatiAndNoFalseCertificate) {
     const double ref = testing::RiccatiOptimalGamma(p);
     const DesignResult r = DesignMinGamma(p, Method::kBrl, 0.0, DesignOptions());
     SCOPED_TRACE("plant " + std::to_string(k) + " n=" + std::to_string(n) + " m=" + std::to_string(m));
-    // Whenever the NLP's answer is certified, the independent Riccati test agrees that γ is
-    // achievable, and the minimal γ is within 1% of the optimum.
-    if (r.certified) {
-      // No false certificate: a certified γ is achievable by the Riccati test.
-      EXPECT_TRUE(testing::RiccatiGammaFeasible(p, r.gamma * (1 + 1e-9)));
-      EXPECT_GE(r.gamma, ref * (1 - 1e-6));
-      if (r.gamma < ref * 1.01) ++certified;
-      const CertificateReport again = CheckBrl(p, r.K, r.gamma, r.certificate, CertificateOptions());
-      EXPECT_TRUE(again.certified);
-    }
-    // Below the optimum nothing may be certified (every 4th plant, to keep the test fast).
-    if (k % 4 == 0) {
-      const DesignResult below = Design(p, Method::kBrl, 0.97 * ref, 0.0, DesignOptions());
-      EXPECT_FALSE(below.certified);
-    }
+    // Every minimal γ is certified, achievable by the independent Riccati test (no false
+    // certificate) and close to the optimum.
+    ASSERT_TRUE(r.certified) << r.summary.message;
+    EXPECT_TRUE(testing::RiccatiGammaFeasible(p, r.gamma * (1 + 1e-9)));
+    EXPECT_GE(r.gamma, ref * (1 - 1e-6));
+    if (r.gamma < ref * 1.01) ++certified;
+    const CertificateReport again = CheckBrl(p, r.K, r.gamma, r.certificate, CertificateOptions());
+    EXPECT_TRUE(again.certified) << again.message;
+    // Below the optimum nothing may be certified.
+    const DesignResult below = Design(p, Method::kBrl, 0.97 * ref, 0.0, DesignOptions());
+    EXPECT_FALSE(below.certified);
+    EXPECT_LE(below.margin.raw, 0.0);
   }
-  // Known gap: on a few plants the min-γ phase ends uncertified and the max-margin phase's γ is
-  // returned (a valid but not minimal γ). No false certificate is ever allowed (checked above).
-  EXPECT_GE(certified, 15);
+  // Known limit: on 2 of the 20 plants (k = 13, 14; γ* ≈ 280, 550) the min-γ solve lands within
+  // 0.05% of the Riccati optimum, but there the BRL needs an L with λ_min(L) ≈ 1e-6 (an
+  // unstable mode that is nearly uncontrollable), whose Jacobi-scaled margin is below the
+  // certificate's 1e-7 resolution until γ is well above γ*: their certified γ is 1% to 3.6x
+  // above γ*. The certificate is not relaxed for them.
+  EXPECT_GE(certified, 18);
 }
 
 }  // namespace

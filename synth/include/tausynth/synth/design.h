@@ -17,9 +17,16 @@
 /// more bilinear equalities) and then L Z L, of degree 6 in the Cholesky factors. In (27) the
 /// only non-convex products are P B2 K and Kᵀ B2ᵀ Z (degree 3 with P = C Cᵀ, Z = D Dᵀ), there are
 /// fewer variables and constraints, and with K fixed the same problem is the fixed-gain LMI.
-/// Measured on the quarter car (γ = 11, τ̄ = 26 ms) the (27) form solves from the BRL start in a
-/// few dozen Ipopt iterations (see the benchmark). The (7), (8) matrices are returned too, via
-/// L = P⁻¹, V = K L, M = L X L, N = L Y L, W = L Q L, R = Z⁻¹, and are checked independently.
+///
+/// How they are solved. With K fixed, (27), (19) are LMIs in (P, X, Y, Z, Q) (P a free
+/// symmetric matrix, −P ≺ 0 an inequality): the fixed-gain analysis is solved to its global
+/// optimum by the barrier method of lmi_barrier.h (the slack-factor NLP had spurious t ≈ 0
+/// stationary points there). Theorem 1 with K free alternates the two convex problems "K fixed"
+/// and "P, Z fixed" (affine in K, X, Y, Q), each by the barrier method, from every start
+/// (alternating_rounds; 0 = the slack-factor NLP with Ipopt). Each step improves the margin (or
+/// γ in min mode) and every iterate is exactly feasible. Min γ re-centres its last point by a
+/// max-margin solve at γ (1 + 10⁻³ …) so that the (7), (8) form certifies too.
+/// The (7), (8) matrices are returned too, via L = P⁻¹, V = K L, M = L X L, N = L Y L, W = L Q L, R = Z⁻¹, and are checked independently.
 ///
 /// Scaling. The NLP is solved in balanced coordinates (plant_scaling.h); the block row of the
 /// disturbance is congruence-scaled by 1/γ_ref and the ẋ block of (27) by 1/√τ̄, so that its
@@ -77,12 +84,19 @@ struct DesignOptions {
   std::vector<Eigen::MatrixXd> seed_gains;
   /// Theorem 1: also start from the BRL design at the same γ (solved first).
   bool brl_seed = true;
+  /// Solve the convex conditions (BRL; the fixed-gain analysis always) by the barrier method
+  /// (lmi_barrier.h), with L a free symmetric matrix; false = the BRL by Ipopt on the
+  /// slack-factor NLP with L = C Cᵀ.
+  bool convex_by_barrier = true;
   /// Theorem 1: rounds of the alternating convex method (K fixed, then P and Z fixed; each a
   /// barrier solve) run from each start; 0 = solve the slack-factor NLP with Ipopt instead.
   int alternating_rounds = 30;
   /// Stop alternating when a round improves the objective (−t, or γ in min mode) by less than
   /// this, relative to 1 + |objective|. > 0.
-  double alternating_tolerance = 1e-4;
+  double alternating_tolerance = 1e-3;
+  /// Barrier gap tolerance of each alternating step (the larger of this and
+  /// barrier.gap_tolerance): coarser steps are cheaper and the next step starts from them. > 0.
+  double alternating_gap_tolerance = 1e-5;
   /// Number of seeded random starts tried after the others (perturbed BRL gain, random P).
   int random_starts = 2;
   /// Seed of the random starts.

@@ -15,6 +15,7 @@
 /// of −G_k − t I, so it is also an exactly consistent start for the NLP of the same LmiProblem.
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -60,7 +61,14 @@ struct LmiBarrierSummary {
 /// −G_k(x0) − t_min I ≻ 0 must hold. On return *x is the final point (x0's modelling variables
 /// if the start was infeasible), with t and the slack factors set consistently. Throws
 /// std::invalid_argument if a block is not affine, for bad options or sizes.
+///
+/// margin_weights (may be null; max-margin mode only): one positive vector per inequality, of its
+/// size; the margin is then measured as G_k ≺ −t diag(w_k) instead of −t I. With w_k = |diag
+/// G_k| of a previous point this maximises the Jacobi-scaled margin that the certificate tests
+/// (certificate.h), which matters when the blocks differ in size by orders of magnitude. The
+/// returned x then has its NLP margin and slacks set for t · min_k min(w_k).
 LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const Eigen::VectorXd& x0,
-                                  const LmiBarrierOptions& options, Eigen::VectorXd* x);
+                                  const LmiBarrierOptions& options, Eigen::VectorXd* x,
+                                  const std::vector<Eigen::VectorXd>* margin_weights = nullptr);
 
 }  // namespace tausynth::synth

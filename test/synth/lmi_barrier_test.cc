@@ -1,0 +1,97 @@
+// The barrier method of lmi_barrier.h on small LMIs with known optima.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tausynth/synth/lmi_barrier.h"
+
+namespace tausynth::synth {
+namespace {
+
+// max t s.t. x − 1 ≺ −t, −x ≺ −t: t* = 1/2 at x = 1/2.
+TEST(LmiBarrier, ScalarIntervalMidpoint) {
+  LmiProblem lmi;
+  const MatrixVariable x = lmi.variables().AddScalar("x", -INFINITY, INFINITY);
+  PolyMatrix g1(1, 1), g2(1, 1);
+  g1(0, 0) = Polynomial::Variable(x.offset) - Polynomial(1.0);
+  g2(0, 0) = Polynomial::Variable(x.offset, -1.0);
+  lmi.AddInequality("x<1", g1);
+  lmi.AddInequality("x>0", g2);
+  lmi.MaximizeMargin();
+  lmi.Transcribe();
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
+  x0[x.offset] = 7.0;  // infeasible for the LMIs: the margin starts negative, which is fine
+  Eigen::VectorXd sol;
+  const LmiBarrierSummary s = SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &sol);
+  ASSERT_TRUE(s.IsUsable()) << s.BriefReport();
+  EXPECT_NEAR(sol[x.offset], 0.5, 1e-6);
+  EXPECT_NEAR(lmi.Margin(sol), 0.5, 1e-6);
+  // The slacks are consistent: every NLP equality holds at the returned point.
+  Eigen::VectorXd g(lmi.nlp().num_constraints());
+  lmi.nlp().Constraints(sol.data(), g.data());
+  EXPECT_LT(g.cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// max t s.t. M − x I ≺ −t I and x ≤ 3 (a 1×1 block through a scalar constraint): t* = 3 −
+// λ_max(M), an eigenvalue problem solved independently by Eigen.
+TEST(LmiBarrier, EigenvalueBoundAgreesWithEigen) {
+  Eigen::MatrixXd M(3, 3);
+  M << 2.0, 0.5, -0.3, 0.5, 1.0, 0.2, -0.3, 0.2, -1.0;
+  LmiProblem lmi;
+  const MatrixVariable x = lmi.variables().AddScalar("x", -INFINITY, INFINITY);
+  PolyMatrix X(3, 3);
+  for (int i = 0; i < 3; ++i) X(i, i) = Polynomial::Variable(x.offset);
+  lmi.AddInequality("M-xI", PolyMatrix::Constant(M) - X);
+  lmi.AddScalarConstraint("x<=3", Polynomial::Variable(x.offset), -INFINITY, 3.0);
+  lmi.MaximizeMargin();
+  lmi.Transcribe();
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
+  Eigen::VectorXd sol;
+  const LmiBarrierSummary s = SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &sol);
+  ASSERT_TRUE(s.IsUsable()) << s.BriefReport();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
+  EXPECT_NEAR(lmi.Margin(sol), 3.0 - es.eigenvalues().maxCoeff(), 1e-6);
+  EXPECT_NEAR(sol[x.offset], 3.0, 1e-6);
+}
+
+// Min mode: min x s.t. M − x I ≺ −t_min I gives x* = λ_max(M) + t_min.
+TEST(LmiBarrier, MinModeFindsTheEigenvalue) {
+  Eigen::MatrixXd M(2, 2);
+  M << 1.0, 2.0, 2.0, -1.0;
+  LmiProblem lmi;
+  const MatrixVariable x = lmi.variables().AddScalar("x", -INFINITY, INFINITY);
+  PolyMatrix X(2, 2);
+  for (int i = 0; i < 2; ++i) X(i, i) = Polynomial::Variable(x.offset);
+  lmi.AddInequality("M-xI", PolyMatrix::Constant(M) - X);
+  lmi.Minimize(Polynomial::Variable(x.offset), 1e-3);
+  lmi.Transcribe();
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
+  x0[x.offset] = 10.0;  // strictly feasible
+  Eigen::VectorXd sol;
+  const LmiBarrierSummary s = SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &sol);
+  ASSERT_TRUE(s.IsUsable()) << s.BriefReport();
+  EXPECT_NEAR(sol[x.offset], std::sqrt(5.0) + 1e-3, 1e-6);
+  // An infeasible start is a status, not a throw.
+  x0[x.offset] = 0.0;
+  const LmiBarrierSummary bad = SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &sol);
+  EXPECT_EQ(bad.termination, NlpTermination::kLocallyInfeasible);
+  EXPECT_EQ(sol[x.offset], 0.0);
+}
+
+TEST(LmiBarrier, InvalidOptionsAndNonAffineBlocksThrow) {
+  LmiBarrierOptions o;
+  o.weight_growth = 1.0;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  LmiProblem lmi;
+  const MatrixVariable p = lmi.variables().AddPositiveDefinite("P", 1);  // P = c², not affine
+  lmi.AddInequality("-P", -lmi.variables().Expression(p));
+  lmi.MaximizeMargin();
+  lmi.Transcribe();
+  Eigen::VectorXd x0 = Eigen::VectorXd::Ones(lmi.variables().size()), sol;
+  EXPECT_THROW(SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &sol), std::invalid_argument);
+  EXPECT_THROW(SolveLmiBarrier(lmi, x0, o, &sol), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tausynth::synth
