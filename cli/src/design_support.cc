@@ -74,7 +74,10 @@ nlohmann::json DesignToJson(const synth::DesignResult& r) {
                              {"relative", NumberOrNull(r.checks.empty() ? NAN : -worst_rel)}};
   j["gain_consistency"] = NumberOrNull(r.gain_consistency);
   j["certificate_message"] = r.certificate_message;
-  j["solver"] = {{"termination", synth::ToString(r.summary.termination)},
+  const bool barrier = r.summary.barrier_newton_steps > 0;
+  j["solver"] = {{"backend", barrier ? "barrier" : "ipopt"},
+                 {"barrier_newton_steps", r.summary.barrier_newton_steps},
+                 {"termination", synth::ToString(r.summary.termination)},
                  {"message", r.summary.message},
                  {"ipopt_status", r.summary.ipopt_status},
                  {"ipopt_iterations", r.summary.ipopt_iterations},

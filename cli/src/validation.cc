@@ -1,5 +1,6 @@
 #include "validation.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "output.h"
@@ -64,9 +65,15 @@ GainValidation ValidateGain(const PlantConfig& plant, const Eigen::MatrixXd& K, 
   }
   sim::SimulatorOptions so;
   so.duration_s = options.bump_duration_s;
+  // A fixed-step RK4 needs h |λ| well inside its stability region: a high-gain loop (e.g. a BRL
+  // design at its minimal γ) has poles far beyond 1/(1 ms), so the step follows the fastest scale.
+  const double fastest = std::max({(g.A + g.B2 * K).eigenvalues().cwiseAbs().maxCoeff(),
+                                   g.A.eigenvalues().cwiseAbs().maxCoeff(), (g.B2 * K).norm()});
+  so.dt_s = std::min(so.dt_s, 0.5 / std::max(fastest, 1e-12));
+  so.dt_s = std::max(so.dt_s, options.bump_duration_s / 2e7);  // at most 2e7 steps
+  so.output_stride = std::max(1, static_cast<int>(std::lround(1e-3 / so.dt_s)));
   so.store_outputs = false;
   so.store_states = true;
-  so.output_stride = 10;
   const sim::SimulationResult r = sim::Simulate(g, plant.physical, K, tau_bar_s, w, so);
   if (r.IsUsable() && r.x.cols() > 4) {
     // Bounded and decaying: the state norm over the last fifth of the run is below its peak.
