@@ -85,11 +85,19 @@ nlohmann::json FinishBracket(const Config& config, const SearchRequest& req, con
 
 nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
   const synth::Plant plant = ToSynthPlant(config.plant);
-  const synth::DesignOptions opts = MakeDesignOptions(config, req.solver);
+  const synth::DesignOptions full = MakeDesignOptions(config, req.solver);
+  // Once a certified design exists, probes start from it alone (a continuation in tau_bar); the
+  // full multi-start (seed gains, BRL, random starts) is spent where it can move the bracket: on
+  // the first probes and on the far end of each converged bracket.
+  synth::DesignOptions warm_only = full;
+  warm_only.seed_gains.clear();
+  warm_only.brl_seed = false;
+  warm_only.random_starts = 0;
   ProbeLog log;
   auto progress = ProgressPrinter("search tau_bar (solves)", req.quiet);
   int calls = 0;
-  const synth::BracketOracle oracle = [&](double tau_bar) {
+  bool use_full = false;
+  auto solve = [&](double tau_bar, const synth::DesignOptions& opts) {
     const synth::DesignResult* warm = log.best ? log.best.get() : nullptr;
     auto r = std::make_shared<synth::DesignResult>(Solve(plant, req, opts, req.gamma, tau_bar, warm));
     log.ipopt_solves += r->summary.solves;
@@ -100,6 +108,10 @@ nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
     if (!req.quiet)
       std::fprintf(stderr, "  tau_bar = %s: %s (margin %.3g)\n", Ms(tau_bar, 3).c_str(),
                    r->certified ? "certified" : "not certified", MarginForSearch(*r));
+    return r;
+  };
+  const synth::BracketOracle oracle = [&](double tau_bar) {
+    auto r = solve(tau_bar, (log.best && !use_full) ? warm_only : full);
     return synth::BracketProbe{r->certified, MarginForSearch(*r)};
   };
   synth::BracketSearchOptions bo;
@@ -108,7 +120,28 @@ nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
   bo.limit = 10.0;
   bo.abs_tol = req.tol_s;
   bo.algorithm = req.algorithm;
-  const synth::BracketSearchSummary s = synth::BracketSearch(oracle, synth::BracketGoal::kLargest, bo);
+  synth::BracketSearchSummary s = synth::BracketSearch(oracle, synth::BracketGoal::kLargest, bo);
+  int total_probes = s.solves;
+  double total_wall = s.wall_s;
+  std::vector<synth::BracketSearchSummary::Probe> all = s.probes;
+  // Push the good end: the full multi-start at the far end; if that certifies, search on from it.
+  for (int round = 0; round < 3 && s.termination == synth::BracketTermination::kConverged && s.has_bound; ++round) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = solve(s.not_found_beyond, full);
+    total_probes += 1;
+    all.push_back({s.not_found_beyond, synth::BracketProbe{r->certified, MarginForSearch(*r)}});
+    total_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!r->certified) break;
+    bo.good = s.not_found_beyond;
+    bo.bad = s.not_found_beyond * 1.25;
+    s = synth::BracketSearch(oracle, synth::BracketGoal::kLargest, bo);
+    total_probes += s.solves;
+    total_wall += s.wall_s;
+    all.insert(all.end(), s.probes.begin(), s.probes.end());
+  }
+  s.solves = total_probes;
+  s.wall_s = total_wall;
+  s.probes = all;
   nlohmann::json j = FinishBracket(config, req, "tau_bar", s, log);
   j["gamma"] = req.gamma;
   return j;
