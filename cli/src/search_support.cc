@@ -35,8 +35,8 @@ double MarginForSearch(const synth::DesignResult& r) {
 }
 
 nlohmann::json Conservatism(const nlohmann::json& design) {
+  if (!design.contains("validation") || design["validation"].is_null()) return nullptr;
   const auto& v = design["validation"];
-  if (v.is_null()) return nullptr;
   nlohmann::json c;
   const double tau_bar = design["tau_bar_s"].is_null() ? NAN : design["tau_bar_s"].get<double>();
   const double gamma = design["gamma"].is_null() ? NAN : design["gamma"].get<double>();
@@ -225,7 +225,7 @@ nlohmann::json Frontier(const Config& config, const SearchRequest& req) {
     if (req.validate && r.certified) AttachValidation(config, r, &d);
     nlohmann::json pt = {{"tau_bar_s", tau}, {"gamma_min", NumberOrNull(r.gamma)}, {"certified", r.certified},
                          {"method", synth::ToString(r.method)}};
-    pt["conservatism"] = d.contains("validation") ? Conservatism(d) : nlohmann::json(nullptr);
+    pt["conservatism"] = Conservatism(d);
     pt["design"] = d;
     points.push_back(pt);
     if (r.certified) {
