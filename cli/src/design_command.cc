@@ -26,17 +26,6 @@ struct DesignCommandOptions {
   bool no_validate = false;
 };
 
-void AddSolverFlags(CLI::App* sub, SolverFlags* f, bool* no_paper_seeds) {
-  sub->add_option("--max-iter", f->max_iterations, "Ipopt iteration limit per solve (default 300)");
-  sub->add_option("--random-starts", f->random_starts, "seeded random starts after the BRL and paper seeds (default 2)");
-  sub->add_option("--seed", f->seed, "seed of the random starts (default 1)");
-  sub->add_flag("--no-paper-seeds", *no_paper_seeds, "do not start from the published gains (quarter car)");
-  sub->add_option("--ipopt-print-level", f->print_level, "Ipopt's own output, 0-12 (default 0)");
-  sub->add_option("--solver", f->solver,
-                  "barrier (default: LMI log-barrier Newton, Theorem 1 by alternating convex steps) or ipopt\n"
-                  "(the NLP over Cholesky/slack factors of DESIGN.md)");
-}
-
 int RunDesign(DesignCommandOptions o) {
   const Config config = LoadConfigOrDefault(o.common.config_path);
   const std::string method = !o.method.empty() ? o.method : config.design.method;

@@ -5,6 +5,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
+
 #include "errors.h"
 #include "output.h"
 
@@ -46,6 +48,17 @@ synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& 
   }
   if (config.gain && config.gain->rows() == config.plant.dynamics.m()) o.seed_gains.push_back(*config.gain);
   return o;
+}
+
+void AddSolverFlags(CLI::App* sub, SolverFlags* f, bool* no_paper_seeds) {
+  sub->add_option("--max-iter", f->max_iterations, "iteration limit per solve (default 300)");
+  sub->add_option("--random-starts", f->random_starts, "seeded random starts after the BRL and paper seeds (default 2)");
+  sub->add_option("--seed", f->seed, "seed of the random starts (default 1)");
+  sub->add_flag("--no-paper-seeds", *no_paper_seeds, "do not start from the published gains (quarter car)");
+  sub->add_option("--ipopt-print-level", f->print_level, "Ipopt's own output, 0-12 (default 0)");
+  sub->add_option("--solver", f->solver,
+                  "barrier (default: LMI log-barrier Newton, Theorem 1 by alternating convex steps) or ipopt\n"
+                  "(the NLP over Cholesky/slack factors of DESIGN.md)");
 }
 
 nlohmann::json DesignToJson(const synth::DesignResult& r) {

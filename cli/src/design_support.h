@@ -11,6 +11,10 @@
 #include "tausynth/synth/design.h"
 #include "validation.h"
 
+namespace CLI {
+class App;
+}
+
 namespace tausynth::cli {
 
 /// The generalised plant of Eq. (4) from the config: A, B1, B2, and z = C1 x + D12 u(t − τ).
@@ -29,6 +33,9 @@ struct SolverFlags {
   std::string solver = "barrier";
 };
 synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& flags);
+/// The solver flags shared by design, search and sweep (--max-iter, --random-starts, --seed,
+/// --no-paper-seeds, --ipopt-print-level, --solver).
+void AddSolverFlags(CLI::App* sub, SolverFlags* flags, bool* no_paper_seeds);
 
 /// The design's JSON object (no envelope). Validation is added by the caller.
 nlohmann::json DesignToJson(const synth::DesignResult& r);

@@ -102,11 +102,7 @@ void AddSearchCommand(CLI::App& app, CommandRunner* run) {
   sub->add_option("--rel-tol", o->rel_tol, "relative bracket width for gamma (default 1e-3)");
   sub->add_option("--algorithm", o->algorithm, "nlopt (default) or bisection (the baseline)");
   sub->add_option("--csv", o->csv_path, "frontier: also write CSV here");
-  sub->add_option("--max-iter", o->solver.max_iterations, "Ipopt iteration limit per solve (default 300)");
-  sub->add_option("--random-starts", o->solver.random_starts, "seeded random starts per probe (default 2)");
-  sub->add_option("--seed", o->solver.seed, "seed of the random starts (default 1)");
-  sub->add_option("--solver", o->solver.solver, "barrier (default) or ipopt");
-  sub->add_flag("--no-paper-seeds", o->no_paper_seeds, "do not start from the published gains");
+  AddSolverFlags(sub, &o->solver, &o->no_paper_seeds);
   sub->callback([run, o]() { *run = [o]() { return RunSearch(*o); }; });
 }
 

@@ -125,11 +125,7 @@ void AddSweepCommand(CLI::App& app, CommandRunner* run) {
   sub->add_option("--shard", o->shard, "I/N: run the points with index % N == I (default 0/1)");
   sub->add_flag("--no-validate", o->no_validate, "skip the simulator validation of each point");
   sub->add_flag("--require-all", o->require_all, "exit 1 unless every point is certified");
-  sub->add_option("--max-iter", o->solver.max_iterations, "Ipopt iteration limit per solve (default 300)");
-  sub->add_option("--random-starts", o->solver.random_starts, "seeded random starts per point (default 2)");
-  sub->add_option("--seed", o->solver.seed, "seed of the random starts (default 1)");
-  sub->add_option("--solver", o->solver.solver, "barrier (default) or ipopt");
-  sub->add_flag("--no-paper-seeds", o->no_paper_seeds, "do not start from the published gains");
+  AddSolverFlags(sub, &o->solver, &o->no_paper_seeds);
   sub->callback([run, o]() { *run = [o]() { return RunSweep(*o); }; });
 }
 

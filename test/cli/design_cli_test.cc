@@ -1,7 +1,9 @@
 // design -> design.json -> check, end to end; and trouble as a clean status.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <vector>
 #include <fstream>
 #include <string>
 
@@ -65,6 +67,29 @@ TEST(DesignCli, InfeasibleGammaIsNotCertified) {
   const std::string out = ::testing::TempDir() + "tausynth_lowgamma.json";
   ASSERT_EQ(Exec("design -c " + kSrc + "/data/quarter_car.toml --method brl --gamma 4 -q -o " + out), 1);
   EXPECT_FALSE(Read(out)["certified"].get<bool>());
+}
+
+TEST(DesignCli, SweepShardsCoverTheGridAndPassTheCheck) {
+  // Two shards of the 3 x 2 grid of data/examples/sweep.toml: together every point once.
+  const std::string dir = ::testing::TempDir();
+  const std::string a = dir + "tausynth_sweep_0.jsonl", b = dir + "tausynth_sweep_1.jsonl";
+  const std::string cfg = kSrc + "/data/examples/sweep.toml";
+  ASSERT_EQ(Exec("sweep -c " + cfg + " --shard 0/2 --no-validate -q -o " + a), 0);
+  ASSERT_EQ(Exec("sweep -c " + cfg + " --shard 1/2 --no-validate -q -o " + b), 0);
+  std::vector<int> seen;
+  for (const std::string& f : {a, b}) {
+    std::ifstream in(f);
+    for (std::string line; std::getline(in, line);) {
+      const nlohmann::json j = nlohmann::json::parse(line);
+      seen.push_back(j["index"].get<int>());
+      EXPECT_TRUE(j.contains("certified") && j.contains("K") && j.contains("certificate"));
+    }
+    // Every certified point re-verifies from its stored matrices.
+    EXPECT_EQ(Exec("check " + f + " -c " + cfg + " -q"), 0) << f;
+  }
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(Exec("sweep -c " + cfg + " --shard 2/2 -q"), 2);  // bad shard: usage error
 }
 
 }  // namespace
