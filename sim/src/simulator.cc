@@ -376,6 +376,23 @@ class Integrator {
     g.noalias() = B1_ * wbuf_;
   }
 
+  // B1 w at the half step and the end of step k into ch_, cb_. With samples, *i0 is the column of
+  // t_k on entry and of t_{k+1} on return (a running index: no division in the hot loop).
+  void ForcingOfStep(long k, long* i0) {
+    if (sampled_) {
+      long i1 = *i0 + stride_;
+      if (periodic_ && i1 >= S_) i1 -= S_;
+      long i2 = i1 + stride_;
+      if (periodic_ && i2 >= S_) i2 -= S_;
+      ch_ = G_.col(i1);
+      cb_ = G_.col(i2);
+      *i0 = i2;
+    } else {
+      ForcingAtHalf(2 * k + 1, ch_);
+      ForcingAtHalf(2 * k + 2, cb_);
+    }
+  }
+
   // B1 w at any t >= 0.
   void ForcingAt(double t, Vec& g) {
     const double pos = t / h2_;
@@ -578,7 +595,7 @@ class Integrator {
   // τ >= dt, no breakpoint in the step or in the history it reads.
   bool RunFast(long* kio) {
     long k = *kio;
-    long i0 = 0, i1 = 0, i2 = 0;  // sample columns of t_k, t_k + dt/2, t_{k+1}
+    long i0 = 0;  // sample column of t_k
     if (sampled_) {
       i0 = 2 * k * stride_;
       if (periodic_) i0 %= S_;
@@ -592,18 +609,7 @@ class Integrator {
       const long e0 = (j0 + 1) & mask_, e1 = (j0 + 2) & mask_;
       udh_ = wh[0] * ringU_.col(a0) + wh[1] * ringDU_.col(a0) + wh[2] * ringU_.col(a1) + wh[3] * ringDU_.col(a1);
       udb_ = we[0] * ringU_.col(e0) + we[1] * ringDU_.col(e0) + we[2] * ringU_.col(e1) + we[3] * ringDU_.col(e1);
-      if (sampled_) {
-        i1 = i0 + stride_;
-        if (periodic_ && i1 >= S_) i1 -= S_;
-        i2 = i1 + stride_;
-        if (periodic_ && i2 >= S_) i2 -= S_;
-        ch_ = G_.col(i1);
-        cb_ = G_.col(i2);
-        i0 = i2;
-      } else {
-        ForcingAtHalf(2 * k + 1, ch_);
-        ForcingAtHalf(2 * k + 2, cb_);
-      }
+      ForcingOfStep(k, &i0);
       ch_.noalias() += B2_ * udh_;
       cb_.noalias() += B2_ * udb_;
       RkStages(dt_);
@@ -627,21 +633,10 @@ class Integrator {
     long k = *kio;
     const AMat A_save = A_;
     A_ = Acl_;
-    long i0 = 0, i1 = 0, i2 = 0;
+    long i0 = 0;
     bool ok = true;
     for (; k < N_; ++k) {
-      if (sampled_) {
-        i1 = i0 + stride_;
-        if (periodic_ && i1 >= S_) i1 -= S_;
-        i2 = i1 + stride_;
-        if (periodic_ && i2 >= S_) i2 -= S_;
-        ch_ = G_.col(i1);
-        cb_ = G_.col(i2);
-        i0 = i2;
-      } else {
-        ForcingAtHalf(2 * k + 1, ch_);
-        ForcingAtHalf(2 * k + 2, cb_);
-      }
+      ForcingOfStep(k, &i0);
       RkStages(dt_);
       x_ = xb_;
       f_ = fb_;

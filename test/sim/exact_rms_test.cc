@@ -2,6 +2,7 @@
 // first-order loop, agreement with long simulations (time vs frequency domain), independence of
 // the phases, scaling, the open-loop variant, channels.
 
+#include "paper_gains.h"
 #include "tausynth/sim/exact_rms.h"
 
 #include <cmath>
@@ -15,11 +16,7 @@
 namespace tausynth::sim {
 namespace {
 
-Eigen::MatrixXd ControllerI() {
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;
-  return K;
-}
+using test::ControllerI;
 
 TEST(ExactRms, FirstOrderClosedForm) {
   // ẋ = a x + b w, y = x, no control: |H(jω)|² = b² / (ω² + a²).

@@ -2,6 +2,7 @@
 // lag), against the steady state for long T, against the seeded Monte Carlo at the same T, and
 // with T = l/v0 = 5 s against the printed Tables 1–3.
 
+#include "paper_gains.h"
 #include "tausynth/sim/finite_horizon_rms.h"
 
 #include <cmath>
@@ -18,11 +19,7 @@
 namespace tausynth::sim {
 namespace {
 
-Eigen::MatrixXd ControllerI() {
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;  // Section 5: K = 1e4 x [-0.3292 -0.6361 -1.0125 -0.0020]
-  return K;
-}
+using test::ControllerI;
 
 std::string PrintedPath() { return std::string(TAUSYNTH_SOURCE_DIR) + "/data/paper/tables.csv"; }
 

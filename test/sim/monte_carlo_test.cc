@@ -2,6 +2,7 @@
 // with the exact expectation (a representative subset of the tables; the whole tables are in
 // paper_tables_test), spread, progress, divergence as a status.
 
+#include "paper_gains.h"
 #include "tausynth/sim/monte_carlo.h"
 
 #include <cmath>
@@ -15,11 +16,7 @@
 namespace tausynth::sim {
 namespace {
 
-Eigen::MatrixXd ControllerI() {
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;
-  return K;
-}
+using test::ControllerI;
 
 struct QuarterCar {
   QuarterCarParams qp;

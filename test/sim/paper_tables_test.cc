@@ -2,6 +2,7 @@
 // the printed values, the full Monte Carlo (2400 runs of 100 s) against the exact expectation,
 // and the step-size check of the default dt.
 
+#include "paper_gains.h"
 #include "tausynth/sim/paper_tables.h"
 
 #include <cmath>
@@ -14,11 +15,7 @@
 namespace tausynth::sim {
 namespace {
 
-Eigen::MatrixXd ControllerI() {
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;  // Section 5: K = 1e4 x [-0.3292 -0.6361 -1.0125 -0.0020]
-  return K;
-}
+using test::ControllerI;
 
 std::string PrintedPath() { return std::string(TAUSYNTH_SOURCE_DIR) + "/data/paper/tables.csv"; }
 

@@ -2,6 +2,7 @@
 // the breakpoint treatment, τ >= dt and τ < dt), time vs frequency domain, the fixed-size and
 // dynamic code paths against each other, streaming metrics, divergence as a status.
 
+#include "paper_gains.h"
 #include "tausynth/sim/simulator.h"
 
 #include <cmath>
@@ -17,16 +18,8 @@
 namespace tausynth::sim {
 namespace {
 
-Eigen::MatrixXd ControllerI() {
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;  // N/m, N/m, N s/m, N s/m (Section 5)
-  return K;
-}
-Eigen::MatrixXd ControllerII() {
-  Eigen::MatrixXd K(1, 4);
-  K << -89220, -1447, -36650, 1491;
-  return K;
-}
+using test::ControllerI;
+using test::ControllerII;
 
 // Scalar test loop ẋ = −x + u(t − τ) + w, u = −5 x: the zero history makes ẋ jump at t = 0, so
 // an untreated step across τ or 2τ loses RK4's order.
