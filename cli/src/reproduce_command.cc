@@ -269,14 +269,15 @@ int RunReproduce(const ReproduceOptions& o) {
     s1.update(SearchMaxTauBar(config, req));
     rep.Json("search_max_tau_bar.json", s1);
     md << "- Largest tau_bar certified by Theorem 1 at gamma = 11: " << Ms(Num(s1["best_certified"]), 2)
-       << " (not found beyond " << Ms(Num(s1["not_found_beyond"]), 2) << "; paper: 26 ms), " << s1["solves"].get<int>()
-       << " probes, " << Num(s1["wall_s"]) << " s.\n";
+       << " (not found beyond " << Ms(Num(s1["not_found_beyond"]), 2) << "; paper: 26 ms), " << s1["probe_count"].get<int>()
+       << " probes, " << s1["solves"].get<int>() << " NLP solves, " << Num(s1["wall_s"]) << " s.\n";
     rep.Step("smallest certified gamma at tau_bar = 26 ms");
     nlohmann::json s2 = Envelope("search", config, {1});
     s2.update(SearchMinGamma(config, req));
     rep.Json("search_min_gamma.json", s2);
     md << "- Smallest gamma certified by Theorem 1 at tau_bar = 26 ms: " << Num(s2["best_certified"]) << " (not found below "
-       << Num(s2["not_found_beyond"]) << "; paper: 11), " << s2["solves"].get<int>() << " probes, " << Num(s2["wall_s"]) << " s.\n";
+       << Num(s2["not_found_beyond"]) << "; paper: 11), " << s2["probe_count"].get<int>() << " probes, "
+       << s2["solves"].get<int>() << " NLP solves, " << Num(s2["wall_s"]) << " s.\n";
     rep.Step("largest tau_bar certified for the published Controller I gain");
     SearchRequest fixed = req;
     fixed.K = K1;

@@ -76,7 +76,8 @@ void AddSearchCommand(CLI::App& app, CommandRunner* run) {
   auto o = std::make_shared<SearchCommandOptions>();
   CLI::App* sub = app.add_subcommand("search",
       "Largest certified tau_bar, smallest gamma, gamma-tau_bar frontier\n"
-      "Outer searches driven by NLopt (COBYLA on the NLP's margin, closed by safeguarded bisection):\n"
+      "Outer searches driven by NLopt (COBYLA on the certificate's margin, finished by Brent's\n"
+      "method), each probe warm-started from the nearest certified design:\n"
       "  --max-tau-bar --gamma G   largest tau_bar certified by Theorem 1 (to --tol, default 0.1 ms)\n"
       "  --min-gamma --tau-bar T   smallest certified gamma (to --rel-tol, default 0.1 %)\n"
       "  --frontier                gamma_min(tau_bar) at --points points on [0, --tau-bar-max]\n"
@@ -86,6 +87,8 @@ void AddSearchCommand(CLI::App& app, CommandRunner* run) {
       "gains, seeded random starts) pushes the good end. --fixed-gain analyses a given K instead\n"
       "(an LMI: a true bracket for that gain). Every certified design is validated in sim (exact\n"
       "delay margin, true H-inf norm over [0, tau_bar]) with the conservatism ratios.\n"
+      "--algorithm bisection is the baseline: bisection with independent probes (full multi-start,\n"
+      "no warm start). 'solves' counts NLP solves (one per start), 'probe_count' the probes.\n"
       "Example: tausynth search -c data/quarter_car.toml --max-tau-bar --gamma 11 --json");
   AddCommonOptions(sub, &o->common, false);
   sub->add_flag("--max-tau-bar", o->max_tau_bar, "search the largest certified tau_bar at --gamma");
@@ -100,7 +103,7 @@ void AddSearchCommand(CLI::App& app, CommandRunner* run) {
   sub->add_option("--points", o->points, "frontier points including tau_bar = 0 (default 20)");
   sub->add_option("--tol", o->tol_s, "bracket width for tau_bar, s (default 1e-4)");
   sub->add_option("--rel-tol", o->rel_tol, "relative bracket width for gamma (default 1e-3)");
-  sub->add_option("--algorithm", o->algorithm, "nlopt (default) or bisection (the baseline)");
+  sub->add_option("--algorithm", o->algorithm, "nlopt (default) or bisection (the baseline: independent probes)");
   sub->add_option("--csv", o->csv_path, "frontier: also write CSV here");
   AddSolverFlags(sub, &o->solver, &o->no_paper_seeds);
   sub->callback([run, o]() { *run = [o]() { return RunSearch(*o); }; });

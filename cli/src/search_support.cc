@@ -26,9 +26,20 @@ synth::DesignResult Solve(const synth::Plant& plant, const SearchRequest& req, c
 struct ProbeLog {
   std::shared_ptr<synth::DesignResult> best;  // certified, furthest toward the goal
   std::shared_ptr<synth::DesignResult> last;
-  int ipopt_solves = 0;
+  int nlp_solves = 0;     // NLP / convex solves over all probes (one per start)
+  long newton_steps = 0;  // barrier Newton steps over all probes
+
+  void Count(const synth::DesignResult& r) {
+    nlp_solves += r.summary.solves;
+    newton_steps += r.summary.barrier_newton_steps;
+  }
 };
 
+// The margin the search steers by: the NLP's relative margin t, which varies smoothly with τ̄
+// and γ on both sides of the edge (the certificate's scaled eigenvalues do not: at an
+// infeasible point the matrices derived for (7), (8) jump by orders of magnitude). Where the
+// certificate's strictness makes t > 0 points uncertified, the search shifts its target
+// (bracket_search.h).
 double MarginForSearch(const synth::DesignResult& r) {
   const double m = r.margin.relative;
   return std::isfinite(m) ? m : -1.0;
@@ -62,8 +73,9 @@ nlohmann::json FinishBracket(const Config& config, const SearchRequest& req, con
   j["message"] = s.message;
   j["algorithm"] = synth::ToString(req.algorithm);
   j["nlopt_result"] = s.nlopt_result;
-  j["solves"] = s.solves;
-  j["ipopt_solves"] = log.ipopt_solves;
+  j["solves"] = log.nlp_solves;
+  j["probe_count"] = s.solves;
+  j["newton_steps"] = log.newton_steps;
   j["wall_s"] = s.wall_s;
   nlohmann::json probes = nlohmann::json::array();
   for (const auto& p : s.probes)
@@ -86,9 +98,12 @@ nlohmann::json FinishBracket(const Config& config, const SearchRequest& req, con
 nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
   const synth::Plant plant = ToSynthPlant(config.plant);
   const synth::DesignOptions full = MakeDesignOptions(config, req.solver);
-  // Once a certified design exists, probes start from it alone (a continuation in tau_bar); the
-  // full multi-start (seed gains, BRL, random starts) is spent where it can move the bracket: on
-  // the first probes and on the far end of each converged bracket.
+  // kNlopt: once a certified design exists, probes start from it alone (a continuation in
+  // tau_bar); the full multi-start (seed gains, BRL, random starts) is spent where it can move
+  // the bracket: on the first probes and on the far end of each converged bracket.
+  // kBisection, the baseline: every probe is an independent design with the full multi-start,
+  // as a loop over `tausynth design` would be.
+  const bool cold = req.algorithm == synth::BracketAlgorithm::kBisection;
   synth::DesignOptions warm_only = full;
   warm_only.seed_gains.clear();
   warm_only.brl_seed = false;
@@ -96,11 +111,10 @@ nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
   ProbeLog log;
   auto progress = ProgressPrinter("search tau_bar (solves)", req.quiet);
   int calls = 0;
-  bool use_full = false;
-  auto solve = [&](double tau_bar, const synth::DesignOptions& opts) {
-    const synth::DesignResult* warm = log.best ? log.best.get() : nullptr;
+  auto solve = [&](double tau_bar, const synth::DesignOptions& opts, bool use_warm) {
+    const synth::DesignResult* warm = (log.best && use_warm) ? log.best.get() : nullptr;
     auto r = std::make_shared<synth::DesignResult>(Solve(plant, req, opts, req.gamma, tau_bar, warm));
-    log.ipopt_solves += r->summary.solves;
+    log.Count(*r);
     log.last = r;
     if (r->certified && (!log.best || tau_bar > log.best->tau_bar_s)) log.best = r;
     ++calls;
@@ -111,7 +125,7 @@ nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
     return r;
   };
   const synth::BracketOracle oracle = [&](double tau_bar) {
-    auto r = solve(tau_bar, (log.best && !use_full) ? warm_only : full);
+    auto r = solve(tau_bar, (cold || !log.best) ? full : warm_only, !cold);
     return synth::BracketProbe{r->certified, MarginForSearch(*r)};
   };
   synth::BracketSearchOptions bo;
@@ -125,15 +139,20 @@ nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
   double total_wall = s.wall_s;
   std::vector<synth::BracketSearchSummary::Probe> all = s.probes;
   // Push the good end: the full multi-start at the far end; if that certifies, search on from it.
-  for (int round = 0; round < 3 && s.termination == synth::BracketTermination::kConverged && s.has_bound; ++round) {
+  for (int round = 0; !cold && round < 3 && s.termination == synth::BracketTermination::kConverged && s.has_bound;
+       ++round) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = solve(s.not_found_beyond, full);
+    const auto r = solve(s.not_found_beyond, full, true);
     total_probes += 1;
     all.push_back({s.not_found_beyond, synth::BracketProbe{r->certified, MarginForSearch(*r)}});
     total_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!r->certified) break;
+    // Continue from it: its design is now the warm start, and the bracket reopens just above
+    // (twice the old width; extended geometrically while certified).
+    const double width = s.Width();
     bo.good = s.not_found_beyond;
-    bo.bad = s.not_found_beyond * 1.25;
+    bo.good_known_margin = MarginForSearch(*r);
+    bo.bad = s.not_found_beyond + std::max(2.0 * bo.abs_tol, 2.0 * width);
     s = synth::BracketSearch(oracle, synth::BracketGoal::kLargest, bo);
     total_probes += s.solves;
     total_wall += s.wall_s;
@@ -155,14 +174,16 @@ nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req) {
   const synth::DesignResult first =
       req.K ? synth::AnalyzeFixedGainMinGamma(plant, *req.K, req.tau_bar_s, opts)
             : synth::DesignMinGamma(plant, synth::Method::kTheorem1, req.tau_bar_s, opts);
-  log.ipopt_solves += first.summary.solves;
+  log.Count(first);
   if (first.certified) log.best = std::make_shared<synth::DesignResult>(first);
   double g0 = std::isfinite(first.gamma) && first.gamma > 0 ? first.gamma : 100.0;
   if (!req.quiet) std::fprintf(stderr, "search gamma: min-gamma NLP gives %.6g (%s)\n", g0, first.certified ? "certified" : "not certified");
+  // kBisection, the baseline: independent probes (no warm start), as for tau_bar.
+  const bool cold = req.algorithm == synth::BracketAlgorithm::kBisection;
   const synth::BracketOracle oracle = [&](double gamma) {
-    const synth::DesignResult* warm = log.best ? log.best.get() : &first;
+    const synth::DesignResult* warm = cold ? nullptr : log.best ? log.best.get() : &first;
     auto r = std::make_shared<synth::DesignResult>(Solve(plant, req, opts, gamma, req.tau_bar_s, warm));
-    log.ipopt_solves += r->summary.solves;
+    log.Count(*r);
     if (r->certified && (!log.best || gamma < log.best->gamma)) log.best = r;
     if (!req.quiet)
       std::fprintf(stderr, "  gamma = %.6g: %s (margin %.3g)\n", gamma, r->certified ? "certified" : "not certified",
@@ -281,11 +302,11 @@ void PrintSearch(const nlohmann::json& j) {
     if (v.is_null()) return std::string("none");
     return tau ? Ms(v.get<double>(), 3) : std::to_string(v.get<double>());
   };
-  std::printf("%s (%s, %s): best certified %s, not found beyond %s; %s, %d probes (%d Ipopt solves), %.2f s\n",
+  std::printf("%s (%s, %s): best certified %s, not found beyond %s; %s, %d probes, %d NLP solves, %.2f s\n",
               tau ? "largest tau_bar" : "smallest gamma", j["condition"].get<std::string>().c_str(),
               j["algorithm"].get<std::string>().c_str(), show(j["best_certified"]).c_str(),
-              show(j["not_found_beyond"]).c_str(), j["termination"].get<std::string>().c_str(), j["solves"].get<int>(),
-              j["ipopt_solves"].get<int>(), j["wall_s"].get<double>());
+              show(j["not_found_beyond"]).c_str(), j["termination"].get<std::string>().c_str(),
+              j["probe_count"].get<int>(), j["solves"].get<int>(), j["wall_s"].get<double>());
   if (!j["design"].is_null()) std::printf("design: %s\n", DesignBrief(j["design"]).c_str());
   if (!j["conservatism"].is_null()) {
     const auto& c = j["conservatism"];

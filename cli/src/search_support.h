@@ -29,8 +29,9 @@ struct SearchRequest {
   bool validate = true;
 };
 
-/// {"quantity": "tau_bar", "best_certified", "not_found_beyond", "design", "solves", "wall_s",
-///  "termination", "probes", "conservatism"}.
+/// {"quantity": "tau_bar", "best_certified", "not_found_beyond", "design", "solves" (NLP solves,
+///  one per start of every probe), "probe_count" (certified-or-not evaluations), "newton_steps",
+///  "wall_s", "termination", "probes", "conservatism"}.
 nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req);
 /// {"quantity": "gamma", ...}, same fields.
 nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req);

@@ -42,6 +42,9 @@ bool BracketSearchOptions::IsValid(std::string* why) const {
   if (!(abs_tol >= 0) || !(rel_tol >= 0) || (abs_tol == 0 && rel_tol == 0))
     return fail("abs_tol, rel_tol must be >= 0 and not both 0");
   if (max_solves < 2) return fail("max_solves must be >= 2");
+  if (poor_steps_limit < 1) return fail("poor_steps_limit must be >= 1");
+  if (!std::isnan(good_known_margin) && !(good_known_margin > 0.0 && std::isfinite(good_known_margin)))
+    return fail("good_known_margin must be NaN or a finite value > 0");
   return true;
 }
 
@@ -69,6 +72,7 @@ struct Search {
   const BracketSearchOptions* opt;
   BracketSearchSummary* sum;
   double good_y = 0, bad_y = 0;  // good certified, bad not
+  double good_margin = NAN, bad_margin = NAN;  // the oracle's margins there
   bool have_good = false, have_bad = false;
   nlopt_opt nl = nullptr;
 
@@ -85,19 +89,101 @@ struct Search {
     sum->solves++;
     sum->probes.push_back({x, p});
     if (p.certified) {
-      if (!have_good || y > good_y) { good_y = y; have_good = true; }
+      if (!have_good || y > good_y) { good_y = y; good_margin = p.margin; have_good = true; }
       // A certified point at or beyond the old bound (a non-monotone oracle): that bound is void.
       if (have_bad && bad_y <= good_y) have_bad = false;
     } else if (!have_bad || y < bad_y) {
       // Only a point above the best certified one bounds the bracket.
-      if (!have_good || y > good_y) { bad_y = y; have_bad = true; }
+      if (!have_good || y > good_y) { bad_y = y; bad_margin = p.margin; have_bad = true; }
     }
     return p;
+  }
+
+  // The margin level that separates certified from uncertified probes: 0, or the largest
+  // positive margin seen at an uncertified probe (the certificate is stricter than t > 0).
+  double Threshold() const {
+    double th = 0.0;
+    for (const auto& q : sum->probes)
+      if (!q.result.certified && std::isfinite(q.result.margin)) th = std::max(th, q.result.margin);
+    return th;
+  }
+  // The margin relative to the threshold, its sign forced to agree with the certificate.
+  double Shifted(const BracketProbe& p, double th) const {
+    double f = std::isfinite(p.margin) ? p.margin - th : (p.certified ? 0.0 : -1.0);
+    constexpr double kTiny = 1e-300;
+    return p.certified ? std::max(f, kTiny) : std::min(f, -kTiny);
   }
 
   double Tol() const { return opt->abs_tol + opt->rel_tol * std::abs(good_y); }
   bool Closed() const { return have_good && have_bad && (bad_y - good_y) <= Tol(); }
   bool OutOfSolves() const { return sum->solves >= opt->max_solves; }
+};
+
+// Margins of the two ends whose ratio is below this carry no information for interpolation:
+// one end is at the noise level of the other (a degenerate NLP's "−0" beyond the edge).
+constexpr double kInformative = 1e-3;
+
+// Brent's method for a zero of the margin, one probe at a time (R. P. Brent, Algorithms for
+// Minimization without Derivatives, 1973, ch. 4): b is the latest end, c the opposite end (the
+// margins of b and c differ in sign), a the previous b; d, e the last two steps.
+struct BrentState {
+  bool ready = false;
+  double a = 0, fa = 0, b = 0, fb = 0, c = 0, fc = 0, d = 0, e = 0;
+
+  bool Matches(double g, double u) const {
+    return ready && ((b == g && c == u) || (b == u && c == g));
+  }
+  void Reset(double g, double mg, double u, double mu) {
+    b = g; fb = mg; c = u; fc = mu;
+    a = c; fa = fc;
+    d = e = b - a;
+    ready = true;
+  }
+  // The next point; step is the smallest step taken.
+  double Next(double step) {
+    if (std::abs(fc) < std::abs(fb)) {  // b is the end with the smaller margin
+      a = b; b = c; c = a;
+      fa = fb; fb = fc; fc = fa;
+    }
+    const double xm = 0.5 * (c - b);
+    if (std::abs(e) >= step && std::abs(fa) > std::abs(fb)) {
+      double p, q, r;
+      const double sr = fb / fa;
+      if (a == c) {  // secant
+        p = 2.0 * xm * sr;
+        q = 1.0 - sr;
+      } else {       // inverse quadratic interpolation
+        q = fa / fc;
+        r = fb / fc;
+        p = sr * (2.0 * xm * q * (q - r) - (b - a) * (r - 1.0));
+        q = (q - 1.0) * (r - 1.0) * (sr - 1.0);
+      }
+      if (p > 0.0) q = -q; else p = -p;
+      if (2.0 * p < std::min(3.0 * xm * q - std::abs(step * q), std::abs(e * q))) {
+        e = d;
+        d = p / q;
+      } else {
+        d = xm;
+        e = d;
+      }
+    } else {
+      d = xm;
+      e = d;
+    }
+    a = b;
+    fa = fb;
+    return b + (std::abs(d) > step ? d : std::copysign(step, xm));
+  }
+  void Update(double y, double fy) {
+    d = y - a;  // the step actually taken (the caller may have moved the point)
+    b = y;
+    fb = fy;
+    if ((fb > 0.0) == (fc > 0.0)) {
+      c = a;
+      fc = fa;
+      e = d = b - a;
+    }
+  }
 };
 
 double NloptObjective(unsigned, const double* y, double* grad, void*) {
@@ -114,15 +200,11 @@ double NloptConstraint(unsigned, const double* y, double* grad, void* data) {
   const double width_after = s->have_bad ? s->bad_y - s->good_y : INFINITY;
   // An uncertified step that does not at least halve the bracket did worse than bisection would
   // have; after two (a margin without information beyond the edge) bisection takes over.
-  if (!p.certified && !(width_after <= 0.5 * width_before)) s->poor_steps++;
-  if (s->Closed() || s->OutOfSolves() || s->poor_steps >= 2) nlopt_force_stop(s->nl);
-  // Constraint c(y) <= 0 means feasible: c = −margin, but a certified point is feasible
-  // whatever its margin says, and an uncertified one is not.
-  double c = -p.margin;
-  if (!std::isfinite(c)) c = p.certified ? -1e-12 : 1.0;
-  if (p.certified && c > 0) c = -1e-12;
-  if (!p.certified && c <= 0) c = 1e-12;
-  return c;
+  if (!(width_after <= 0.5 * width_before)) s->poor_steps++;
+  if (s->Closed() || s->OutOfSolves() || s->poor_steps >= s->opt->poor_steps_limit) nlopt_force_stop(s->nl);
+  // Constraint c(y) <= 0 means feasible: c = −(margin − threshold), with the sign of the
+  // certificate (a certified point is feasible whatever its margin says, an uncertified one not).
+  return -s->Shifted(p, s->Threshold());
 }
 
 }  // namespace
@@ -150,9 +232,14 @@ BracketSearchSummary BracketSearch(const BracketOracle& oracle, BracketGoal goal
     return sum;
   };
 
-  // 1. The good end must be certified.
-  if (!s.Probe(y_good).certified)
+  // 1. The good end must be certified (or be known to be, from an earlier search).
+  if (std::isfinite(options.good_known_margin)) {
+    s.good_y = y_good;
+    s.good_margin = options.good_known_margin;
+    s.have_good = true;
+  } else if (!s.Probe(y_good).certified) {
     return finish(BracketTermination::kNoCertifiedPoint, "the starting value was not certified");
+  }
   // 2. The bad end; extend while it is certified.
   while (s.Probe(y_bad).certified) {
     if (y_bad >= y_limit) return finish(BracketTermination::kAllCertified, "certified up to the range limit");
@@ -177,7 +264,8 @@ BracketSearchSummary BracketSearch(const BracketOracle& oracle, BracketGoal goal
     const BracketProbe& pg = sum.probes.front().result;
     const BracketProbe& pb = sum.probes.back().result;
     double y0 = 0.5 * (lb + ub);
-    if (pg.margin > 0 && pb.margin < 0 && std::isfinite(pg.margin) && std::isfinite(pb.margin)) {
+    if (pg.margin > 0 && pb.margin < 0 && std::isfinite(pg.margin) && std::isfinite(pb.margin) &&
+        -pb.margin > kInformative * pg.margin && pg.margin > -kInformative * pb.margin) {
       const double r = lb + (ub - lb) * pg.margin / (pg.margin - pb.margin);
       y0 = std::min(ub - 0.05 * (ub - lb), std::max(lb + 0.05 * (ub - lb), r));
     }
@@ -188,8 +276,15 @@ BracketSearchSummary BracketSearch(const BracketOracle& oracle, BracketGoal goal
     s.nl = nullptr;
   }
 
-  // 4. Safeguarded bisection closes what is left (for kBisection: all of it).
+  // 4. What is left (for kBisection: all of it). kBisection halves the bracket; kNlopt takes
+  // Brent's steps on the margins of the probes (inverse quadratic or secant interpolation,
+  // safeguarded by bisection). Once the bracket is within twice the tolerance a step is placed
+  // so that either outcome closes it.
   const double extension = y_bad - y_good;
+  const bool brent = options.algorithm == BracketAlgorithm::kNlopt;
+  BrentState bs;
+  double bs_threshold = 0.0;
+  double width_two_ago = INFINITY, width_one_ago = INFINITY;
   while (!s.Closed()) {
     if (s.OutOfSolves()) return finish(BracketTermination::kSolveLimit, "solve limit reached before the tolerance");
     if (!s.have_bad) {
@@ -197,7 +292,32 @@ BracketSearchSummary BracketSearch(const BracketOracle& oracle, BracketGoal goal
       s.Probe(std::min(y_limit, s.good_y + extension));
       continue;
     }
-    s.Probe(0.5 * (s.good_y + s.bad_y));
+    const double g = s.good_y, u = s.bad_y, tol = s.Tol();
+    double y = 0.5 * (g + u);
+    const double th = s.Threshold();
+    const bool margins = std::isfinite(s.good_margin) && std::isfinite(s.bad_margin);
+    // Interpolation needs margins of both signs that say something (an end whose margin is
+    // vanishingly small next to the other's, as a degenerate NLP gives, only drags the
+    // interpolant to it), and it must have halved the bracket over the last two steps.
+    const double fg = s.Shifted({true, s.good_margin}, th), fu = s.Shifted({false, s.bad_margin}, th);
+    const bool informative = margins && std::abs(fu) > kInformative * std::abs(fg) &&
+                             std::abs(fg) > kInformative * std::abs(fu);
+    const bool progressing = !(u - g > 0.5 * width_two_ago);
+    if (brent && informative && progressing) {
+      if (!bs.Matches(g, u) || th != bs_threshold) {
+        bs.Reset(g, fg, u, fu);
+        bs_threshold = th;
+      }
+      y = bs.Next(0.9 * tol);
+      if (u - g <= 2.0 * tol) y = std::min(std::max(y, u - tol), g + tol);
+      y = std::min(std::max(y, g + 1e-3 * (u - g)), u - 1e-3 * (u - g));
+    } else {
+      bs.ready = false;
+    }
+    width_two_ago = width_one_ago;
+    width_one_ago = u - g;
+    const BracketProbe p = s.Probe(y);
+    if (bs.ready) bs.Update(y, s.Shifted(p, bs_threshold));
   }
   return finish(BracketTermination::kConverged, "bracket closed to the tolerance");
 }

@@ -414,6 +414,8 @@ ConvexPoint Alternate(const Plant& sp, const Spec& spec, const Start& s0, const 
   // The intermediate steps need not be solved to the final accuracy: each is a start of the next.
   LmiBarrierOptions ob = o.barrier;
   ob.gap_tolerance = std::max(ob.gap_tolerance, o.alternating_gap_tolerance);
+  double first = 0.0;  // |objective| after the first round
+  const double tol = minm ? o.alternating_gamma_tolerance : o.alternating_tolerance;
   for (int round = 0; round < o.alternating_rounds; ++round) {
     const double before = best.ok ? objective(best) : kInf;
     for (int step = 0; step < 2; ++step) {
@@ -428,7 +430,18 @@ ConvexPoint Alternate(const Plant& sp, const Spec& spec, const Start& s0, const 
       const ConditionProblem cp(sp, sub, o);
       const Eigen::VectorXd x0 = cp.StartVector(cur);
       Eigen::VectorXd x;
-      const LmiBarrierSummary bs = SolveLmiBarrier(cp.lmi(), x0, ob, &x);
+      // After the first step the start is the previous optimum: resume the central path near
+      // it (a small backoff of the margin, the barrier weight fitted to the point).
+      LmiBarrierOptions os = ob;
+      if (round > 0 || step > 0) {
+        os.start_backoff = o.alternating_backoff;
+        os.fit_initial_weight = true;
+      }
+      // Each step must be solved well inside the improvement the stopping test looks for.
+      if (best.ok)
+        os.gap_tolerance = std::max(o.barrier.gap_tolerance,
+                                    std::min(ob.gap_tolerance, 0.1 * tol * std::abs(objective(best))));
+      const LmiBarrierSummary bs = SolveLmiBarrier(cp.lmi(), x0, os, &x);
       best.steps += bs.newton_steps;
       best.solves += 1;
       if (bs.termination == NlpTermination::kLocallyInfeasible ||
@@ -450,7 +463,11 @@ ConvexPoint Alternate(const Plant& sp, const Spec& spec, const Start& s0, const 
       cur = best.s;
     }
     const double after = objective(best);
-    if (!(before - after > o.alternating_tolerance * (1.0 + std::abs(after)))) break;
+    // Relative to the objective itself: near the edge of feasibility the margin is orders of
+    // magnitude below 1 and still improving by a large fraction each round. The floor (relative
+    // to the first round's objective) ends the rounds when t passes through 0.
+    if (round == 0) first = std::abs(after);
+    if (!(before - after > tol * (std::abs(after) + 1e-3 * first))) break;
   }
   best.s.label = s0.label;
   return best;
@@ -811,7 +828,7 @@ DesignResult MinGamma(const Plant& plant, Spec spec, const DesignOptions& o,
   // The min-γ point sits on the margin floor, where the (7), (8) form of the certificate can be
   // too tight: re-centre it by a max-margin solve at a slightly larger γ.
   if (std::isfinite(last.gamma) && last.gamma > 0.0 && !(r.certified && r.gamma <= last.gamma * 1.001)) {
-    for (double up : {1e-3, 2e-3, 3e-3, 5e-3, 1e-2, 3e-2, 0.1, 0.3}) {
+    for (double up : {1e-3, 2e-3, 3e-3, 5e-3, 1e-2, 3e-2, 0.1, 0.3, 0.6, 1.0}) {
       const double g = last.gamma * (1.0 + up);
       if (r.certified && g >= r.gamma) break;
       Spec s3 = spec;
@@ -870,6 +887,8 @@ bool DesignOptions::IsValid(std::string* why) const {
   if (alternating_rounds < 0) return fail("options.alternating_rounds must be >= 0");
   if (!(alternating_gap_tolerance > 0.0) || !std::isfinite(alternating_gap_tolerance)) return fail("options.alternating_gap_tolerance must be > 0");
   if (!(alternating_tolerance > 0.0) || !std::isfinite(alternating_tolerance)) return fail("options.alternating_tolerance must be > 0");
+  if (!(alternating_gamma_tolerance > 0.0) || !std::isfinite(alternating_gamma_tolerance)) return fail("options.alternating_gamma_tolerance must be > 0");
+  if (!(alternating_backoff > 0.0) || !std::isfinite(alternating_backoff)) return fail("options.alternating_backoff must be > 0");
   for (const auto& K : seed_gains)
     if (!K.allFinite()) return fail("options.seed_gains has a non-finite entry");
   return true;
@@ -953,10 +972,6 @@ MatrixXd SolveLyapunov(const MatrixXd& A, const MatrixXd& Q) {
   // vec(Aᵀ P + P A) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(P).
   MatrixXd M = MatrixXd::Zero(n * n, n * n);
   const MatrixXd At = A.transpose();
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      M.block(j * n, j * n, n, n)(i, i) += 0.0;
-    }
   for (int c = 0; c < n; ++c)      // column of P
     for (int r = 0; r < n; ++r) {  // row of P
       const int row = c * n + r;

@@ -15,6 +15,7 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+const double kSqrt2 = std::sqrt(2.0);
 
 // F(y) = F0 + Σ_i y[vars[i]] Fi[i] ≻ 0 (symmetric m×m).
 struct Block {
@@ -22,6 +23,22 @@ struct Block {
   MatrixXd F0;
   std::vector<int> vars;
   std::vector<MatrixXd> Fi;
+  // Per variable: the rows (= columns) that F_i touches, and F_i restricted to them.
+  std::vector<std::vector<int>> support;
+  std::vector<MatrixXd> Fc;
+
+  void Compress() {
+    support.assign(Fi.size(), {});
+    Fc.assign(Fi.size(), MatrixXd());
+    for (size_t i = 0; i < Fi.size(); ++i) {
+      for (int r = 0; r < m; ++r)
+        if (Fi[i].row(r).cwiseAbs().maxCoeff() > 0.0) support[i].push_back(r);
+      const int nr = static_cast<int>(support[i].size());
+      Fc[i].resize(nr, nr);
+      for (int a = 0; a < nr; ++a)
+        for (int c = 0; c < nr; ++c) Fc[i](a, c) = Fi[i](support[i][a], support[i][c]);
+    }
+  }
 };
 
 // Maps the NLP's variable indices to the compact y of the barrier.
@@ -81,6 +98,7 @@ bool LmiBarrierOptions::IsValid(std::string* why) const {
   if (!(weight_growth > 1.0) || !std::isfinite(weight_growth)) return fail("weight_growth must be > 1");
   if (!(ball_radius_factor > 1.0) || !std::isfinite(ball_radius_factor)) return fail("ball_radius_factor must be > 1");
   if (!(centring_tolerance > 0.0) || !std::isfinite(centring_tolerance)) return fail("centring_tolerance must be > 0");
+  if (!(start_backoff > 0.0) || !std::isfinite(start_backoff)) return fail("start_backoff must be > 0");
   return true;
 }
 
@@ -192,6 +210,7 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
       obj.push_back({vm.Index(mo.vars[0]), mo.coef});
     }
   }
+  for (Block& b : blocks) b.Compress();
   const int N = static_cast<int>(vm.globals().size());
   VectorXd c = VectorXd::Zero(N);
   for (auto& [i, v] : obj) c[i] += v;
@@ -216,7 +235,7 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
       if (margin_weights) w = (*margin_weights)[k].minCoeff();
       worst = std::max(worst, -es.eigenvalues().minCoeff() / w);  // λ_max(G_k) / min w
     }
-    y[ty] = -worst - 0.1 * (1.0 + std::abs(worst));
+    y[ty] = -worst - options.start_backoff * (1.0 + std::abs(worst));
   }
   const VectorXd yc = y;
   const double R = options.ball_radius_factor * (1.0 + y.norm());
@@ -260,45 +279,79 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
   VectorXd g(N), dy(N);
   MatrixXd H(N, N);
   std::vector<MatrixXd> stacked(blocks.size());
-  bool done = false;
+  // Gradient and Hessian of f_s at y (the LLTs of the last barrier() call must be at y).
+  auto derivatives = [&](double weight) {
+    g = weight * c;
+    H.setZero();
+    for (size_t k = 0; k < blocks.size(); ++k) {
+      const Block& b = blocks[k];
+      const int m = b.m, nv = static_cast<int>(b.vars.size());
+      if (nv == 0) continue;
+      // A_i = L⁻¹ F_i L⁻ᵀ: ∂(−log det F)/∂y_i = −tr A_i, ∂² = tr(A_i A_j) = ⟨A_i, A_j⟩.
+      // F_i touches only the rows and columns C_i, so A_i = U F_i(C_i, C_i) Uᵀ with
+      // U = L⁻¹(:, C_i). The inner products use the lower triangles, off-diagonals × √2.
+      const MatrixXd Linv = llt[k].matrixL().solve(MatrixXd::Identity(m, m));
+      MatrixXd& M = stacked[k];
+      M.resize(m * (m + 1) / 2, nv);
+      MatrixXd U, Ai;
+      for (int i = 0; i < nv; ++i) {
+        const std::vector<int>& C = b.support[i];
+        const int r = static_cast<int>(C.size());
+        U.resize(m, r);
+        for (int j = 0; j < r; ++j) U.col(j) = Linv.col(C[j]);
+        Ai.noalias() = U * (b.Fc[i] * U.transpose());
+        g[b.vars[i]] -= Ai.trace();
+        int row = 0;
+        for (int col = 0; col < m; ++col) {
+          M(row++, i) = Ai(col, col);
+          for (int rr = col + 1; rr < m; ++rr) M(row++, i) = kSqrt2 * Ai(rr, col);
+        }
+      }
+      MatrixXd Hk = MatrixXd::Zero(nv, nv);
+      Hk.selfadjointView<Eigen::Lower>().rankUpdate(M.transpose());
+      for (int j = 0; j < nv; ++j)
+        for (int i = j; i < nv; ++i) {
+          H(b.vars[i], b.vars[j]) += Hk(i, j);
+          if (i != j) H(b.vars[j], b.vars[i]) += Hk(i, j);
+        }
+    }
+    const VectorXd d = y - yc;
+    const double q = R2 - d.squaredNorm();
+    g += (2.0 / q) * d;
+    H += (2.0 / q) * MatrixXd::Identity(N, N) + (4.0 / (q * q)) * d * d.transpose();
+  };
+  // H⁻¹ v by a Jacobi-scaled solve: the variables differ in size by orders of magnitude.
+  auto solve = [&](const VectorXd& v) -> VectorXd {
+    const VectorXd dh = H.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    const MatrixXd Hs = dh.asDiagonal() * H * dh.asDiagonal();
+    Eigen::LLT<MatrixXd> hl(Hs);
+    if (hl.info() == Eigen::Success) return dh.asDiagonal() * hl.solve(dh.asDiagonal() * v);
+    return dh.asDiagonal() * Hs.ldlt().solve(dh.asDiagonal() * v);
+  };
+  if (options.fit_initial_weight) {
+    // The weight for which y is closest to the central path: s minimising the Newton decrement
+    // of s c + ∇φ(y) (φ the barrier terms), s = −cᵀH⁻¹∇φ / cᵀH⁻¹c. A warm start near the
+    // previous optimum then resumes the path where it is instead of at the analytic centre.
+    derivatives(0.0);
+    const VectorXd hc = solve(c);
+    const double chc = c.dot(hc);
+    if (chc > 0.0 && std::isfinite(chc)) {
+      const double fitted = -hc.dot(g) / chc;
+      if (std::isfinite(fitted) && fitted > s) {
+        s = fitted;
+        f = barrier(y, s);
+      }
+    }
+  }
+  bool done = false, hessian_at_y = false;
   sum.termination = NlpTermination::kIterationLimit;
   while (!done && sum.newton_steps < options.max_newton_steps) {
     // One centring.
+    hessian_at_y = false;
     for (int it = 0; it < 100 && sum.newton_steps < options.max_newton_steps; ++it) {
-      // Gradient and Hessian at y (the LLTs of the last barrier() call are at y).
-      g = s * c;
-      H.setZero();
-      for (size_t k = 0; k < blocks.size(); ++k) {
-        const Block& b = blocks[k];
-        const int m = b.m, nv = static_cast<int>(b.vars.size());
-        if (nv == 0) continue;
-        // A_i = L⁻¹ F_i L⁻ᵀ: ∂(−log det F)/∂y_i = −tr A_i, ∂² = tr(A_i A_j).
-        MatrixXd& M = stacked[k];
-        M.resize(m * m, nv);
-        const auto L = llt[k].matrixL();
-        for (int i = 0; i < nv; ++i) {
-          const MatrixXd T = L.solve(b.Fi[i]);                // L⁻¹ F_i
-          const MatrixXd Ai = L.solve(MatrixXd(T.transpose()));  // L⁻¹ F_i L⁻ᵀ (no aliasing)
-          g[b.vars[i]] -= Ai.trace();
-          M.col(i) = Eigen::Map<const VectorXd>(Ai.data(), m * m);
-        }
-        const MatrixXd Hk = M.transpose() * M;
-        for (int i = 0; i < nv; ++i)
-          for (int j = 0; j < nv; ++j) H(b.vars[i], b.vars[j]) += Hk(i, j);
-      }
-      const VectorXd d = y - yc;
-      const double q = R2 - d.squaredNorm();
-      g += (2.0 / q) * d;
-      H += (2.0 / q) * MatrixXd::Identity(N, N) + (4.0 / (q * q)) * d * d.transpose();
-      // Jacobi-scaled solve: the variables differ in size by orders of magnitude.
-      const VectorXd dh = H.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-      const MatrixXd Hs = dh.asDiagonal() * H * dh.asDiagonal();
-      Eigen::LLT<MatrixXd> hl(Hs);
-      if (hl.info() == Eigen::Success) {
-        dy = -(dh.asDiagonal() * hl.solve(dh.asDiagonal() * g));
-      } else {
-        dy = -(dh.asDiagonal() * Hs.ldlt().solve(dh.asDiagonal() * g));
-      }
+      derivatives(s);
+      hessian_at_y = true;
+      dy = -solve(g);
       if (!dy.allFinite()) {
         sum.termination = NlpTermination::kNumericalFailure;
         sum.message = "singular Newton system";
@@ -324,6 +377,7 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
       }
       y = yn;
       f = fn;
+      hessian_at_y = false;
     }
     if (done) break;
     ++sum.centrings;
@@ -331,7 +385,24 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
       sum.termination = NlpTermination::kConverged;
       break;
     }
-    s *= options.weight_growth;
+    const double s_next = s * options.weight_growth;
+    if (hessian_at_y) {
+      // Predictor: the tangent of the central path s c + ∇φ(y) = 0 is dy/ds = −H⁻¹c, so the
+      // centre at s_next is about y − (s_next − s) H⁻¹c. Taken as far as it stays interior and
+      // lowers f at s_next; the centring then corrects it.
+      const VectorXd dp = -(s_next - s) * solve(c);
+      const double f0 = barrier(y, s_next);
+      double alpha = 1.0;
+      for (int ls = 0; ls < 30 && dp.allFinite(); ++ls, alpha *= 0.5) {
+        const VectorXd yn = y + alpha * dp;
+        const double fn = barrier(yn, s_next);
+        if (std::isfinite(fn) && fn < f0) {
+          y = yn;
+          break;
+        }
+      }
+    }
+    s = s_next;
     f = barrier(y, s);
   }
   for (int i = 0; i < N; ++i) (*x)[vm.globals()[i]] = y[i];

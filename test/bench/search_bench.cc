@@ -26,8 +26,9 @@ void MaxTauBar(benchmark::State& state, tausynth::synth::BracketAlgorithm alg, b
   if (fixed_gain) req.K = *PaperConfig().gain;
   nlohmann::json j;
   for (auto _ : state) j = tausynth::cli::SearchMaxTauBar(PaperConfig(), req);
-  state.counters["probes"] = j["solves"].get<int>();
-  state.counters["ipopt_solves"] = j["ipopt_solves"].get<int>();
+  state.counters["probes"] = j["probe_count"].get<int>();
+  state.counters["nlp_solves"] = j["solves"].get<int>();
+  state.counters["newton_steps"] = j["newton_steps"].get<double>();
   state.counters["best_certified_ms"] = j["best_certified"].is_null() ? -1 : 1e3 * j["best_certified"].get<double>();
   state.counters["not_found_beyond_ms"] = j["not_found_beyond"].is_null() ? -1 : 1e3 * j["not_found_beyond"].get<double>();
 }
@@ -46,7 +47,7 @@ void BM_Frontier20(benchmark::State& state) {
   nlohmann::json j;
   for (auto _ : state) j = tausynth::cli::Frontier(PaperConfig(), req);
   state.counters["certified_points"] = j["certified_points"].get<int>();
-  state.counters["ipopt_solves"] = j["solves"].get<int>();
+  state.counters["nlp_solves"] = j["solves"].get<int>();
 }
 
 BENCHMARK(BM_MaxTauBarNlopt)->Unit(benchmark::kSecond)->Iterations(1);

@@ -58,6 +58,32 @@ TEST(BracketSearch, NloptNeedsNoMoreSolvesThanBisectionOnASmoothMargin) {
   EXPECT_LE(solves[0], solves[1]) << "nlopt " << solves[0] << " vs bisection " << solves[1];
 }
 
+TEST(BracketSearch, CertificateStricterThanTheMarginIsBracketedAtItsOwnEdge) {
+  // As with Theorem 1: the NLP margin t is smooth and crosses 0 at 0.0447, but the certificate
+  // passes only where t > tanh(0.021) (at x < 0.0440). The bracket must close on the certificate's
+  // edge, and the shifted interpolation must still beat bisection.
+  const BracketOracle f = [](double x) {
+    const double t = std::tanh(30.0 * (0.0447 - x));
+    return BracketProbe{t > std::tanh(30.0 * 7e-4), t};
+  };
+  int solves[2];
+  for (int i = 0; i < 2; ++i) {
+    BracketSearchOptions o;
+    o.good = 0.001;
+    o.bad = 0.1;
+    o.abs_tol = 1e-4;
+    o.algorithm = i == 0 ? BracketAlgorithm::kNlopt : BracketAlgorithm::kBisection;
+    const auto s = BracketSearch(f, BracketGoal::kLargest, o);
+    ASSERT_EQ(s.termination, BracketTermination::kConverged) << s.BriefReport();
+    EXPECT_LT(s.best_certified, 0.0440);
+    EXPECT_GE(s.not_found_beyond, 0.0440);
+    EXPECT_LE(s.Width(), 1e-4);
+    solves[i] = s.solves;
+  }
+  std::cout << "stricter certificate: nlopt " << solves[0] << ", bisection " << solves[1] << " solves\n";
+  EXPECT_LE(solves[0], solves[1]);
+}
+
 TEST(BracketSearch, UninformativeMarginBeyondTheEdgeCostsAtMostTwoSolvesMore) {
   // A degenerate NLP returns a margin of ~0- wherever it fails; only the certified side is
   // informative. NLopt must not be pulled to the far end, and repeated values are not re-solved.

@@ -132,12 +132,12 @@ TEST(Brl, CatalogueMinimalGammaMatchesRiccatiAndNoFalseCertificate) {
     EXPECT_FALSE(below.certified);
     EXPECT_LE(below.margin.raw, 0.0);
   }
-  // Known limit: on 2 of the 20 plants (k = 13, 14; γ* ≈ 280, 550) the min-γ solve lands within
-  // 0.05% of the Riccati optimum, but there the BRL needs an L with λ_min(L) ≈ 1e-6 (an
-  // unstable mode that is nearly uncontrollable), whose Jacobi-scaled margin is below the
-  // certificate's 1e-7 resolution until γ is well above γ*: their certified γ is 1% to 3.6x
-  // above γ*. The certificate is not relaxed for them.
-  EXPECT_GE(certified, 18);
+  // Known limit: plant 13 (γ* ≈ 280; an unstable mode that B2 nearly cannot reach). Near γ*
+  // every feasible L is nearly singular in a direction off the axes: at 1.01 γ* the largest
+  // margin the convex problem has is a Jacobi-scaled λ_max of −L of about −4e-9, below the
+  // certificate's 1e-7 resolution, so its certified γ is 1.6 γ*. The certificate is not
+  // relaxed for it. The other 19 are within 1 % (plant 14, the next hardest, at 0.5 %).
+  EXPECT_GE(certified, 19);
 }
 
 }  // namespace

@@ -78,11 +78,50 @@ TEST(LmiBarrier, MinModeFindsTheEigenvalue) {
   EXPECT_EQ(sol[x.offset], 0.0);
 }
 
+// A matrix variable: max t s.t. AᵀP + PA ⪯ −t I, P ⪰ t I, tr P ≤ 4 for A = −a I + ω J (J the
+// block-diagonal rotation generator). The problem is invariant under the rotations that commute
+// with A, so its unique optimum is P = I (convexity), where AᵀP + PA = −2a I: t* = min(2a, 1).
+// A warm restart from the optimum (small backoff, fitted weight) must find it again, in fewer
+// Newton steps than the cold solve.
+TEST(LmiBarrier, LyapunovMarginOfARotationAndWarmRestart) {
+  const double a = 0.3, w = 2.0;
+  Eigen::MatrixXd A = -a * Eigen::MatrixXd::Identity(4, 4);
+  A(0, 1) = w; A(1, 0) = -w; A(2, 3) = 0.5 * w; A(3, 2) = -0.5 * w;
+  LmiProblem lmi;
+  const MatrixVariable P = lmi.variables().AddSymmetric("P", 4);
+  const PolyMatrix Pe = lmi.variables().Expression(P);
+  lmi.AddInequality("lyap", A.transpose() * Pe + Pe * A);
+  lmi.AddInequality("-P", -Pe);
+  Polynomial tr;
+  for (int i = 0; i < 4; ++i) tr += Pe(i, i);
+  lmi.AddScalarConstraint("trace", tr, -INFINITY, 4.0);
+  lmi.MaximizeMargin();
+  lmi.Transcribe();
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
+  // Any start with tr P < 4 (the scalar constraint must hold strictly; the LMIs need not).
+  lmi.variables().SetValue(P, 0.8 * (Eigen::MatrixXd::Identity(4, 4) + 0.2 * Eigen::MatrixXd::Ones(4, 4)), &x0);
+  Eigen::VectorXd cold, warm;
+  const LmiBarrierSummary c = SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &cold);
+  ASSERT_TRUE(c.IsUsable()) << c.BriefReport();
+  EXPECT_NEAR(lmi.Margin(cold), 2.0 * a, 1e-6);
+  EXPECT_LT((lmi.variables().Value(P, cold) - Eigen::MatrixXd::Identity(4, 4)).norm(), 1e-4);
+  LmiBarrierOptions o;
+  o.start_backoff = 1e-4;
+  o.fit_initial_weight = true;
+  const LmiBarrierSummary r = SolveLmiBarrier(lmi, cold, o, &warm);
+  ASSERT_TRUE(r.IsUsable()) << r.BriefReport();
+  EXPECT_NEAR(lmi.Margin(warm), 2.0 * a, 1e-6);
+  EXPECT_LT(r.newton_steps, c.newton_steps) << "warm " << r.BriefReport() << " cold " << c.BriefReport();
+}
+
 TEST(LmiBarrier, InvalidOptionsAndNonAffineBlocksThrow) {
   LmiBarrierOptions o;
   o.weight_growth = 1.0;
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
+  LmiBarrierOptions o2;
+  o2.start_backoff = 0.0;
+  EXPECT_FALSE(o2.IsValid(&why));
   LmiProblem lmi;
   const MatrixVariable p = lmi.variables().AddPositiveDefinite("P", 1);  // P = c², not affine
   lmi.AddInequality("-P", -lmi.variables().Expression(p));

@@ -19,6 +19,7 @@
 /// Algorithm kBisection is the baseline.
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,9 @@ struct BracketSearchOptions {
   /// The end of the range expected to be certified (kLargest: the low end, e.g. τ̄ = 0;
   /// kSmallest: the high end, e.g. a large γ).
   double good = 0.0;
+  /// If finite: `good` is already known to be certified, with this margin (> 0), and is not
+  /// probed again (a search continued from an earlier one's result).
+  double good_known_margin = std::numeric_limits<double>::quiet_NaN();
   /// The end expected not to be certified. If it is certified, the range is extended
   /// geometrically (by `growth`) up to `limit`.
   double bad = 0.1;
@@ -62,6 +66,8 @@ struct BracketSearchOptions {
   /// Upper bound on oracle calls.
   int max_solves = 60;
   BracketAlgorithm algorithm = BracketAlgorithm::kNlopt;
+  /// kNlopt: COBYLA steps that fail to halve the bracket before the hand-over. >= 1.
+  int poor_steps_limit = 2;
 
   bool IsValid(std::string* why) const;
 };

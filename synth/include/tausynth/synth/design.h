@@ -91,12 +91,19 @@ struct DesignOptions {
   /// Theorem 1: rounds of the alternating convex method (K fixed, then P and Z fixed; each a
   /// barrier solve) run from each start; 0 = solve the slack-factor NLP with Ipopt instead.
   int alternating_rounds = 30;
-  /// Stop alternating when a round improves the objective (−t, or γ in min mode) by less than
-  /// this, relative to 1 + |objective|. > 0.
-  double alternating_tolerance = 1e-3;
+  /// Max-margin mode: stop alternating when a round improves the margin t by less than this,
+  /// relative to |t| (plus 10⁻³ of |t| after the first round: t may pass through 0). Relative to
+  /// t itself because near the edge of feasibility t is orders of magnitude below its size
+  /// elsewhere and still improves by a large fraction each round. > 0.
+  double alternating_tolerance = 1e-2;
+  /// Min-γ mode: the same test on γ. > 0.
+  double alternating_gamma_tolerance = 1e-3;
   /// Barrier gap tolerance of each alternating step (the larger of this and
   /// barrier.gap_tolerance): coarser steps are cheaper and the next step starts from them. > 0.
   double alternating_gap_tolerance = 1e-5;
+  /// Warm steps of the alternation start at the previous margin less this fraction of
+  /// (1 + |margin|), the barrier weight fitted to that point (LmiBarrierOptions). > 0.
+  double alternating_backoff = 1e-4;
   /// Number of seeded random starts tried after the others (perturbed BRL gain, random P).
   int random_starts = 2;
   /// Seed of the random starts.

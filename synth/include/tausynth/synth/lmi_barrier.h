@@ -37,6 +37,13 @@ struct LmiBarrierOptions {
   double ball_radius_factor = 1e4;
   /// A centring ends when the Newton decrement λ²/2 is below this. > 0.
   double centring_tolerance = 1e-6;
+  /// Max-margin mode: the margin starts at t₀ = −w − start_backoff·(1 + |w|), w the largest
+  /// λ_max(G_k) at x0. A small value keeps a warm start near its margin. > 0.
+  double start_backoff = 0.1;
+  /// Start the barrier weight where x0 is closest to the central path (instead of the weight
+  /// that balances objective and barrier): for warm starts near a previous optimum, which then
+  /// skip the centrings from the analytic centre.
+  bool fit_initial_weight = false;
 
   bool IsValid(std::string* why) const;
 };
