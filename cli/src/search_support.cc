@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -93,6 +94,43 @@ nlohmann::json FinishBracket(const Config& config, const SearchRequest& req, con
   return j;
 }
 
+// Runs the bracket search, then pushes its good end: up to 3 times, the full multi-start at the
+// far end (full_probe); if that certifies, the search continues from it, the bracket reopened
+// just beyond (twice the old width, extended geometrically while certified). The probes and
+// wall time of all rounds are merged into the summary.
+synth::BracketSearchSummary SearchWithRounds(const synth::BracketOracle& oracle, synth::BracketGoal goal,
+                                             synth::BracketSearchOptions bo, bool rounds,
+                                             const synth::BracketOracle& full_probe) {
+  synth::BracketSearchSummary s = synth::BracketSearch(oracle, goal, bo);
+  int total_probes = s.solves;
+  double total_wall = s.wall_s;
+  std::vector<synth::BracketSearchSummary::Probe> all = s.probes;
+  const double sign = goal == synth::BracketGoal::kLargest ? 1.0 : -1.0;
+  for (int round = 0; rounds && round < 3 && s.termination == synth::BracketTermination::kConverged && s.has_bound;
+       ++round) {
+    const auto t0 = Clock::now();
+    const double far = s.not_found_beyond;
+    const synth::BracketProbe p = full_probe(far);
+    total_probes += 1;
+    all.push_back({far, p});
+    total_wall += std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!p.certified) break;
+    const double step = std::max(2.0 * (bo.abs_tol + bo.rel_tol * std::abs(far)), 2.0 * s.Width());
+    bo.good = far;
+    bo.good_known_margin = std::max(p.margin, 1e-300);
+    bo.bad = far + sign * step;
+    if (goal == synth::BracketGoal::kSmallest) bo.bad = std::max(bo.bad, 0.5 * (far + bo.limit));
+    s = synth::BracketSearch(oracle, goal, bo);
+    total_probes += s.solves;
+    total_wall += s.wall_s;
+    all.insert(all.end(), s.probes.begin(), s.probes.end());
+  }
+  s.solves = total_probes;
+  s.wall_s = total_wall;
+  s.probes = all;
+  return s;
+}
+
 }  // namespace
 
 nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
@@ -134,33 +172,13 @@ nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
   bo.limit = 10.0;
   bo.abs_tol = req.tol_s;
   bo.algorithm = req.algorithm;
-  synth::BracketSearchSummary s = synth::BracketSearch(oracle, synth::BracketGoal::kLargest, bo);
-  int total_probes = s.solves;
-  double total_wall = s.wall_s;
-  std::vector<synth::BracketSearchSummary::Probe> all = s.probes;
-  // Push the good end: the full multi-start at the far end; if that certifies, search on from it.
-  for (int round = 0; !cold && round < 3 && s.termination == synth::BracketTermination::kConverged && s.has_bound;
-       ++round) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto r = solve(s.not_found_beyond, full, true);
-    total_probes += 1;
-    all.push_back({s.not_found_beyond, synth::BracketProbe{r->certified, MarginForSearch(*r)}});
-    total_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!r->certified) break;
-    // Continue from it: its design is now the warm start, and the bracket reopens just above
-    // (twice the old width; extended geometrically while certified).
-    const double width = s.Width();
-    bo.good = s.not_found_beyond;
-    bo.good_known_margin = MarginForSearch(*r);
-    bo.bad = s.not_found_beyond + std::max(2.0 * bo.abs_tol, 2.0 * width);
-    s = synth::BracketSearch(oracle, synth::BracketGoal::kLargest, bo);
-    total_probes += s.solves;
-    total_wall += s.wall_s;
-    all.insert(all.end(), s.probes.begin(), s.probes.end());
-  }
-  s.solves = total_probes;
-  s.wall_s = total_wall;
-  s.probes = all;
+  // The rounds are not for a fixed gain: its condition is convex, a multi-start finds the same point.
+  const synth::BracketOracle full_probe = [&](double tau_bar) {
+    auto r = solve(tau_bar, full, true);
+    return synth::BracketProbe{r->certified, MarginForSearch(*r)};
+  };
+  const synth::BracketSearchSummary s =
+      SearchWithRounds(oracle, synth::BracketGoal::kLargest, bo, !cold && !req.K, full_probe);
   nlohmann::json j = FinishBracket(config, req, "tau_bar", s, log);
   j["gamma"] = req.gamma;
   return j;
@@ -178,11 +196,12 @@ nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req) {
   if (first.certified) log.best = std::make_shared<synth::DesignResult>(first);
   double g0 = std::isfinite(first.gamma) && first.gamma > 0 ? first.gamma : 100.0;
   if (!req.quiet) std::fprintf(stderr, "search gamma: min-gamma NLP gives %.6g (%s)\n", g0, first.certified ? "certified" : "not certified");
-  // kBisection, the baseline: independent probes (no warm start), as for tau_bar.
-  const bool cold = req.algorithm == synth::BracketAlgorithm::kBisection;
+  // Every probe is an independent design with the full multi-start, for both algorithms: warm
+  // starts from the nearest certified design were measured to stay on a worse branch in gamma
+  // than the seeds reach, and adding them costs a solve per probe without a lower gamma. The
+  // algorithms differ in where they probe (NLopt, then Brent's steps, against bisection).
   const synth::BracketOracle oracle = [&](double gamma) {
-    const synth::DesignResult* warm = cold ? nullptr : log.best ? log.best.get() : &first;
-    auto r = std::make_shared<synth::DesignResult>(Solve(plant, req, opts, gamma, req.tau_bar_s, warm));
+    auto r = std::make_shared<synth::DesignResult>(Solve(plant, req, opts, gamma, req.tau_bar_s, nullptr));
     log.Count(*r);
     if (r->certified && (!log.best || gamma < log.best->gamma)) log.best = r;
     if (!req.quiet)
@@ -191,7 +210,9 @@ nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req) {
     return synth::BracketProbe{r->certified, MarginForSearch(*r)};
   };
   synth::BracketSearchOptions bo;
-  bo.good = first.certified ? g0 * (1 + 0.5 * req.rel_tol) : 2 * g0;
+  // A certified estimate is the good end as it is (not solved again).
+  bo.good = first.certified ? g0 : 2 * g0;
+  if (first.certified) bo.good_known_margin = std::max(MarginForSearch(first), 1e-300);
   bo.bad = g0 * (1 - 2 * req.rel_tol);
   bo.limit = 0.0;
   bo.growth = 2.0;
@@ -202,6 +223,7 @@ nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req) {
   if (s.termination == synth::BracketTermination::kNoCertifiedPoint) {
     // The estimate was off: widen once toward large gamma.
     bo.good = 100 * g0;
+    bo.good_known_margin = std::numeric_limits<double>::quiet_NaN();
     bo.bad = g0;
     s = synth::BracketSearch(oracle, synth::BracketGoal::kSmallest, bo);
   }
