@@ -97,6 +97,7 @@ nlohmann::json DesignToJson(const synth::DesignResult& r) {
                  {"total_ipopt_iterations", r.summary.total_ipopt_iterations},
                  {"solves", r.summary.solves},
                  {"start", r.summary.start},
+                 {"min_gamma_reached", NumberOrNull(r.summary.solver_min_gamma)},
                  {"wall_s", r.summary.wall_time_s}};
   return j;
 }

@@ -170,7 +170,6 @@ class Integrator {
   using KMat = Eigen::Matrix<double, M, N>;
   using CMat = Eigen::Matrix<double, Eigen::Dynamic, N, (N == 1 ? Eigen::ColMajor : Eigen::RowMajor)>;
   using DMat = Eigen::Matrix<double, Eigen::Dynamic, M, (M == 1 ? Eigen::ColMajor : Eigen::RowMajor)>;
-  using GMat = Eigen::Matrix<double, N, Eigen::Dynamic>;
   using RingMat = Eigen::Matrix<double, M, Eigen::Dynamic>;
 
   explicit Integrator(const Problem& pr) : pr_(pr), opt_(pr.opt) {
@@ -251,16 +250,16 @@ class Integrator {
     HermiteWeights(th0, dt_, w_end_);
     HermiteWeights(thh, dt_, w_half_);
 
-    // Disturbance. Sampled w is turned into the forcing B1 w (and E w) once.
+    // Disturbance. Sampled w is read in place (B1 w is formed per step: a copy B1 W of a long
+    // record would be allocated and page-faulted afresh by every Monte Carlo run).
     sampled_ = pr.w->is_sampled();
     if (sampled_) {
-      const Eigen::MatrixXd& W = pr.w->samples();
-      S_ = static_cast<long>(W.cols());
+      W_ = &pr.w->samples();
+      if (p_ == 1) b1_ = B1_.col(0);
+      S_ = static_cast<long>(W_->cols());
       periodic_ = pr.w->is_periodic();
       const double ratio = h2_ / pr.w->spacing_s();
       stride_ = std::lround(ratio);
-      G_ = B1_ * W;
-      if (has_E_) EW_ = E_ * W;
     }
     wbuf_.resize(p_);
 
@@ -364,12 +363,21 @@ class Integrator {
     out = w[0] * ua + w[1] * dua + w[2] * ub + w[3] * dub;
   }
 
+  // B1 w at sample j: a scaled column for one disturbance (the paper's road), else a product.
+  void Forcing(long j, Vec& g) const {
+    if (p_ == 1) {
+      g = b1_ * (*W_)(0, j);
+    } else {
+      g.noalias() = B1_ * W_->col(j);
+    }
+  }
+
   // B1 w at half-step index hs (t = hs dt/2).
   void ForcingAtHalf(long hs, Vec& g) {
     if (sampled_) {
       long j = hs * stride_;
       if (periodic_) j %= S_;
-      g = G_.col(j);
+      Forcing(j, g);
       return;
     }
     pr_.w->Eval(static_cast<double>(hs) * h2_, wbuf_.data());
@@ -384,8 +392,8 @@ class Integrator {
       if (periodic_ && i1 >= S_) i1 -= S_;
       long i2 = i1 + stride_;
       if (periodic_ && i2 >= S_) i2 -= S_;
-      ch_ = G_.col(i1);
-      cb_ = G_.col(i2);
+      Forcing(i1, ch_);
+      Forcing(i2, cb_);
       *i0 = i2;
     } else {
       ForcingAtHalf(2 * k + 1, ch_);
@@ -411,7 +419,7 @@ class Integrator {
       if (sampled_) {
         long j = 2 * k * stride_;
         if (periodic_) j %= S_;
-        for (int i = 0; i < q_; ++i) y_[i] += EW_(i, j);
+        for (int i = 0; i < q_; ++i) y_[i] += E_.row(i).dot(W_->col(j));
       } else {
         pr_.w->Eval(static_cast<double>(k) * dt_, wbuf_.data());
         for (int i = 0; i < q_; ++i) y_[i] += E_.row(i).dot(wbuf_);
@@ -668,8 +676,8 @@ class Integrator {
   DMat D_;
   bool sampled_ = false, periodic_ = false;
   long S_ = 0, stride_ = 1;
-  GMat G_;
-  Eigen::MatrixXd EW_;
+  const Eigen::MatrixXd* W_ = nullptr;  // the sampled disturbance (p × S), not owned
+  Vec b1_;                               // B1 when p = 1
   Eigen::VectorXd wbuf_, y_;
   RingMat ringU_, ringDU_;
   std::vector<double> bp_times_;

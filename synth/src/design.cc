@@ -847,6 +847,12 @@ DesignResult MinGamma(const Plant& plant, Spec spec, const DesignOptions& o,
     }
   }
   if (!r.certified && phase1.certified) r = phase1;
+  double reached = kNaN;  // the smallest γ of a min-γ pass whose point kept a positive margin
+  for (const DesignResult* c : {&last, &r})
+    if (std::isfinite(c->gamma) && c->gamma > 0.0 && std::isfinite(c->margin.raw) && c->margin.raw > 0.0 &&
+        !(c->gamma >= reached))
+      reached = c->gamma;
+  r.summary.solver_min_gamma = reached;
   r.summary.solves = total.solves;
   r.summary.total_ipopt_iterations = total.total_ipopt_iterations;
   r.summary.barrier_newton_steps = total.barrier_newton_steps;

@@ -1,7 +1,7 @@
 // Speed of the simulator, the Monte Carlo of Tables 1–3 and the exact method.
 // Run with --benchmark_repetitions=5 --benchmark_report_aggregates_only=true for medians.
 //   BM_SimulatorThroughput: state-steps per second (n x steps / s), one thread; target >= 2e7.
-//   BM_PaperTablesMonteCarlo: the full 2400 runs of 100 s on 2 threads; target <= 10 s.
+//   BM_PaperTablesMonteCarlo/T: the full 2400 runs of 100 s on T threads; target <= 10 s on 2.
 //   BM_PaperTablesExact: all 24 (S_g, τ) cells, open and closed loop; target <= 50 ms.
 //   BM_RoadSampler: one period of w at 0.5 ms by FFT, phasor recurrence and direct sums.
 
@@ -93,7 +93,7 @@ void BM_PaperTablesMonteCarlo(benchmark::State& state) {
   }
   state.counters["runs"] = runs;
 }
-BENCHMARK(BM_PaperTablesMonteCarlo)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_PaperTablesMonteCarlo)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 void BM_PaperTablesExact(benchmark::State& state) {
   const sim::QuarterCarParams qp;

@@ -58,6 +58,16 @@ TEST(BracketSearch, NloptNeedsNoMoreSolvesThanBisectionOnASmoothMargin) {
   EXPECT_LE(solves[0], solves[1]) << "nlopt " << solves[0] << " vs bisection " << solves[1];
 }
 
+// The range and tolerance of the τ̄ search (1 ms to 100 ms, to 0.1 ms).
+BracketSearchOptions TauBarRange(BracketAlgorithm alg) {
+  BracketSearchOptions o;
+  o.good = 0.001;
+  o.bad = 0.1;
+  o.abs_tol = 1e-4;
+  o.algorithm = alg;
+  return o;
+}
+
 TEST(BracketSearch, CertificateStricterThanTheMarginIsBracketedAtItsOwnEdge) {
   // As with Theorem 1: the NLP margin t is smooth and crosses 0 at 0.0447, but the certificate
   // passes only where t > tanh(0.021) (at x < 0.0440). The bracket must close on the certificate's
@@ -68,12 +78,8 @@ TEST(BracketSearch, CertificateStricterThanTheMarginIsBracketedAtItsOwnEdge) {
   };
   int solves[2];
   for (int i = 0; i < 2; ++i) {
-    BracketSearchOptions o;
-    o.good = 0.001;
-    o.bad = 0.1;
-    o.abs_tol = 1e-4;
-    o.algorithm = i == 0 ? BracketAlgorithm::kNlopt : BracketAlgorithm::kBisection;
-    const auto s = BracketSearch(f, BracketGoal::kLargest, o);
+    const auto s = BracketSearch(f, BracketGoal::kLargest, TauBarRange(i == 0 ? BracketAlgorithm::kNlopt
+                                                                             : BracketAlgorithm::kBisection));
     ASSERT_EQ(s.termination, BracketTermination::kConverged) << s.BriefReport();
     EXPECT_LT(s.best_certified, 0.0440);
     EXPECT_GE(s.not_found_beyond, 0.0440);
@@ -93,12 +99,8 @@ TEST(BracketSearch, UninformativeMarginBeyondTheEdgeCostsAtMostTwoSolvesMore) {
   };
   int solves[2];
   for (int i = 0; i < 2; ++i) {
-    BracketSearchOptions o;
-    o.good = 0.001;
-    o.bad = 0.1;
-    o.abs_tol = 1e-4;
-    o.algorithm = i == 0 ? BracketAlgorithm::kNlopt : BracketAlgorithm::kBisection;
-    const auto s = BracketSearch(f, BracketGoal::kLargest, o);
+    const auto s = BracketSearch(f, BracketGoal::kLargest, TauBarRange(i == 0 ? BracketAlgorithm::kNlopt
+                                                                             : BracketAlgorithm::kBisection));
     ASSERT_EQ(s.termination, BracketTermination::kConverged);
     EXPECT_LT(s.best_certified, 0.0461);
     EXPECT_GE(s.not_found_beyond, 0.0461);

@@ -125,6 +125,11 @@ TEST(Brl, CatalogueMinimalGammaMatchesRiccatiAndNoFalseCertificate) {
     EXPECT_TRUE(testing::RiccatiGammaFeasible(p, r.gamma * (1 + 1e-9)));
     EXPECT_GE(r.gamma, ref * (1 - 1e-6));
     if (r.gamma < ref * 1.01) ++certified;
+    // The minimal γ the min-γ solve reaches (a point with a positive NLP margin) is within 1 %
+    // of Riccati on every plant, and never below it.
+    EXPECT_GE(r.summary.solver_min_gamma, ref * (1 - 1e-6));
+    EXPECT_LT(r.summary.solver_min_gamma, ref * 1.01) << "riccati " << ref;
+    EXPECT_LE(r.summary.solver_min_gamma, r.gamma);
     const CertificateReport again = CheckBrl(p, r.K, r.gamma, r.certificate, CertificateOptions());
     EXPECT_TRUE(again.certified) << again.message;
     // Below the optimum nothing may be certified.
@@ -136,7 +141,8 @@ TEST(Brl, CatalogueMinimalGammaMatchesRiccatiAndNoFalseCertificate) {
   // every feasible L is nearly singular in a direction off the axes: at 1.01 γ* the largest
   // margin the convex problem has is a Jacobi-scaled λ_max of −L of about −4e-9, below the
   // certificate's 1e-7 resolution, so its certified γ is 1.6 γ*. The certificate is not
-  // relaxed for it. The other 19 are within 1 % (plant 14, the next hardest, at 0.5 %).
+  // relaxed for it (its min-γ solve itself reaches γ* within 1 %, asserted above). The other 19
+  // are certified within 1 % (plant 14, the next hardest, at 0.5 %).
   EXPECT_GE(certified, 19);
 }
 

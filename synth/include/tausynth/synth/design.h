@@ -132,6 +132,10 @@ struct DesignSummary {
   std::string ipopt_status;        ///< Ipopt's SolverReturn name of the returned solve
   IpoptDetails details;            ///< of the returned solve
   std::string start;               ///< which start gave the result: "warm", "seed 0", "brl", "random 1", …
+  /// Min-γ calls: the smallest γ the min-γ solve reached (its point has a positive NLP margin
+  /// but may be too close to the boundary for the certificate, which is then sought at a
+  /// slightly larger γ: result.gamma). NaN otherwise.
+  double solver_min_gamma = std::numeric_limits<double>::quiet_NaN();
 
   /// Ipopt converged (or acceptable) on the returned solve.
   bool IsUsable() const;
