@@ -64,6 +64,9 @@ std::string BracketSearchSummary::BriefReport() const {
 
 namespace {
 
+// A margin below this fraction of the largest |margin| probed carries no information.
+constexpr double kInformative = 1e-6;
+
 // The search in a normalised coordinate y in which larger is always the goal:
 // kLargest: y = x; kSmallest: y = −x.
 struct Search {
@@ -99,6 +102,21 @@ struct Search {
     return p;
   }
 
+  // The largest |margin| of any probe: the scale against which a margin is "vanishingly small".
+  double MarginScale() const {
+    double m = 0.0;
+    for (const auto& q : sum->probes)
+      if (std::isfinite(q.result.margin)) m = std::max(m, std::abs(q.result.margin));
+    return m;
+  }
+  // Margins of both ends that carry information for interpolation: neither is at the noise
+  // level of the probes' margins (a degenerate NLP's "−0" beyond the edge, or the end that set
+  // the threshold).
+  bool Informative(double fg, double fu) const {
+    const double floor = kInformative * MarginScale();
+    return std::abs(fg) > floor && std::abs(fu) > floor;
+  }
+
   // The margin level that separates certified from uncertified probes: 0, or the largest
   // positive margin seen at an uncertified probe (the certificate is stricter than t > 0).
   double Threshold() const {
@@ -118,10 +136,6 @@ struct Search {
   bool Closed() const { return have_good && have_bad && (bad_y - good_y) <= Tol(); }
   bool OutOfSolves() const { return sum->solves >= opt->max_solves; }
 };
-
-// Margins of the two ends whose ratio is below this carry no information for interpolation:
-// one end is at the noise level of the other (a degenerate NLP's "−0" beyond the edge).
-constexpr double kInformative = 1e-3;
 
 // Brent's method for a zero of the margin, one probe at a time (R. P. Brent, Algorithms for
 // Minimization without Derivatives, 1973, ch. 4): b is the latest end, c the opposite end (the
@@ -265,7 +279,7 @@ BracketSearchSummary BracketSearch(const BracketOracle& oracle, BracketGoal goal
     const BracketProbe& pb = sum.probes.back().result;
     double y0 = 0.5 * (lb + ub);
     if (pg.margin > 0 && pb.margin < 0 && std::isfinite(pg.margin) && std::isfinite(pb.margin) &&
-        -pb.margin > kInformative * pg.margin && pg.margin > -kInformative * pb.margin) {
+        s.Informative(pg.margin, pb.margin)) {
       const double r = lb + (ub - lb) * pg.margin / (pg.margin - pb.margin);
       y0 = std::min(ub - 0.05 * (ub - lb), std::max(lb + 0.05 * (ub - lb), r));
     }
@@ -297,11 +311,10 @@ BracketSearchSummary BracketSearch(const BracketOracle& oracle, BracketGoal goal
     const double th = s.Threshold();
     const bool margins = std::isfinite(s.good_margin) && std::isfinite(s.bad_margin);
     // Interpolation needs margins of both signs that say something (an end whose margin is
-    // vanishingly small next to the other's, as a degenerate NLP gives, only drags the
-    // interpolant to it), and it must have halved the bracket over the last two steps.
+    // vanishingly small, as a degenerate NLP gives, only drags the interpolant to it), and it
+    // must have halved the bracket over the last two steps.
     const double fg = s.Shifted({true, s.good_margin}, th), fu = s.Shifted({false, s.bad_margin}, th);
-    const bool informative = margins && std::abs(fu) > kInformative * std::abs(fg) &&
-                             std::abs(fg) > kInformative * std::abs(fu);
+    const bool informative = margins && s.Informative(fg, fu);
     const bool progressing = !(u - g > 0.5 * width_two_ago);
     if (brent && informative && progressing) {
       if (!bs.Matches(g, u) || th != bs_threshold) {
