@@ -196,12 +196,17 @@ nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req) {
   if (first.certified) log.best = std::make_shared<synth::DesignResult>(first);
   double g0 = std::isfinite(first.gamma) && first.gamma > 0 ? first.gamma : 100.0;
   if (!req.quiet) std::fprintf(stderr, "search gamma: min-gamma NLP gives %.6g (%s)\n", g0, first.certified ? "certified" : "not certified");
-  // Every probe is an independent design with the full multi-start, for both algorithms: warm
-  // starts from the nearest certified design were measured to stay on a worse branch in gamma
-  // than the seeds reach, and adding them costs a solve per probe without a lower gamma. The
-  // algorithms differ in where they probe (NLopt, then Brent's steps, against bisection).
-  const synth::BracketOracle oracle = [&](double gamma) {
-    auto r = std::make_shared<synth::DesignResult>(Solve(plant, req, opts, gamma, req.tau_bar_s, nullptr));
+  // As for tau_bar: kNlopt continues from the nearest certified design (the warm start alone),
+  // with the full multi-start at the far end of each converged bracket; kBisection, the
+  // baseline, solves independent probes (full multi-start, no warm start).
+  const bool cold = req.algorithm == synth::BracketAlgorithm::kBisection;
+  synth::DesignOptions warm_only = opts;
+  warm_only.seed_gains.clear();
+  warm_only.brl_seed = false;
+  warm_only.random_starts = 0;
+  auto solve = [&](double gamma, const synth::DesignOptions& o, bool use_warm) {
+    const synth::DesignResult* warm = !use_warm ? nullptr : log.best ? log.best.get() : &first;
+    auto r = std::make_shared<synth::DesignResult>(Solve(plant, req, o, gamma, req.tau_bar_s, warm));
     log.Count(*r);
     if (r->certified && (!log.best || gamma < log.best->gamma)) log.best = r;
     if (!req.quiet)
@@ -209,6 +214,10 @@ nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req) {
                    MarginForSearch(*r));
     return synth::BracketProbe{r->certified, MarginForSearch(*r)};
   };
+  const synth::BracketOracle oracle = [&](double gamma) {
+    return cold ? solve(gamma, opts, false) : solve(gamma, warm_only, true);
+  };
+  const synth::BracketOracle full_probe = [&](double gamma) { return solve(gamma, opts, true); };
   synth::BracketSearchOptions bo;
   // A certified estimate is the good end as it is (not solved again).
   bo.good = first.certified ? g0 : 2 * g0;
@@ -219,13 +228,14 @@ nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req) {
   bo.abs_tol = 0.0;
   bo.rel_tol = req.rel_tol;
   bo.algorithm = req.algorithm;
-  synth::BracketSearchSummary s = synth::BracketSearch(oracle, synth::BracketGoal::kSmallest, bo);
+  const bool rounds = !cold && !req.K;
+  synth::BracketSearchSummary s = SearchWithRounds(oracle, synth::BracketGoal::kSmallest, bo, rounds, full_probe);
   if (s.termination == synth::BracketTermination::kNoCertifiedPoint) {
     // The estimate was off: widen once toward large gamma.
     bo.good = 100 * g0;
     bo.good_known_margin = std::numeric_limits<double>::quiet_NaN();
     bo.bad = g0;
-    s = synth::BracketSearch(oracle, synth::BracketGoal::kSmallest, bo);
+    s = SearchWithRounds(oracle, synth::BracketGoal::kSmallest, bo, rounds, full_probe);
   }
   nlohmann::json j = FinishBracket(config, req, "gamma", s, log);
   j["tau_bar_s"] = req.tau_bar_s;
