@@ -1,6 +1,7 @@
 // Speed of one Theorem 1 solve and one BRL solve for the quarter car (Eqs. 3, 5; α = 21, β = 42).
 // Run with --benchmark_repetitions=5 for medians; counters report Ipopt iterations and the
-// barrier method's Newton steps (the convex solves: BRL, fixed gain, Theorem 1's alternation).
+// barrier method's Newton steps (the convex solves: BRL, fixed gain, Theorem 1's alternation);
+// the *Ipopt benchmarks time the slack-factor NLP of DESIGN.md on the same problems.
 #include <benchmark/benchmark.h>
 
 #include "../synth/quarter_car_plant.h"
@@ -44,6 +45,49 @@ void BM_Theorem1QuarterCar(benchmark::State& state) {
   state.counters["certified"] = certified;
 }
 BENCHMARK(BM_Theorem1QuarterCar)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The two solves through the NLP over Cholesky and slack factors in Ipopt (--solver ipopt).
+void IpoptPath(DesignOptions* o) {
+  o->convex_by_barrier = false;
+  o->alternating_rounds = 0;
+}
+
+// The BRL with the default starts: from the identity Ipopt stops at a stationary point with L
+// singular (t = 0, not certified); the first seeded random start reaches the barrier's margin.
+void BM_BrlQuarterCarIpopt(benchmark::State& state) {
+  const Plant p = testing::QuarterCarPlant();
+  DesignOptions o;
+  IpoptPath(&o);
+  int iters = 0;
+  bool certified = false;
+  for (auto _ : state) {
+    const DesignResult r = Design(p, Method::kBrl, 11.0, 0.0, o);
+    iters = r.summary.total_ipopt_iterations;
+    certified = r.certified;
+  }
+  state.counters["ipopt_iterations"] = iters;
+  state.counters["certified"] = certified;
+}
+BENCHMARK(BM_BrlQuarterCarIpopt)->Unit(benchmark::kMillisecond);
+
+void BM_Theorem1QuarterCarIpopt(benchmark::State& state) {
+  const Plant p = testing::QuarterCarPlant();
+  DesignOptions o;
+  o.random_starts = 0;
+  o.brl_seed = false;
+  o.seed_gains.push_back(testing::ControllerI());
+  IpoptPath(&o);
+  int iters = 0;
+  bool certified = false;
+  for (auto _ : state) {
+    const DesignResult r = Design(p, Method::kTheorem1, 11.0, 0.026, o);
+    iters = r.summary.total_ipopt_iterations;
+    certified = r.certified;
+  }
+  state.counters["ipopt_iterations"] = iters;
+  state.counters["certified"] = certified;
+}
+BENCHMARK(BM_Theorem1QuarterCarIpopt)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The fixed-gain analysis (convex; barrier method) of the paper's gain at γ = 11, τ̄ = 26 ms.
 void BM_FixedGainQuarterCar(benchmark::State& state) {

@@ -37,6 +37,26 @@ TEST(Brl, QuarterCarMinimalGammaMatchesRiccati) {
   EXPECT_GT(ref, 5.0);
 }
 
+// Two independent solvers of the same convex problem: the slack-factor NLP in Ipopt and the
+// barrier method agree on the BRL margin at γ = 11, and the NLP's minimal γ matches Riccati.
+TEST(Brl, IpoptNlpAgreesWithTheBarrierAndRiccati) {
+  const Plant p = testing::QuarterCarPlant();
+  DesignOptions nlp;
+  nlp.convex_by_barrier = false;
+  const DesignResult a = Design(p, Method::kBrl, 11.0, 0.0, nlp);
+  const DesignResult b = Design(p, Method::kBrl, 11.0, 0.0, DesignOptions());
+  ASSERT_TRUE(a.certified) << a.summary.message;
+  ASSERT_TRUE(b.certified) << b.summary.message;
+  EXPECT_GT(a.summary.total_ipopt_iterations, 0);
+  EXPECT_EQ(b.summary.total_ipopt_iterations, 0);
+  EXPECT_NEAR(a.margin.relative, b.margin.relative, 0.01 * b.margin.relative);
+  const double ref = testing::RiccatiOptimalGamma(p);
+  const DesignResult m = DesignMinGamma(p, Method::kBrl, 0.0, nlp);
+  ASSERT_TRUE(m.certified) << m.summary.message;
+  EXPECT_GE(m.gamma, ref * (1 - 1e-6));
+  EXPECT_LT(m.gamma, ref * 1.005) << "riccati " << ref;
+}
+
 TEST(Brl, GammaBelowTheOptimumIsNotCertified) {
   const Plant p = testing::QuarterCarPlant();
   const double ref = testing::RiccatiOptimalGamma(p);

@@ -29,6 +29,27 @@ TEST(Theorem1, QuarterCarGamma11Tau26msIsCertified) {
   ExpectIndependentlyCertified(p, r);
 }
 
+// The NLP of DESIGN.md (Cholesky and slack factors, Eqs. 7, 8) in Ipopt, from the paper's gain,
+// is certified at the same point, with a margin within a factor of two of the alternation's.
+TEST(Theorem1, QuarterCarGamma11Tau26msByTheIpoptNlp) {
+  const Plant p = testing::QuarterCarPlant();
+  DesignOptions o;
+  o.random_starts = 0;
+  o.brl_seed = false;
+  o.seed_gains.push_back(testing::ControllerI());
+  DesignOptions nlp = o;
+  nlp.convex_by_barrier = false;
+  nlp.alternating_rounds = 0;
+  const DesignResult a = Design(p, Method::kTheorem1, 11.0, 0.026, nlp);
+  ASSERT_TRUE(a.certified) << a.summary.message;
+  EXPECT_GT(a.summary.total_ipopt_iterations, 0);
+  ExpectIndependentlyCertified(p, a);
+  const DesignResult b = Design(p, Method::kTheorem1, 11.0, 0.026, o);
+  ASSERT_TRUE(b.certified) << b.summary.message;
+  EXPECT_GT(a.margin.relative, 0.5 * b.margin.relative);
+  EXPECT_LT(a.margin.relative, 2.0 * b.margin.relative);
+}
+
 // The largest τ̄ the outer search needs: warm-started from the 26 ms design (a τ̄ continuation
 // in one step), Theorem 1 certifies γ = 11 at τ̄ = 44 ms.
 TEST(Theorem1, QuarterCarGamma11Tau44msIsCertifiedFromThe26msDesign) {
