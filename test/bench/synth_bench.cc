@@ -10,82 +10,60 @@
 namespace {
 using namespace tausynth::synth;
 
-void BM_BrlQuarterCar(benchmark::State& state) {
+// Times Design(method, γ = 11, τ̄) and reports the last run's solver effort and certificate.
+void TimeDesign(benchmark::State& state, Method method, double tau_bar, const DesignOptions& o) {
   const Plant p = testing::QuarterCarPlant();
-  DesignOptions o;
-  o.random_starts = 0;
-  int newton = 0;
+  DesignSummary s;
   bool certified = false;
   for (auto _ : state) {
-    const DesignResult r = Design(p, Method::kBrl, 11.0, 0.0, o);
-    newton = r.summary.barrier_newton_steps;
+    const DesignResult r = Design(p, method, 11.0, tau_bar, o);
+    s = r.summary;
     certified = r.certified;
   }
-  state.counters["newton_steps"] = newton;
+  state.counters["ipopt_iterations"] = s.total_ipopt_iterations;
+  state.counters["newton_steps"] = s.barrier_newton_steps;
   state.counters["certified"] = certified;
 }
-BENCHMARK(BM_BrlQuarterCar)->Unit(benchmark::kMillisecond);
 
-void BM_Theorem1QuarterCar(benchmark::State& state) {
-  const Plant p = testing::QuarterCarPlant();
+DesignOptions BrlOptions() {
+  DesignOptions o;
+  o.random_starts = 0;
+  return o;
+}
+
+// Theorem 1 from the paper's Controller I alone.
+DesignOptions Theorem1Options() {
   DesignOptions o;
   o.random_starts = 0;
   o.brl_seed = false;
   o.seed_gains.push_back(testing::ControllerI());
-  int iters = 0, newton = 0;
-  bool certified = false;
-  for (auto _ : state) {
-    const DesignResult r = Design(p, Method::kTheorem1, 11.0, 0.026, o);
-    iters = r.summary.total_ipopt_iterations;
-    newton = r.summary.barrier_newton_steps;
-    certified = r.certified;
-  }
-  state.counters["ipopt_iterations"] = iters;
-  state.counters["newton_steps"] = newton;
-  state.counters["certified"] = certified;
+  return o;
+}
+
+// The NLP over Cholesky and slack factors in Ipopt (--solver ipopt) instead of the barrier.
+DesignOptions IpoptPath(DesignOptions o) {
+  o.convex_by_barrier = false;
+  o.alternating_rounds = 0;
+  return o;
+}
+
+void BM_BrlQuarterCar(benchmark::State& state) { TimeDesign(state, Method::kBrl, 0.0, BrlOptions()); }
+BENCHMARK(BM_BrlQuarterCar)->Unit(benchmark::kMillisecond);
+
+void BM_Theorem1QuarterCar(benchmark::State& state) {
+  TimeDesign(state, Method::kTheorem1, 0.026, Theorem1Options());
 }
 BENCHMARK(BM_Theorem1QuarterCar)->Unit(benchmark::kMillisecond)->Iterations(3);
-
-// The two solves through the NLP over Cholesky and slack factors in Ipopt (--solver ipopt).
-void IpoptPath(DesignOptions* o) {
-  o->convex_by_barrier = false;
-  o->alternating_rounds = 0;
-}
 
 // The BRL with the default starts: from the identity Ipopt stops at a stationary point with L
 // singular (t = 0, not certified); the first seeded random start reaches the barrier's margin.
 void BM_BrlQuarterCarIpopt(benchmark::State& state) {
-  const Plant p = testing::QuarterCarPlant();
-  DesignOptions o;
-  IpoptPath(&o);
-  int iters = 0;
-  bool certified = false;
-  for (auto _ : state) {
-    const DesignResult r = Design(p, Method::kBrl, 11.0, 0.0, o);
-    iters = r.summary.total_ipopt_iterations;
-    certified = r.certified;
-  }
-  state.counters["ipopt_iterations"] = iters;
-  state.counters["certified"] = certified;
+  TimeDesign(state, Method::kBrl, 0.0, IpoptPath(DesignOptions()));
 }
 BENCHMARK(BM_BrlQuarterCarIpopt)->Unit(benchmark::kMillisecond);
 
 void BM_Theorem1QuarterCarIpopt(benchmark::State& state) {
-  const Plant p = testing::QuarterCarPlant();
-  DesignOptions o;
-  o.random_starts = 0;
-  o.brl_seed = false;
-  o.seed_gains.push_back(testing::ControllerI());
-  IpoptPath(&o);
-  int iters = 0;
-  bool certified = false;
-  for (auto _ : state) {
-    const DesignResult r = Design(p, Method::kTheorem1, 11.0, 0.026, o);
-    iters = r.summary.total_ipopt_iterations;
-    certified = r.certified;
-  }
-  state.counters["ipopt_iterations"] = iters;
-  state.counters["certified"] = certified;
+  TimeDesign(state, Method::kTheorem1, 0.026, IpoptPath(Theorem1Options()));
 }
 BENCHMARK(BM_Theorem1QuarterCarIpopt)->Unit(benchmark::kMillisecond)->Iterations(3);
 
