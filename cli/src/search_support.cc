@@ -339,6 +339,8 @@ void PrintSearch(const nlohmann::json& j) {
               j["algorithm"].get<std::string>().c_str(), show(j["best_certified"]).c_str(),
               show(j["not_found_beyond"]).c_str(), j["termination"].get<std::string>().c_str(),
               j["probe_count"].get<int>(), j["solves"].get<int>(), j["wall_s"].get<double>());
+  if (j["termination"] != "converged" && j["message"].is_string())
+    std::printf("note: %s\n", j["message"].get<std::string>().c_str());
   if (!j["design"].is_null()) std::printf("design: %s\n", DesignBrief(j["design"]).c_str());
   if (!j["conservatism"].is_null()) {
     const auto& c = j["conservatism"];
