@@ -171,6 +171,9 @@ class Integrator {
   using CMat = Eigen::Matrix<double, Eigen::Dynamic, N, (N == 1 ? Eigen::ColMajor : Eigen::RowMajor)>;
   using DMat = Eigen::Matrix<double, Eigen::Dynamic, M, (M == 1 ? Eigen::ColMajor : Eigen::RowMajor)>;
   using RingMat = Eigen::Matrix<double, M, Eigen::Dynamic>;
+  static constexpr int M2 = M == Eigen::Dynamic ? Eigen::Dynamic : 2 * M;
+  using YVec = Eigen::Matrix<double, M2, 1>;  // (u(b), u̇(b)) of a tentative step
+  using YMat = Eigen::Matrix<double, M2, M2>;
 
   explicit Integrator(const Problem& pr) : pr_(pr), opt_(pr.opt) {
     const DelayedPlant& g = *pr.plant;
@@ -537,7 +540,8 @@ class Integrator {
     ch_ = g_;  // B1 w(a + h/2); the delayed part is added below
     ForcingAt(b, g_);
     const Vec gh = ch_, gb = g_;
-    for (int it = 0; it < opt_.max_delay_iterations; ++it) {
+    // One pass: the step from the tentative end values y = (u(b), u̇(b)) to F(y) = (K x(b), K ẋ(b)).
+    auto pass = [&] {
       Lookup(a + 0.5 * h - tau_, iterate ? &tent : nullptr, udh_);
       Lookup(b - tau_, iterate ? &tent : nullptr, udb_);
       ch_ = gh;
@@ -547,17 +551,68 @@ class Integrator {
       RkStages(h);
       ub_.noalias() = K_ * xb_;
       dub_.noalias() = K_ * fb_;
-      if (!iterate) break;
+    };
+    // Whether F(y) = y to the tolerance; y takes the value F(y) either way.
+    auto settled = [&] {
       ++res_->delay_iterations;
       const double change = std::max((ub_ - tent.ub).cwiseAbs().maxCoeff(), h * (dub_ - tent.dub).cwiseAbs().maxCoeff());
       const double scale = std::max(ub_.cwiseAbs().maxCoeff(), h * dub_.cwiseAbs().maxCoeff());
       tent.ub = ub_;
       tent.dub = dub_;
-      if (change <= opt_.delay_iteration_tol * scale || !(scale < std::numeric_limits<double>::max())) break;
+      return change <= opt_.delay_iteration_tol * scale || !(scale < std::numeric_limits<double>::max());
+    };
+    int it = 0;
+    bool done = false;
+    if (iterate && std::abs(h - dt_) <= 1e-9 * dt_) {
+      // A whole step with the delayed point inside it: F is affine (RK4 and the Hermite
+      // interpolation are linear in y) with the same linear part J every whole step, measured
+      // once. One pass and one solve of (I − J) give the fixed point; the passes below confirm it.
+      const YVec y0 = Stack(tent.ub, tent.dub);
+      pass();
+      ++it;
+      done = settled();
+      if (!done && it < opt_.max_delay_iterations) {  // a pass is left to confirm the solve
+        const YVec f0 = Stack(ub_, dub_);
+        if (!affine_ready_) MeasureAffinePart(y0, f0, &tent, pass);
+        const YVec y = y0 + affine_lu_.solve(f0 - y0);
+        if (y.allFinite()) {
+          tent.ub = y.head(m_);
+          tent.dub = y.tail(m_);
+        }
+      }
+    }
+    for (; !done && it < opt_.max_delay_iterations; ++it) {
+      pass();
+      if (!iterate || settled()) break;
     }
     x_ = xb_;
     f_ = fb_;
     ud_ = udb_;
+  }
+
+  YVec Stack(const UVec& u, const UVec& du) const {
+    YVec y(2 * m_);
+    y << u, du;
+    return y;
+  }
+
+  // The linear part J of the whole-step map y ↦ F(y), column by column from 2m passes at
+  // y0 + δ eᵢ (exact up to rounding: F is affine), and the LU factors of I − J.
+  template <class Pass>
+  void MeasureAffinePart(const YVec& y0, const YVec& f0, Tentative* tent, Pass& pass) {
+    const int d = 2 * m_;
+    YMat J(d, d);
+    const double delta = std::max({y0.cwiseAbs().maxCoeff(), f0.cwiseAbs().maxCoeff(), 1e-300});
+    for (int i = 0; i < d; ++i) {
+      YVec y = y0;
+      y(i) += delta;
+      tent->ub = y.head(m_);
+      tent->dub = y.tail(m_);
+      pass();
+      J.col(i) = (Stack(ub_, dub_) - f0) / delta;
+    }
+    affine_lu_.compute(YMat::Identity(d, d) - J);
+    affine_ready_ = true;
   }
 
   // Classical RK4 from (x_, f_) over h, with the constant parts ch_ (half step) and cb_ (end):
@@ -688,6 +743,9 @@ class Integrator {
   UVec prev_u_, prev_du_;
   double prev_t_ = 0.0;
   bool have_prev_ = false;
+  // τ < dt: the LU factors of I − J, J the linear part of a whole step's fixed-point map.
+  Eigen::PartialPivLU<YMat> affine_lu_;
+  bool affine_ready_ = false;
   MetricsAccumulator acc_;
   SimulationResult* res_ = nullptr;
 };

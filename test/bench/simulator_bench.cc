@@ -5,6 +5,8 @@
 //   BM_PaperTablesExact: all 24 (S_g, τ) cells, open and closed loop; target <= 50 ms.
 //   BM_RoadSampler: one period of w at 0.5 ms by FFT, phasor recurrence and direct sums.
 
+#include <algorithm>
+
 #include <benchmark/benchmark.h>
 
 #include "tausynth/roads/harmonic_road.h"
@@ -34,14 +36,16 @@ void BM_SimulatorThroughput(benchmark::State& state) {
   sim::SimulatorOptions so;
   so.duration_s = 100.0;
   so.store_outputs = false;
-  long steps = 0;
+  long steps = 0, passes = 0;
   for (auto _ : state) {
     const sim::SimulationResult r = sim::Simulate(g, o, ControllerI(), tau, w, so);
     benchmark::DoNotOptimize(r.metrics.mean_square.data());
     steps += r.steps;
+    passes += r.delay_iterations;
   }
   state.counters["state_steps_per_s"] =
       benchmark::Counter(static_cast<double>(steps) * g.n(), benchmark::Counter::kIsRate);
+  state.counters["passes_per_step"] = static_cast<double>(passes) / static_cast<double>(std::max(1L, steps));
 }
 BENCHMARK(BM_SimulatorThroughput)->Arg(0)->Arg(500)->Arg(20000)->Arg(23456)->Unit(benchmark::kMillisecond);
 

@@ -115,14 +115,14 @@ TEST(Simulator, FourthOrderOnQuarterCar) {
   }
 }
 
-TEST(Simulator, SineSteadyStateMatchesFrequencyResponse) {
-  // Time vs frequency domain: w = cos(ω t) through the delayed closed loop; after the transient,
-  // the Fourier coefficient of each output over whole periods equals H(jω).
+// Time vs frequency domain: w = cos(ω t) through the delayed closed loop; after the transient,
+// the Fourier coefficient of each output over whole periods equals H(jω).
+void ExpectSineSteadyStateMatchesFrequencyResponse(double tau) {
   const QuarterCarParams qp;
   const DelayedPlant g = QuarterCarPlant(qp);
   const PlantOutputs o = QuarterCarOutputs(qp);
   const Eigen::MatrixXd K = ControllerI();
-  const double tau = 0.0173, omega = 2 * M_PI * 2.0;  // 2 Hz, period 0.5 s
+  const double omega = 2 * M_PI * 2.0;  // 2 Hz, period 0.5 s
   const Disturbance w = Disturbance::FromScalarFunction([omega](double t) { return std::cos(omega * t); });
   SimulatorOptions so;
   so.dt_s = 1e-3;
@@ -141,6 +141,17 @@ TEST(Simulator, SineSteadyStateMatchesFrequencyResponse) {
     EXPECT_NEAR(std::abs(c), std::abs(H(i, 0)), 1e-6 * std::abs(H(i, 0)));
     EXPECT_NEAR(std::arg(c / H(i, 0)), 0.0, 1e-6);
   }
+  if (tau < so.dt_s) {
+    // The delayed point inside every step: each whole step's affine fixed point is solved
+    // directly, then confirmed by one more pass (2 passes a step, the start-up aside).
+    EXPECT_LE(r.delay_iterations, 2 * r.steps + 50);
+  }
+}
+
+TEST(Simulator, SineSteadyStateMatchesFrequencyResponse) { ExpectSineSteadyStateMatchesFrequencyResponse(0.0173); }
+
+TEST(Simulator, SineSteadyStateMatchesFrequencyResponseForDelayShorterThanStep) {
+  ExpectSineSteadyStateMatchesFrequencyResponse(0.0004);
 }
 
 TEST(Simulator, SampledAndFunctionDisturbancesAgree) {
@@ -181,40 +192,42 @@ TEST(Simulator, DynamicAndMultiInputPathsAgreeWithFixedSize) {
   const Disturbance w = Disturbance::FromScalarFunction([](double t) { return std::sin(5 * t) + 0.2 * std::cos(40 * t); });
   SimulatorOptions so;
   so.duration_s = 3.0;
-  const double tau = 0.0217;
-  const SimulationResult ref = Simulate(g, o, K, tau, w, so);
-  ASSERT_TRUE(ref.IsUsable());
-  const double scale = ref.y.cwiseAbs().maxCoeff();
+  for (const double tau : {0.0217, 0.0004}) {  // the fast loop, and τ < dt (iterated steps)
+    SCOPED_TRACE("tau = " + std::to_string(tau));
+    const SimulationResult ref = Simulate(g, o, K, tau, w, so);
+    ASSERT_TRUE(ref.IsUsable());
+    const double scale = ref.y.cwiseAbs().maxCoeff();
 
-  DelayedPlant g7;
-  g7.A = Eigen::MatrixXd::Zero(7, 7);
-  g7.A.topLeftCorner(4, 4) = g.A;
-  g7.A.bottomRightCorner(3, 3) = -Eigen::MatrixXd::Identity(3, 3) * 3.0;
-  g7.B1 = Eigen::MatrixXd::Zero(7, 1);
-  g7.B1.topRows(4) = g.B1;
-  g7.B1(5, 0) = 1.0;
-  g7.B2 = Eigen::MatrixXd::Zero(7, 1);
-  g7.B2.topRows(4) = g.B2;
-  PlantOutputs o7 = o;
-  o7.C = Eigen::MatrixXd::Zero(o.q(), 7);
-  o7.C.leftCols(4) = o.C;
-  Eigen::MatrixXd K7 = Eigen::MatrixXd::Zero(1, 7);
-  K7.leftCols(4) = K;
-  const SimulationResult r7 = Simulate(g7, o7, K7, tau, w, so);
-  ASSERT_TRUE(r7.IsUsable());
-  EXPECT_LT((r7.y - ref.y).cwiseAbs().maxCoeff(), 1e-12 * scale);
+    DelayedPlant g7;
+    g7.A = Eigen::MatrixXd::Zero(7, 7);
+    g7.A.topLeftCorner(4, 4) = g.A;
+    g7.A.bottomRightCorner(3, 3) = -Eigen::MatrixXd::Identity(3, 3) * 3.0;
+    g7.B1 = Eigen::MatrixXd::Zero(7, 1);
+    g7.B1.topRows(4) = g.B1;
+    g7.B1(5, 0) = 1.0;
+    g7.B2 = Eigen::MatrixXd::Zero(7, 1);
+    g7.B2.topRows(4) = g.B2;
+    PlantOutputs o7 = o;
+    o7.C = Eigen::MatrixXd::Zero(o.q(), 7);
+    o7.C.leftCols(4) = o.C;
+    Eigen::MatrixXd K7 = Eigen::MatrixXd::Zero(1, 7);
+    K7.leftCols(4) = K;
+    const SimulationResult r7 = Simulate(g7, o7, K7, tau, w, so);
+    ASSERT_TRUE(r7.IsUsable());
+    EXPECT_LT((r7.y - ref.y).cwiseAbs().maxCoeff(), 1e-12 * scale);
 
-  DelayedPlant g2 = g;
-  g2.B2 = Eigen::MatrixXd(4, 2);
-  g2.B2 << g.B2, g.B2;
-  PlantOutputs o2 = o;
-  o2.D = Eigen::MatrixXd(o.q(), 2);
-  o2.D << o.D, o.D;  // u(t − τ) is the sum of the two halves
-  Eigen::MatrixXd K2(2, 4);
-  K2 << 0.5 * K, 0.5 * K;
-  const SimulationResult r2 = Simulate(g2, o2, K2, tau, w, so);
-  ASSERT_TRUE(r2.IsUsable());
-  EXPECT_LT((r2.y - ref.y).cwiseAbs().maxCoeff(), 1e-12 * scale);
+    DelayedPlant g2 = g;
+    g2.B2 = Eigen::MatrixXd(4, 2);
+    g2.B2 << g.B2, g.B2;
+    PlantOutputs o2 = o;
+    o2.D = Eigen::MatrixXd(o.q(), 2);
+    o2.D << o.D, o.D;  // u(t − τ) is the sum of the two halves
+    Eigen::MatrixXd K2(2, 4);
+    K2 << 0.5 * K, 0.5 * K;
+    const SimulationResult r2 = Simulate(g2, o2, K2, tau, w, so);
+    ASSERT_TRUE(r2.IsUsable());
+    EXPECT_LT((r2.y - ref.y).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  }
 }
 
 TEST(Simulator, TwoDisturbancesSuperpose) {

@@ -89,8 +89,9 @@ struct SimulatorOptions {
   /// How many of the derivative breakpoints τ, 2τ, … are stepped onto exactly. 3 keeps fourth
   /// order (the jump at 3τ is in x⁗). Must be >= 0; 0 turns the treatment off.
   int breakpoint_count = 3;
-  /// Fixed-point iterations per step when τ < dt (the delayed point lies in the current step).
-  /// Must be >= 1.
+  /// Fixed-point passes per step when τ < dt (the delayed point lies in the current step). A
+  /// whole step's fixed point is solved directly (its map is affine) and confirmed by one more
+  /// pass; further passes run only if that confirmation fails. Must be >= 1.
   int max_delay_iterations = 30;
   /// Relative change of the step's end value at which that iteration stops. Must be > 0.
   double delay_iteration_tol = 1e-14;
