@@ -1,5 +1,6 @@
 #include "command_support.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -58,8 +59,11 @@ std::string Ms(double seconds, int digits) {
   if (!std::isfinite(seconds)) return seconds > 0 ? "inf" : "nan";
   std::ostringstream s;
   s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << seconds * 1e3 << " ms";
+  // Below 1 ms, enough decimals for two significant digits (a 41 µs margin is not "0.0 ms").
+  const double ms = seconds * 1e3;
+  const int small = ms != 0.0 && std::abs(ms) < 1.0 ? 1 - static_cast<int>(std::floor(std::log10(std::abs(ms)))) : 0;
+  s.precision(std::min(std::max(digits, small), 12));
+  s << ms << " ms";
   return s.str();
 }
 

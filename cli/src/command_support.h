@@ -33,7 +33,8 @@ roads::HarmonicRoadParams HarmonicRoadFromConfig(const RoadConfig& road);
 /// The default data folder (the source tree's data/, baked in at build time).
 std::string DataDir();
 
-/// Format seconds as milliseconds for text output.
+/// Format seconds as milliseconds for text output (digits decimals; more below 1 ms, for two
+/// significant digits).
 std::string Ms(double seconds, int digits = 2);
 
 }  // namespace tausynth::cli

@@ -320,12 +320,18 @@ void PrintSearch(const nlohmann::json& j) {
                 j["condition"].get<std::string>().c_str(), j["certified_points"].get<int>(), j["points"].size(),
                 j["solves"].get<int>(), j["wall_s"].get<double>());
     std::printf("%12s %12s %10s %14s %14s\n", "tau_bar", "gamma_min", "certified", "delay margin", "true norm");
+    auto num = [](const nlohmann::json& v) {
+      if (!v.is_number()) return std::string("-");
+      char b[32];
+      std::snprintf(b, sizeof b, "%.6g", v.get<double>());
+      return std::string(b);
+    };
     for (const auto& p : j["points"]) {
       const auto& c = p["conservatism"];
-      std::printf("%12s %12s %10s %14s %14s\n", Ms(p["tau_bar_s"].get<double>(), 2).c_str(), p["gamma_min"].dump().c_str(),
+      std::printf("%12s %12s %10s %14s %14s\n", Ms(p["tau_bar_s"].get<double>(), 2).c_str(), num(p["gamma_min"]).c_str(),
                   p["certified"].get<bool>() ? "yes" : "no",
                   c.is_null() || c["delay_margin_s"].is_null() ? "-" : Ms(c["delay_margin_s"].get<double>(), 1).c_str(),
-                  c.is_null() ? "-" : c["max_true_hinf_norm"].dump().c_str());
+                  c.is_null() ? "-" : num(c["max_true_hinf_norm"]).c_str());
     }
     return;
   }
