@@ -481,6 +481,7 @@ Attempt SolveStart(const ConditionProblem& cp, const Spec& spec, const Start& st
   const Eigen::VectorXd x0 = cp.StartVector(start);
   NlpSummary ns;
   int newton_steps = 0;
+  bool nlp_path = false;
   if (spec.method == Method::kFixedGain || (spec.method == Method::kBrl && o.convex_by_barrier)) {
     // Convex: the barrier method finds the global optimum (no spurious stationary points).
     LmiBarrierSummary bs = SolveLmiBarrier(cp.lmi(), x0, o.barrier, &a.x);
@@ -536,6 +537,7 @@ Attempt SolveStart(const ConditionProblem& cp, const Spec& spec, const Start& st
       a.x = x0;
     }
   } else {
+    nlp_path = true;
     IpoptOptions io = o.ipopt;
     io.warm_start = io.warm_start || warm;
     ns = SolveWithIpopt(cp.lmi().nlp(), x0, io, &a.x);
@@ -559,6 +561,9 @@ Attempt SolveStart(const ConditionProblem& cp, const Spec& spec, const Start& st
   r.gamma = cp.Gamma(a.x);
   r.K = sc.GainToOriginal(cp.Gain(a.x));
   r.margin.raw = cp.lmi().Margin(a.x);
+  // Ipopt's t is a margin only where the equalities G_k + tI + S_k S_kᵀ = 0 hold; a point that
+  // violates them (iteration limit, restoration failure) gets the margin its blocks have.
+  if (nlp_path) r.margin.raw = std::min(r.margin.raw, cp.lmi().BlockMargin(a.x));
   const double scale = cp.lmi().BlockScale(a.x);
   r.margin.relative = scale > 0.0 ? r.margin.raw / scale : r.margin.raw;
   CertificateReport rep;

@@ -91,6 +91,16 @@ double LmiProblem::BlockScale(const Eigen::VectorXd& x) const {
   return s;
 }
 
+double LmiProblem::BlockMargin(const Eigen::VectorXd& x) const {
+  if (x.size() != vars_.size()) throw std::invalid_argument("LmiProblem::BlockMargin: x size");
+  double worst = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < num_inequalities(); ++k) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(InequalityValue(k, x), Eigen::EigenvaluesOnly);
+    worst = std::max(worst, es.eigenvalues().maxCoeff());
+  }
+  return -worst;
+}
+
 void LmiProblem::CompleteStart(Eigen::VectorXd* x, double pad) const {
   if (!transcribed_) throw std::invalid_argument("LmiProblem::CompleteStart before Transcribe");
   if (x->size() != vars_.size()) throw std::invalid_argument("LmiProblem::CompleteStart: x size");

@@ -1,6 +1,7 @@
 // The bounded real lemma (delay ignored, the paper's Controller II) on the quarter car and on a
 // catalogue of seeded random plants: certificates, and agreement of the minimal γ with an
 // independent Riccati / Hamiltonian bisection.
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -164,6 +165,37 @@ TEST(Brl, CatalogueMinimalGammaMatchesRiccatiAndNoFalseCertificate) {
   // relaxed for it (its min-γ solve itself reaches γ* within 1 %, asserted above). The other 19
   // are certified within 1 % (plant 14, the next hardest, at 0.5 %).
   EXPECT_GE(certified, 19);
+}
+
+// The same catalogue through the other backend, the slack-factor NLP in Ipopt: no false
+// certificate, no reached γ below the optimum (its margin is what the blocks give, not Ipopt's
+// t), and the minimal γ within 1 % of Riccati on most plants. Measured: 17 of 20; plants 2, 13
+// and 14 (γ* ≈ 39, 280, 550) end at 1.14, 3.6 (not certified) and 1.8 γ*, where the barrier
+// method gets 1.001, 1.6 and 1.005.
+TEST(Brl, CatalogueThroughTheIpoptNlp) {
+  std::mt19937_64 rng(20240611);
+  DesignOptions nlp;
+  nlp.convex_by_barrier = false;
+  int close = 0;
+  for (int k = 0; k < 20; ++k) {
+    const int n = 2 + k % 5, m = 1 + (k / 5) % 2;
+    const Plant p = RandomPlant(n, m, &rng);
+    const double ref = testing::RiccatiOptimalGamma(p);
+    const DesignResult r = DesignMinGamma(p, Method::kBrl, 0.0, nlp);
+    SCOPED_TRACE("plant " + std::to_string(k) + " n=" + std::to_string(n) + " m=" + std::to_string(m));
+    EXPECT_GT(r.summary.total_ipopt_iterations, 0);
+    if (r.certified) {
+      EXPECT_TRUE(testing::RiccatiGammaFeasible(p, r.gamma * (1 + 1e-9)));
+      EXPECT_GE(r.gamma, ref * (1 - 1e-6));
+      EXPECT_TRUE(CheckBrl(p, r.K, r.gamma, r.certificate, CertificateOptions()).certified);
+      if (r.gamma < ref * 1.01) ++close;
+    }
+    if (std::isfinite(r.summary.solver_min_gamma)) EXPECT_GE(r.summary.solver_min_gamma, ref * (1 - 1e-6));
+    const DesignResult below = Design(p, Method::kBrl, 0.97 * ref, 0.0, nlp);
+    EXPECT_FALSE(below.certified);
+    EXPECT_LE(below.margin.raw, 0.0);
+  }
+  EXPECT_GE(close, 16);
 }
 
 }  // namespace

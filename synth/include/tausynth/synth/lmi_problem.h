@@ -60,6 +60,9 @@ class LmiProblem {
   Eigen::MatrixXd InequalityValue(int k, const Eigen::VectorXd& x) const;
   const MatrixVariable& margin_variable() const { return t_; }
   double Margin(const Eigen::VectorXd& x) const { return x[t_.offset]; }
+  /// min_k(−λ_max(G_k(x))): the margin the blocks have at x, whatever t and the slacks are. It
+  /// is ≥ Margin(x) wherever the equalities G_k + tI + S_k S_kᵀ = 0 hold.
+  double BlockMargin(const Eigen::VectorXd& x) const;
   /// max over k of max |entry of G_k(x)|: the size of the blocks, for a relative margin.
   double BlockScale(const Eigen::VectorXd& x) const;
 
