@@ -561,29 +561,23 @@ class Integrator {
       tent.dub = dub_;
       return change <= opt_.delay_iteration_tol * scale || !(scale < std::numeric_limits<double>::max());
     };
-    int it = 0;
-    bool done = false;
-    if (iterate && std::abs(h - dt_) <= 1e-9 * dt_) {
-      // A whole step with the delayed point inside it: F is affine (RK4 and the Hermite
-      // interpolation are linear in y) with the same linear part J every whole step, measured
-      // once. One pass and one solve of (I − J) give the fixed point; the passes below confirm it.
-      const YVec y0 = Stack(tent.ub, tent.dub);
-      pass();
-      ++it;
-      done = settled();
-      if (!done && it < opt_.max_delay_iterations) {  // a pass is left to confirm the solve
-        const YVec f0 = Stack(ub_, dub_);
-        if (!affine_ready_) MeasureAffinePart(y0, f0, &tent, pass);
-        const YVec y = y0 + affine_lu_.solve(f0 - y0);
-        if (y.allFinite()) {
-          tent.ub = y.head(m_);
-          tent.dub = y.tail(m_);
-        }
-      }
-    }
-    for (; !done && it < opt_.max_delay_iterations; ++it) {
+    // A whole step with the delayed point inside it: F is affine (RK4 and the Hermite
+    // interpolation are linear in y) with the same linear part J every whole step, measured
+    // once. After the first pass one solve of (I − J) gives the fixed point; the next pass
+    // confirms it, and the plain iteration goes on only if that fails.
+    const bool whole = iterate && std::abs(h - dt_) <= 1e-9 * dt_;
+    const YVec y0 = whole ? Stack(tent.ub, tent.dub) : YVec();
+    for (int it = 0; it < opt_.max_delay_iterations; ++it) {
       pass();
       if (!iterate || settled()) break;
+      if (whole && it == 0 && opt_.max_delay_iterations > 1) {  // a pass left to confirm
+        const YVec f0 = Stack(tent.ub, tent.dub);  // F(y0): settled() moved y there
+        if (!affine_ready_) MeasureAffinePart(y0, f0, &tent, pass);
+        YVec y = y0 + affine_lu_.solve(f0 - y0);
+        if (!y.allFinite()) y = f0;
+        tent.ub = y.head(m_);
+        tent.dub = y.tail(m_);
+      }
     }
     x_ = xb_;
     f_ = fb_;

@@ -104,19 +104,14 @@ double LmiProblem::BlockMargin(const Eigen::VectorXd& x) const {
 void LmiProblem::CompleteStart(Eigen::VectorXd* x, double pad) const {
   if (!transcribed_) throw std::invalid_argument("LmiProblem::CompleteStart before Transcribe");
   if (x->size() != vars_.size()) throw std::invalid_argument("LmiProblem::CompleteStart: x size");
-  std::vector<Eigen::MatrixXd> Gs;
-  double worst = -std::numeric_limits<double>::infinity();
-  for (int k = 0; k < num_inequalities(); ++k) {
-    Gs.push_back(InequalityValue(k, *x));
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Gs.back(), Eigen::EigenvaluesOnly);
-    worst = std::max(worst, es.eigenvalues().maxCoeff());
-  }
+  const double worst = -BlockMargin(*x);
   double t = -worst - pad * (1.0 + std::abs(worst));
   t = std::clamp(t, std::max(t_lower_, -1e20), std::min(t_upper_, 1e20));
   (*x)[t_.offset] = t;
   for (int k = 0; k < num_inequalities(); ++k) {
-    const int m = static_cast<int>(Gs[k].rows());
-    const Eigen::MatrixXd R = -Gs[k] - t * Eigen::MatrixXd::Identity(m, m);
+    const Eigen::MatrixXd G = InequalityValue(k, *x);
+    const int m = static_cast<int>(G.rows());
+    const Eigen::MatrixXd R = -G - t * Eigen::MatrixXd::Identity(m, m);
     // The slack diagonal is free in sign; any factor works. A tiny floor keeps it defined when
     // t was clipped and R is indefinite.
     const Eigen::MatrixXd S = CholeskyFactor(R, 1e-12);
