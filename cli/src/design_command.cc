@@ -53,13 +53,7 @@ int RunDesign(DesignCommandOptions o) {
   EmitJson(j, o.common.output_path, o.common.json);
   if (!o.common.json) {
     std::printf("%s\n", DesignBrief(d).c_str());
-    if (r.summary.barrier_newton_steps > 0)
-      std::printf("solver: %s; %d barrier Newton steps, %d solves, start %s, %.3f s\n", r.summary.message.c_str(),
-                  r.summary.barrier_newton_steps, r.summary.solves, r.summary.start.c_str(), r.summary.wall_time_s);
-    else
-      std::printf("solver: Ipopt %s, %d iterations (%d in all, %d solves, start %s), %.3f s\n",
-                  r.summary.ipopt_status.c_str(), r.summary.ipopt_iterations, r.summary.total_ipopt_iterations,
-                  r.summary.solves, r.summary.start.c_str(), r.summary.wall_time_s);
+    std::printf("solver: %s\n", r.summary.BriefReport().c_str());
     if (!r.certified && !r.certificate_message.empty()) std::printf("not certified: %s\n", r.certificate_message.c_str());
     if (!d["validation"].is_null()) {
       const auto& v = d["validation"];

@@ -29,15 +29,16 @@ synth::Plant ToSynthPlant(const PlantConfig& p) {
 
 synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& f) {
   synth::DesignOptions o;
-  o.ipopt.max_iterations = f.max_iterations;
-  o.ipopt.print_level = f.print_level;
+  o.ipopt.ipopt.max_iterations = f.max_iterations;
+  o.ipopt.ipopt.print_level = f.print_level;
   o.random_starts = f.random_starts;
   o.random_seed = f.seed;
   o.brl_seed = f.brl_seed;
   if (f.solver == "ipopt") {
-    o.convex_by_barrier = false;
-    o.alternating_rounds = 0;
-  } else if (f.solver != "barrier") {
+    o.backend = synth::Backend::kIpopt;
+  } else if (f.solver == "barrier") {
+    o.backend = synth::Backend::kBarrier;
+  } else {
     throw UsageError("--solver: expected barrier or ipopt, got '" + f.solver + "'");
   }
   if (f.paper_seeds && config.plant.type == "quarter_car") {
@@ -87,18 +88,22 @@ nlohmann::json DesignToJson(const synth::DesignResult& r) {
                              {"relative", NumberOrNull(r.checks.empty() ? NAN : -worst_rel)}};
   j["gain_consistency"] = NumberOrNull(r.gain_consistency);
   j["certificate_message"] = r.certificate_message;
-  const bool barrier = r.summary.barrier_newton_steps > 0;
-  j["solver"] = {{"backend", barrier ? "barrier" : "ipopt"},
-                 {"barrier_newton_steps", r.summary.barrier_newton_steps},
-                 {"termination", synth::ToString(r.summary.termination)},
-                 {"message", r.summary.message},
-                 {"ipopt_status", r.summary.ipopt_status},
-                 {"ipopt_iterations", r.summary.ipopt_iterations},
-                 {"total_ipopt_iterations", r.summary.total_ipopt_iterations},
-                 {"solves", r.summary.solves},
-                 {"start", r.summary.start},
-                 {"min_gamma_reached", NumberOrNull(r.summary.solver_min_gamma)},
-                 {"wall_s", r.summary.wall_time_s}};
+  // Backend-neutral; Ipopt's own status only where Ipopt ran the returned solve.
+  const synth::DesignSummary& s = r.summary;
+  j["solver"] = {{"backend", synth::ToString(s.backend)},
+                 {"termination", synth::ToString(s.termination)},
+                 {"message", s.message},
+                 {"iterations", s.iterations},
+                 {"solves", s.solves},
+                 {"newton_steps", s.newton_steps},
+                 {"ipopt_iterations", s.ipopt_iterations},
+                 {"start", s.start},
+                 {"min_gamma_reached", NumberOrNull(s.solver_min_gamma)},
+                 {"wall_s", s.wall_time_s}};
+  if (s.ipopt)
+    j["solver"]["ipopt"] = {{"solver_return", synth::ToString(s.ipopt->solver_return)},
+                            {"application_status", s.ipopt->application_status},
+                            {"callback_error", s.ipopt->callback_error}};
   return j;
 }
 
@@ -142,10 +147,11 @@ int CertifyFixedGain(const Config& config, const Eigen::MatrixXd& K, double tau_
 
 void PrintCertifySummary(const nlohmann::json& j) {
   const auto& c = j["certify"];
-  std::printf("Theorem 1 with K fixed at gamma = %g, tau_bar = %s: %s (margin raw %s, relative %s; %s)\n",
+  std::printf("Theorem 1 with K fixed at gamma = %g, tau_bar = %s: %s (margin raw %s, relative %s; %s %s)\n",
               c["gamma"].get<double>(), (std::to_string(c["tau_bar_s"].get<double>() * 1e3) + " ms").c_str(),
               c["certified"].get<bool>() ? "CERTIFIED" : "not certified", c["margin"]["raw"].dump().c_str(),
-              c["margin"]["relative"].dump().c_str(), c["solver"]["ipopt_status"].get<std::string>().c_str());
+              c["margin"]["relative"].dump().c_str(), c["solver"]["backend"].get<std::string>().c_str(),
+              c["solver"]["termination"].get<std::string>().c_str());
 }
 
 std::string DesignBrief(const nlohmann::json& d) {

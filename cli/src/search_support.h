@@ -1,7 +1,7 @@
 #pragma once
-// The outer searches behind `tausynth search` (and `reproduce`): NLopt-driven brackets over
-// Theorem 1 designs or fixed-gain analyses, each probe a full solve + independent certificate,
-// warm-started from the nearest certified probe.
+// The JSON side of the outer searches behind `tausynth search` (and `reproduce`): a request from
+// the command line becomes synth::SearchOptions, synth runs the search (search.h), and the typed
+// summary becomes JSON here, with the best design validated in sim and its conservatism ratios.
 
 #include <optional>
 #include <string>
@@ -11,7 +11,7 @@
 
 #include "config.h"
 #include "design_support.h"
-#include "tausynth/synth/bracket_search.h"
+#include "tausynth/synth/search.h"
 
 namespace tausynth::cli {
 

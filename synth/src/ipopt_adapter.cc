@@ -33,25 +33,6 @@ static_assert(static_cast<int>(IpoptSolverReturn::kUnassigned) == Ipopt::UNASSIG
 
 namespace {
 
-constexpr IpoptSolverReturn kAllReturns[] = {
-    IpoptSolverReturn::kSuccess,           IpoptSolverReturn::kMaxiterExceeded,
-    IpoptSolverReturn::kCputimeExceeded,   IpoptSolverReturn::kStopAtTinyStep,
-    IpoptSolverReturn::kStopAtAcceptablePoint, IpoptSolverReturn::kLocalInfeasibility,
-    IpoptSolverReturn::kUserRequestedStop, IpoptSolverReturn::kFeasiblePointFound,
-    IpoptSolverReturn::kDivergingIterates, IpoptSolverReturn::kRestorationFailure,
-    IpoptSolverReturn::kErrorInStepComputation, IpoptSolverReturn::kInvalidNumberDetected,
-    IpoptSolverReturn::kTooFewDegreesOfFreedom, IpoptSolverReturn::kInvalidOption,
-    IpoptSolverReturn::kOutOfMemory,       IpoptSolverReturn::kInternalError,
-    IpoptSolverReturn::kUnassigned};
-
-constexpr NlpTermination kAllTerminations[] = {
-    NlpTermination::kNotRun,        NlpTermination::kConverged,
-    NlpTermination::kAcceptable,    NlpTermination::kIterationLimit,
-    NlpTermination::kTimeLimit,     NlpTermination::kLocallyInfeasible,
-    NlpTermination::kDiverging,     NlpTermination::kNumericalFailure,
-    NlpTermination::kCallbackError, NlpTermination::kUserStop,
-    NlpTermination::kInvalidProblem, NlpTermination::kInternalError};
-
 bool AllFinite(const double* v, int n) {
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(v[i])) return false;
@@ -198,59 +179,6 @@ NlpTermination TerminationFromApplicationStatus(Ipopt::ApplicationReturnStatus s
 }
 
 }  // namespace
-
-std::string ToString(IpoptSolverReturn r) {
-  switch (r) {
-    case IpoptSolverReturn::kSuccess: return "SUCCESS";
-    case IpoptSolverReturn::kMaxiterExceeded: return "MAXITER_EXCEEDED";
-    case IpoptSolverReturn::kCputimeExceeded: return "CPUTIME_EXCEEDED";
-    case IpoptSolverReturn::kStopAtTinyStep: return "STOP_AT_TINY_STEP";
-    case IpoptSolverReturn::kStopAtAcceptablePoint: return "STOP_AT_ACCEPTABLE_POINT";
-    case IpoptSolverReturn::kLocalInfeasibility: return "LOCAL_INFEASIBILITY";
-    case IpoptSolverReturn::kUserRequestedStop: return "USER_REQUESTED_STOP";
-    case IpoptSolverReturn::kFeasiblePointFound: return "FEASIBLE_POINT_FOUND";
-    case IpoptSolverReturn::kDivergingIterates: return "DIVERGING_ITERATES";
-    case IpoptSolverReturn::kRestorationFailure: return "RESTORATION_FAILURE";
-    case IpoptSolverReturn::kErrorInStepComputation: return "ERROR_IN_STEP_COMPUTATION";
-    case IpoptSolverReturn::kInvalidNumberDetected: return "INVALID_NUMBER_DETECTED";
-    case IpoptSolverReturn::kTooFewDegreesOfFreedom: return "TOO_FEW_DEGREES_OF_FREEDOM";
-    case IpoptSolverReturn::kInvalidOption: return "INVALID_OPTION";
-    case IpoptSolverReturn::kOutOfMemory: return "OUT_OF_MEMORY";
-    case IpoptSolverReturn::kInternalError: return "INTERNAL_ERROR";
-    case IpoptSolverReturn::kUnassigned: return "UNASSIGNED";
-  }
-  return "UNASSIGNED";
-}
-
-IpoptSolverReturn IpoptSolverReturnFromString(const std::string& s) {
-  for (auto r : kAllReturns)
-    if (ToString(r) == s) return r;
-  throw std::invalid_argument("unknown IpoptSolverReturn: " + s);
-}
-
-std::string ToString(NlpTermination t) {
-  switch (t) {
-    case NlpTermination::kNotRun: return "not_run";
-    case NlpTermination::kConverged: return "converged";
-    case NlpTermination::kAcceptable: return "acceptable";
-    case NlpTermination::kIterationLimit: return "iteration_limit";
-    case NlpTermination::kTimeLimit: return "time_limit";
-    case NlpTermination::kLocallyInfeasible: return "locally_infeasible";
-    case NlpTermination::kDiverging: return "diverging";
-    case NlpTermination::kNumericalFailure: return "numerical_failure";
-    case NlpTermination::kCallbackError: return "callback_error";
-    case NlpTermination::kUserStop: return "user_stop";
-    case NlpTermination::kInvalidProblem: return "invalid_problem";
-    case NlpTermination::kInternalError: return "internal_error";
-  }
-  return "internal_error";
-}
-
-NlpTermination NlpTerminationFromString(const std::string& s) {
-  for (auto t : kAllTerminations)
-    if (ToString(t) == s) return t;
-  throw std::invalid_argument("unknown NlpTermination: " + s);
-}
 
 NlpTermination TerminationFromIpopt(IpoptSolverReturn r) {
   switch (r) {

@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "enum_names.h"
+
 namespace tausynth::synth {
 
 std::string ToString(VariableKind k) {
@@ -18,10 +20,10 @@ std::string ToString(VariableKind k) {
 }
 
 VariableKind VariableKindFromString(const std::string& s) {
-  for (auto k : {VariableKind::kPositiveDefinite, VariableKind::kSymmetric, VariableKind::kFull,
-                 VariableKind::kLowerTriangular, VariableKind::kScalar})
-    if (ToString(k) == s) return k;
-  throw std::invalid_argument("unknown VariableKind: " + s);
+  return EnumFromString(s,
+                        {VariableKind::kPositiveDefinite, VariableKind::kSymmetric, VariableKind::kFull,
+                         VariableKind::kLowerTriangular, VariableKind::kScalar},
+                        "VariableKind");
 }
 
 VariableSet::VariableSet(double cholesky_delta) : delta_(cholesky_delta) {

@@ -20,8 +20,8 @@ void TimeDesign(benchmark::State& state, Method method, double tau_bar, const De
     s = r.summary;
     certified = r.certified;
   }
-  state.counters["ipopt_iterations"] = s.total_ipopt_iterations;
-  state.counters["newton_steps"] = s.barrier_newton_steps;
+  state.counters["ipopt_iterations"] = s.ipopt_iterations;
+  state.counters["newton_steps"] = s.newton_steps;
   state.counters["certified"] = certified;
 }
 
@@ -42,8 +42,7 @@ DesignOptions Theorem1Options() {
 
 // The NLP over Cholesky and slack factors in Ipopt (--solver ipopt) instead of the barrier.
 DesignOptions IpoptPath(DesignOptions o) {
-  o.convex_by_barrier = false;
-  o.alternating_rounds = 0;
+  o.backend = Backend::kIpopt;
   return o;
 }
 
@@ -75,7 +74,7 @@ void BM_FixedGainQuarterCar(benchmark::State& state) {
   bool certified = false;
   for (auto _ : state) {
     const DesignResult r = AnalyzeFixedGain(p, testing::ControllerI(), 11.0, 0.026, o);
-    newton = r.summary.barrier_newton_steps;
+    newton = r.summary.newton_steps;
     certified = r.certified;
   }
   state.counters["newton_steps"] = newton;

@@ -59,7 +59,11 @@ TEST(DesignCli, UnstabilisablePlantIsACleanNotCertifiedStatus) {
   ASSERT_EQ(Exec("design -c " + kSrc + "/data/examples/unstabilisable.toml -q -o " + out), 1);
   const nlohmann::json d = Read(out);
   EXPECT_FALSE(d["certified"].get<bool>());
-  EXPECT_FALSE(d["solver"]["ipopt_status"].get<std::string>().empty());
+  // Backend-neutral: the barrier path names its backend and carries no Ipopt status.
+  EXPECT_EQ(d["solver"]["backend"], "barrier");  // the config asks for the BRL, a convex problem
+  EXPECT_EQ(d["solver"]["termination"], "converged");
+  EXPECT_GT(d["solver"]["newton_steps"].get<int>(), 0);
+  EXPECT_FALSE(d["solver"].contains("ipopt"));
 }
 
 TEST(DesignCli, InfeasibleGammaIsNotCertified) {

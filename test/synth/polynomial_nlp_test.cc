@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tausynth/synth/ipopt_backend.h"
 #include "tausynth/synth/lmi_problem.h"
 #include "tausynth/synth/polynomial_nlp.h"
 
@@ -35,7 +36,7 @@ LmiProblem MakeProblem(std::mt19937_64* rng) {
   for (int i = 0; i < n; ++i) tr += Pe(i, i);
   lmi.AddScalarConstraint("trace", tr, -1e9, 10.0);
   lmi.Minimize(Polynomial::Variable(g.offset) * Polynomial::Variable(g.offset), 1e-3);
-  lmi.Transcribe();
+  lmi.Finalize();
   return lmi;
 }
 
@@ -43,7 +44,8 @@ TEST(PolynomialNlp, DerivativesMatchFiniteDifferences) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> N(0.0, 1.0);
   const LmiProblem lmi = MakeProblem(&rng);
-  const PolynomialNlp& nlp = lmi.nlp();
+  const SlackFactorNlp slack(lmi, 0.0);
+  const PolynomialNlp& nlp = slack.nlp();
   const int nv = nlp.num_variables(), nc = nlp.num_constraints();
   for (int trial = 0; trial < 3; ++trial) {
     Eigen::VectorXd x(nv), lambda(nc);
@@ -80,33 +82,45 @@ TEST(PolynomialNlp, DerivativesMatchFiniteDifferences) {
 }
 
 TEST(PolynomialNlp, ConstraintsAreTheTranscribedInequalities) {
-  // At a completed start, G + t I + S Sᵀ = 0 holds to round-off.
+  // The constraints of the slack-factor NLP are G_k + t I + S_k S_kᵀ (lower triangle, row by
+  // row, then the scalar constraints): evaluated at a random point, they equal that expression
+  // computed here from the blocks, t and the slack factors read back from the point.
   std::mt19937_64 rng(11);
   std::normal_distribution<double> N(0.0, 1.0);
   const LmiProblem lmi = MakeProblem(&rng);
-  Eigen::VectorXd x(lmi.nlp().num_variables());
-  for (int i = 0; i < x.size(); ++i) x[i] = N(rng);
-  // t is clipped at t_min = 1e-3 only if the start is feasible; use max-margin-like completion.
-  lmi.CompleteStart(&x, 0.1);
-  std::vector<double> g(lmi.nlp().num_constraints());
-  lmi.nlp().Constraints(x.data(), g.data());
-  if (lmi.Margin(x) > 1e-3) GTEST_SKIP() << "random start happened to be feasible";
-  // The margin was clipped to its lower bound: the equalities need not hold; check the
-  // unclipped case on a max-margin problem instead.
-  LmiProblem free_lmi(1e-6);
-  auto& v = free_lmi.variables();
-  const auto P = v.AddPositiveDefinite("P", 2);
-  Eigen::MatrixXd A(2, 2);
-  A << 1, 2, -3, 0.5;
-  free_lmi.AddInequality("G", A.transpose() * v.Expression(P) + v.Expression(P) * A);
-  free_lmi.MaximizeMargin();
-  free_lmi.Transcribe();
-  Eigen::VectorXd y = Eigen::VectorXd::Zero(free_lmi.nlp().num_variables());
-  v.SetValue(P, Eigen::MatrixXd::Identity(2, 2), &y);
-  free_lmi.CompleteStart(&y);
-  std::vector<double> gy(free_lmi.nlp().num_constraints());
-  free_lmi.nlp().Constraints(y.data(), gy.data());
-  for (double e : gy) EXPECT_NEAR(e, 0.0, 1e-12);
+  const SlackFactorNlp slack(lmi, 0.0);
+  const int np = lmi.variables().size();
+  ASSERT_EQ(slack.num_problem_variables(), np);
+  Eigen::VectorXd z(slack.nlp().num_variables());
+  for (int i = 0; i < z.size(); ++i) z[i] = N(rng);
+  std::vector<double> g(slack.nlp().num_constraints());
+  slack.nlp().Constraints(z.data(), g.data());
+  const Eigen::VectorXd x = slack.Restrict(z);
+  const double t = lmi.Margin(x);
+  int row = 0, offset = np;
+  for (int k = 0; k < lmi.num_inequalities(); ++k) {
+    const Eigen::MatrixXd G = lmi.InequalityValue(k, x);
+    const int m = static_cast<int>(G.rows());
+    Eigen::MatrixXd S = Eigen::MatrixXd::Zero(m, m);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j <= i; ++j) S(i, j) = z[offset + LowerIndex(i, j)];
+    offset += m * (m + 1) / 2;
+    const Eigen::MatrixXd E = G + t * Eigen::MatrixXd::Identity(m, m) + S * S.transpose();
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j <= i; ++j, ++row) EXPECT_NEAR(g[row], E(i, j), 1e-10 * (1 + std::abs(E(i, j)))) << k;
+  }
+  ASSERT_EQ(offset, slack.nlp().num_variables());
+  for (int i = 0; i < lmi.num_scalar_constraints(); ++i, ++row)
+    EXPECT_NEAR(g[row], lmi.scalar_constraint(i).Evaluate(x), 1e-10);
+  EXPECT_EQ(row, static_cast<int>(g.size()));
+  // Extend completes the slacks so that every equality holds wherever −G_k − t I ≻ 0: here with
+  // t below the smallest margin of the blocks.
+  Eigen::VectorXd y = x;
+  y[lmi.margin_variable().offset] = lmi.BlockMargin(y) - 0.5;
+  const Eigen::VectorXd zy = slack.Extend(y);
+  std::vector<double> gy(g.size());
+  slack.nlp().Constraints(zy.data(), gy.data());
+  for (int i = 0; i < row - lmi.num_scalar_constraints(); ++i) EXPECT_NEAR(gy[i], 0.0, 1e-9) << i;
 }
 
 TEST(PolynomialNlp, InvalidConstructionThrows) {

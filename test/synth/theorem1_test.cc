@@ -38,11 +38,11 @@ TEST(Theorem1, QuarterCarGamma11Tau26msByTheIpoptNlp) {
   o.brl_seed = false;
   o.seed_gains.push_back(testing::ControllerI());
   DesignOptions nlp = o;
-  nlp.convex_by_barrier = false;
-  nlp.alternating_rounds = 0;
+  nlp.backend = Backend::kIpopt;
   const DesignResult a = Design(p, Method::kTheorem1, 11.0, 0.026, nlp);
   ASSERT_TRUE(a.certified) << a.summary.message;
-  EXPECT_GT(a.summary.total_ipopt_iterations, 0);
+  EXPECT_GT(a.summary.ipopt_iterations, 0);
+  EXPECT_EQ(a.summary.backend, Backend::kIpopt);
   ExpectIndependentlyCertified(p, a);
   const DesignResult b = Design(p, Method::kTheorem1, 11.0, 0.026, o);
   ASSERT_TRUE(b.certified) << b.summary.message;
@@ -137,7 +137,7 @@ TEST(FixedGain, DestabilisingGainIsNotCertified) {
   Eigen::MatrixXd K = -testing::ControllerI() * 20.0;  // wrong sign, far too large
   DesignOptions o;
   o.random_starts = 0;
-  o.ipopt.max_iterations = 100;
+  o.ipopt.ipopt.max_iterations = 100;
   DesignResult r;
   ASSERT_NO_THROW(r = AnalyzeFixedGain(p, K, 11.0, 0.026, o));
   EXPECT_FALSE(r.certified);

@@ -1,53 +1,49 @@
 #pragma once
 /// \file design.h
-/// The public entry points of synth: delay-dependent H∞ state feedback by Theorem 1 of the paper
-/// (Eqs. 7, 8), the delay-free bounded real lemma (the paper's Controller II), and the analysis
-/// of a fixed gain by Theorem 1 (Eqs. 27, 19 with K fixed, an LMI). Each solve transcribes the
-/// matrix inequalities into an NLP over Cholesky factors (lmi_problem.h), solves it with Ipopt
-/// (ipopt_adapter.h) from several starts, maps the result back to the original coordinates and
-/// certifies it independently (certificate.h). `certified` is the certificate's verdict, never
-/// Ipopt's.
+/// The public design API of synth: delay-dependent H∞ state feedback by Theorem 1 of the paper
+/// (Eqs. 7, 8 ⇔ 27, 19), the delay-free bounded real lemma (the paper's Controller II), and the
+/// analysis of a fixed gain by Theorem 1 (Eqs. 27, 19 with K fixed, an LMI).
+///
+/// Each call models its condition as an LmiProblem in balanced coordinates (plant_scaling.h),
+/// solves it from several starts with the backend that DesignOptions::backend selects
+/// (lmi_backend.h), maps the result back to the original coordinates and certifies it
+/// independently (certificate.h). `certified` is the certificate's verdict, never a solver's.
+///
+///  - Backend::kBarrier (default): the convex conditions (fixed gain, BRL) by the log-barrier
+///    Newton method, to their global optimum; Theorem 1 with K free, bilinear in ({K}, {P, Z}),
+///    by the alternation of its two convex halves (alternation_backend.h).
+///  - Backend::kIpopt: every condition as the slack-factor NLP over Cholesky factors.
 ///
 /// Two modes for each condition:
-///  - max margin at fixed γ (Design, AnalyzeFixedGain): maximise t in G_k + t I + S_k S_kᵀ = 0;
-///  - min γ at fixed τ̄ (DesignMinGamma, AnalyzeFixedGainMinGamma): minimise γ² with t ≥ t_min.
+///  - max margin at fixed γ (Design, AnalyzeFixedGain): maximise the margin t;
+///  - min γ at fixed τ̄ (DesignMinGamma, AnalyzeFixedGainMinGamma): minimise γ² with t ≥ t_min,
+///    then re-centre the point by a max-margin solve at a slightly larger γ so that the (7), (8)
+///    form certifies too.
 ///
-/// Formulation of Theorem 1. We solve (27), (19) in (P, X, Y, Z, Q, K), not (7), (8) in
-/// (L, R, W, M, N, V). Both are exact, but (8) needs L R⁻¹ L, i.e. an extra Z with R Z = I (n²
-/// more bilinear equalities) and then L Z L, of degree 6 in the Cholesky factors. In (27) the
-/// only non-convex products are P B2 K and Kᵀ B2ᵀ Z (degree 3 with P = C Cᵀ, Z = D Dᵀ), there are
-/// fewer variables and constraints, and with K fixed the same problem is the fixed-gain LMI.
-///
-/// How they are solved. With K fixed, (27), (19) are LMIs in (P, X, Y, Z, Q) (P a free
-/// symmetric matrix, −P ≺ 0 an inequality): the fixed-gain analysis is solved to its global
-/// optimum by the barrier method of lmi_barrier.h (the slack-factor NLP had spurious t ≈ 0
-/// stationary points there). Theorem 1 with K free alternates the two convex problems "K fixed"
-/// and "P, Z fixed" (affine in K, X, Y, Q), each by the barrier method, from every start
-/// (alternating_rounds; 0 = the slack-factor NLP with Ipopt). Each step improves the margin (or
-/// γ in min mode) and every iterate is exactly feasible. Min γ re-centres its last point by a
-/// max-margin solve at γ (1 + 10⁻³ …) so that the (7), (8) form certifies too.
-/// The (7), (8) matrices are returned too, via L = P⁻¹, V = K L, M = L X L, N = L Y L, W = L Q L, R = Z⁻¹, and are checked independently.
-///
-/// Scaling. The NLP is solved in balanced coordinates (plant_scaling.h); the block row of the
-/// disturbance is congruence-scaled by 1/γ_ref and the ẋ block of (27) by 1/√τ̄, so that its
-/// diagonal blocks read −I, −Z. Every returned matrix is in the original coordinates.
+/// Scaling. The problems are solved in balanced coordinates; the block row of the disturbance
+/// is congruence-scaled by 1/γ_ref and the ẋ block of (27) by 1/√τ̄, so that its diagonal blocks
+/// read −I, −Z. Every returned matrix is in the original coordinates.
 ///
 /// Pure stability (B1 = 0 and C1 = D12 = 0, e.g. ẋ = A x + A_d x(t − h) as B2 = I, K = A_d): the
 /// disturbance and output blocks are dropped and the inequalities are homogeneous, so the
-/// Lyapunov variables are normalised: Σ trace of the positive-definite variables ≤ n per
-/// variable (trace P + trace Z + trace Q ≤ 3n, trace L ≤ n for the BRL). γ is then ignored.
+/// Lyapunov variables are normalised (trace P + trace Z + trace Q ≤ 3n, trace L ≤ n for the
+/// BRL). γ is then ignored.
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "tausynth/synth/alternation_backend.h"
+#include "tausynth/synth/barrier_backend.h"
 #include "tausynth/synth/certificate.h"
-#include "tausynth/synth/ipopt_adapter.h"
-#include "tausynth/synth/lmi_barrier.h"
+#include "tausynth/synth/ipopt_backend.h"
+#include "tausynth/synth/lyapunov.h"
 #include "tausynth/synth/plant.h"
+#include "tausynth/synth/solver_types.h"
 
 namespace tausynth::synth {
 
@@ -63,13 +59,21 @@ Method MethodFromString(const std::string& s);
 
 /// Options of every entry point.
 struct DesignOptions {
-  /// Ipopt settings of every solve.
-  IpoptOptions ipopt;
+  /// Which backend solves the conditions: kBarrier (convex conditions by the barrier method,
+  /// Theorem 1 with K free by its alternation) or kIpopt (the slack-factor NLP). kAlternation is
+  /// not a choice: it is how kBarrier solves the bilinear Theorem 1.
+  Backend backend = Backend::kBarrier;
+  /// The barrier method of the convex conditions (fixed gain, BRL).
+  BarrierOptions barrier;
+  /// The alternation of Theorem 1 with K free (its own barrier options for each half-step).
+  AlternationOptions alternation;
+  /// The Ipopt backend (backend = kIpopt). Its slack_diagonal_lower applies to Theorem 1 and the
+  /// fixed gain; the BRL always leaves the slack diagonals free (measured: ~10× fewer
+  /// iterations, ipopt_backend.h).
+  IpoptBackendOptions ipopt;
   /// The independent check.
   CertificateOptions certificate;
-  /// The barrier method of the convex problems (fixed-gain analysis; Theorem 1 starts).
-  LmiBarrierOptions barrier;
-  /// Lower bound on diag of every Cholesky factor, in balanced coordinates. > 0.
+  /// Lower bound on diag of every Cholesky factor (kIpopt), in balanced coordinates. > 0.
   double cholesky_delta = 1e-7;
   /// Balance states and inputs before solving (strongly recommended; false for tests).
   bool balance = true;
@@ -82,28 +86,9 @@ struct DesignOptions {
   /// Theorem 1 starts: gains (m×n, original coordinates) tried after the warm start, e.g. the
   /// paper's Controller I.
   std::vector<Eigen::MatrixXd> seed_gains;
-  /// Theorem 1: also start from the BRL design at the same γ (solved first).
+  /// Theorem 1: also start from the BRL design at the same γ (solved only when the warm start
+  /// and the seed gains give no certificate).
   bool brl_seed = true;
-  /// Solve the convex conditions (BRL; the fixed-gain analysis always) by the barrier method
-  /// (lmi_barrier.h), with L a free symmetric matrix; false = the BRL by Ipopt on the
-  /// slack-factor NLP with L = C Cᵀ.
-  bool convex_by_barrier = true;
-  /// Theorem 1: rounds of the alternating convex method (K fixed, then P and Z fixed; each a
-  /// barrier solve) run from each start; 0 = solve the slack-factor NLP with Ipopt instead.
-  int alternating_rounds = 30;
-  /// Max-margin mode: stop alternating when a round improves the margin t by less than this,
-  /// relative to |t| (plus 10⁻³ of |t| after the first round: t may pass through 0). Relative to
-  /// t itself because near the edge of feasibility t is orders of magnitude below its size
-  /// elsewhere and still improves by a large fraction each round. > 0.
-  double alternating_tolerance = 1e-2;
-  /// Min-γ mode: the same test on γ. > 0.
-  double alternating_gamma_tolerance = 1e-3;
-  /// Barrier gap tolerance of each alternating step (the larger of this and
-  /// barrier.gap_tolerance): coarser steps are cheaper and the next step starts from them. > 0.
-  double alternating_gap_tolerance = 1e-5;
-  /// Warm steps of the alternation start at the previous margin less this fraction of
-  /// (1 + |margin|), the barrier weight fitted to that point (LmiBarrierOptions). > 0.
-  double alternating_backoff = 1e-4;
   /// Number of seeded random starts tried after the others (perturbed BRL gain, random P).
   int random_starts = 2;
   /// Seed of the random starts.
@@ -111,35 +96,43 @@ struct DesignOptions {
   /// Stop at the first start that gives a certificate (else try all and keep the best).
   bool stop_at_first_certified = true;
 
+  /// Names the first invalid field ("options.barrier.gap_tolerance must be > 0").
   bool IsValid(std::string* why) const;
 };
 
-/// Feasibility margin t of the NLP at the returned point (balanced, block-scaled coordinates).
+/// Feasibility margin t of the problem at the returned point (balanced, block-scaled coordinates).
 struct Margin {
   double raw = std::numeric_limits<double>::quiet_NaN();       ///< t
   double relative = std::numeric_limits<double>::quiet_NaN();  ///< t / max |entry of any LMI block|
 };
 
-/// What one entry point did.
+/// What one entry point did, whichever backend ran.
 struct DesignSummary {
   NlpTermination termination = NlpTermination::kNotRun;  ///< of the returned solve
   std::string message;
-  int ipopt_iterations = 0;        ///< of the returned solve
-  int total_ipopt_iterations = 0;  ///< over all solves (starts, BRL seed, phases)
-  int solves = 0;                  ///< number of Ipopt / barrier runs
-  int barrier_newton_steps = 0;    ///< Newton steps of the barrier method, over all solves
-  double wall_time_s = 0.0;        ///< the whole call
-  std::string ipopt_status;        ///< Ipopt's SolverReturn name of the returned solve
-  IpoptDetails details;            ///< of the returned solve
-  std::string start;               ///< which start gave the result: "warm", "seed 0", "brl", "random 1", …
-  /// Min-γ calls: the smallest γ the min-γ solve reached (its point has a positive NLP margin
-  /// but may be too close to the boundary for the certificate, which is then sought at a
-  /// slightly larger γ: result.gamma). NaN otherwise.
+  Backend backend = Backend::kBarrier;  ///< that ran the returned solve
+  /// Iterations of the returned solve, of its backend's kind (Newton steps or Ipopt iterations).
+  int iterations = 0;
+  int solves = 0;            ///< backend solves over the call (starts, BRL seed, phases)
+  int newton_steps = 0;      ///< barrier Newton steps over every solve (alternation, BRL seed, re-weighting)
+  int ipopt_iterations = 0;  ///< Ipopt iterations over every solve
+  double wall_time_s = 0.0;  ///< the whole call
+  std::string start;         ///< which start gave the result: "warm", "seed 0", "brl", "random 1", …
+  /// Min-γ calls: the smallest γ the min-γ solve reached (its point has a positive margin but
+  /// may be too close to the boundary for the certificate, which is then sought at a slightly
+  /// larger γ: result.gamma). NaN otherwise.
   double solver_min_gamma = std::numeric_limits<double>::quiet_NaN();
+  /// Ipopt's details of the returned solve, when Ipopt ran it.
+  std::optional<IpoptDetails> ipopt;
 
-  /// Ipopt converged (or acceptable) on the returned solve.
+  /// The returned solve converged (or was acceptable).
   bool IsUsable() const;
+  /// Adds the counts of another call (solves, Newton steps, Ipopt iterations).
+  void Accumulate(const DesignSummary& other);
+  /// One line: termination, backend, start, iterations, solves, time.
   std::string BriefReport() const;
+  /// Several lines: every field.
+  std::string FullReport() const;
 };
 
 /// A design or an analysis. All matrices in the original coordinates.
@@ -181,9 +174,5 @@ DesignResult AnalyzeFixedGain(const Plant& plant, const Eigen::MatrixXd& K, doub
 DesignResult AnalyzeFixedGainMinGamma(const Plant& plant, const Eigen::MatrixXd& K,
                                       double tau_bar_s, const DesignOptions& options,
                                       const DesignResult* warm_start = nullptr);
-
-/// The continuous Lyapunov equation Aᵀ P + P A + Q = 0 (dense Kronecker solve; n ≤ ~30).
-/// Used for starting points. Returns an empty matrix if the equation is singular.
-Eigen::MatrixXd SolveLyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q);
 
 }  // namespace tausynth::synth

@@ -1,60 +1,19 @@
 #pragma once
 /// \file ipopt_adapter.h
-/// Solves a PolynomialNlp with Ipopt (exact Jacobian and exact Hessian of the Lagrangian).
-/// Ipopt's own headers stay private to the library: its return code is mirrored in
-/// IpoptSolverReturn, and one tested function (TerminationFromIpopt) maps it to NlpTermination.
+/// Solves a PolynomialNlp with Ipopt (exact Jacobian and exact Hessian of the Lagrangian): the
+/// low-level adapter under the Ipopt backend (ipopt_backend.h). Ipopt's own headers stay private
+/// to the library: its return code is mirrored in IpoptSolverReturn (solver_types.h), and one
+/// tested function (TerminationFromIpopt) maps it to NlpTermination.
 
 #include <string>
 
 #include <Eigen/Dense>
 
 #include "tausynth/synth/polynomial_nlp.h"
+#include "tausynth/synth/solver_types.h"
 
 namespace tausynth::synth {
 
-/// Mirror of Ipopt::SolverReturn (IpAlgTypes.hpp), same order and values.
-enum class IpoptSolverReturn {
-  kSuccess,
-  kMaxiterExceeded,
-  kCputimeExceeded,
-  kStopAtTinyStep,
-  kStopAtAcceptablePoint,
-  kLocalInfeasibility,
-  kUserRequestedStop,
-  kFeasiblePointFound,
-  kDivergingIterates,
-  kRestorationFailure,
-  kErrorInStepComputation,
-  kInvalidNumberDetected,
-  kTooFewDegreesOfFreedom,
-  kInvalidOption,
-  kOutOfMemory,
-  kInternalError,
-  kUnassigned,
-};
-/// Ipopt's own spelling, e.g. "SUCCESS", "MAXITER_EXCEEDED".
-std::string ToString(IpoptSolverReturn r);
-/// Throws std::invalid_argument for an unknown name.
-IpoptSolverReturn IpoptSolverReturnFromString(const std::string& s);
-
-/// How an NLP solve ended, backend-independent.
-enum class NlpTermination {
-  kNotRun,             ///< not solved yet
-  kConverged,          ///< optimal to the requested tolerance
-  kAcceptable,         ///< stopped at Ipopt's "acceptable" tolerance
-  kIterationLimit,     ///< max_iterations reached
-  kTimeLimit,          ///< max_cpu_time_s reached
-  kLocallyInfeasible,  ///< the constraints could not be satisfied (locally)
-  kDiverging,          ///< the iterates grew without bound
-  kNumericalFailure,   ///< tiny step, restoration failure, step computation or NaN/Inf
-  kCallbackError,      ///< an evaluation callback threw or produced a non-finite value
-  kUserStop,           ///< stopped on request
-  kInvalidProblem,     ///< too few degrees of freedom, invalid option or definition
-  kInternalError,      ///< out of memory, Ipopt internal error, unknown code
-};
-std::string ToString(NlpTermination t);
-/// Throws std::invalid_argument for an unknown name.
-NlpTermination NlpTerminationFromString(const std::string& s);
 /// The one mapping from Ipopt's solver return to ours.
 NlpTermination TerminationFromIpopt(IpoptSolverReturn r);
 
@@ -83,15 +42,6 @@ struct IpoptOptions {
   bool warm_start = false;
 
   bool IsValid(std::string* why) const;
-};
-
-/// Backend details of one Ipopt run.
-struct IpoptDetails {
-  IpoptSolverReturn solver_return = IpoptSolverReturn::kUnassigned;
-  /// Ipopt::ApplicationReturnStatus of OptimizeTNLP, as its integer value.
-  int application_status = 0;
-  /// A callback's exception message, if one threw.
-  std::string callback_error;
 };
 
 /// What one NLP solve did.

@@ -1,16 +1,23 @@
 #pragma once
 /// \file lmi_problem.h
-/// Matrix inequalities G_k(x) ≺ 0 over matrix variables, transcribed into one polynomial NLP.
+/// The modelling layer: matrix inequalities G_k(x) ≺ 0 over matrix variables (matrix_variable.h),
+/// scalar constraints, one shared margin t and an objective. It says what is to be solved, not
+/// how: a backend (lmi_backend.h) solves it.
 ///
-/// Each inequality of size m becomes the m(m+1)/2 polynomial equalities
+/// The problem is always read as
 ///
-///   G_k(x) + t·I + S_k S_kᵀ = 0      (lower triangle),
+///   max margin:  max t       s.t. G_k(x) ≼ −t I (every k), lower ≤ g(x) ≤ upper,
+///   min mode:    min f(x)    s.t. G_k(x) ≼ −t_min I, …
 ///
-/// with S_k a lower-triangular slack factor (diag(S_k) ≥ 0 by default) and t the margin, shared by all
-/// inequalities: at a solution G_k = −t I − S_k S_kᵀ ≼ −t I, so t > 0 proves every G_k ≺ 0. The
-/// objective is either −t (the most feasible point: the margin) or a user polynomial f (e.g. γ²)
-/// subject to t ≥ t_min.
+/// so t > 0 at a point proves every G_k ≺ 0 there. How a backend represents the inequalities
+/// (log-barrier terms, or the slack-factor equalities G_k + t I + S_k S_kᵀ = 0 of the Ipopt
+/// backend) is its own business; a point x of the problem holds the modelling variables and t.
+///
+/// Bilinear problems (Theorem 1 with K free) declare two groups of variables such that every
+/// block is affine in the others when either group is held fixed (SetAlternationGroups); the
+/// alternation backend solves them by alternating the two convex halves.
 
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -19,16 +26,15 @@
 
 #include "tausynth/synth/matrix_variable.h"
 #include "tausynth/synth/polynomial_matrix.h"
-#include "tausynth/synth/polynomial_nlp.h"
 
 namespace tausynth::synth {
 
 class LmiProblem {
  public:
-  /// cholesky_delta: lower bound on the diagonal of every Cholesky factor (> 0).
+  /// cholesky_delta: lower bound on the diagonal of every Cholesky-factored variable (> 0).
   explicit LmiProblem(double cholesky_delta = 1e-6);
 
-  /// The variables; add them before Transcribe().
+  /// The variables; add them before Finalize().
   VariableSet& variables() { return vars_; }
   const VariableSet& variables() const { return vars_; }
 
@@ -43,15 +49,17 @@ class LmiProblem {
   /// Objective f(x) subject to t ≥ t_min.
   void Minimize(Polynomial f, double t_min);
 
-  /// Lower bound on diag(S_k) of every slack factor: 0 (default) removes the sign symmetry of
-  /// the columns of S_k; −∞ leaves the diagonal free. Call before Transcribe().
-  void set_slack_diagonal_lower(double v) { slack_diag_lower_ = v; }
+  /// Declares the problem bilinear in (first, second): every block and constraint is affine in
+  /// the remaining variables when the variables of either group are fixed. Call before Finalize().
+  void SetAlternationGroups(std::vector<MatrixVariable> first, std::vector<MatrixVariable> second);
+  bool has_alternation_groups() const { return !groups_[0].empty(); }
+  /// Group h (0 or 1): the variables fixed in that half of the alternation.
+  const std::vector<MatrixVariable>& alternation_group(int h) const { return groups_.at(h); }
 
-  /// Adds the margin and the slack factors and builds the NLP. Call once, after all variables,
+  /// Adds the margin variable t and freezes the problem. Call once, after all variables,
   /// inequalities and the objective.
-  void Transcribe();
-  bool transcribed() const { return transcribed_; }
-  const PolynomialNlp& nlp() const { return nlp_; }
+  void Finalize();
+  bool finalized() const { return finalized_; }
 
   int num_inequalities() const { return static_cast<int>(ineq_.size()); }
   const std::string& inequality_name(int k) const { return ineq_[k].name; }
@@ -60,23 +68,18 @@ class LmiProblem {
   Eigen::MatrixXd InequalityValue(int k, const Eigen::VectorXd& x) const;
   const MatrixVariable& margin_variable() const { return t_; }
   double Margin(const Eigen::VectorXd& x) const { return x[t_.offset]; }
-  /// min_k(−λ_max(G_k(x))): the margin the blocks have at x, whatever t and the slacks are. It
-  /// is ≥ Margin(x) wherever the equalities G_k + tI + S_k S_kᵀ = 0 hold.
+  /// min_k(−λ_max(G_k(x))): the margin the blocks have at x, whatever t is.
   double BlockMargin(const Eigen::VectorXd& x) const;
   /// max over k of max |entry of G_k(x)|: the size of the blocks, for a relative margin.
   double BlockScale(const Eigen::VectorXd& x) const;
 
   /// Completes a start: with the modelling variables set in *x, sets t to
-  /// min_k(−λ_max(G_k)) − pad (clipped to its bounds) and every S_k to the Cholesky factor of
-  /// −G_k − t I, so that the equalities hold exactly whenever t was not clipped. pad ≥ 0 is
-  /// relative: pad · (1 + |min_k λ_max(G_k)|).
+  /// min_k(−λ_max(G_k)) − pad · (1 + |min_k λ_max(G_k)|) (pad ≥ 0), clipped to its bounds.
   void CompleteStart(Eigen::VectorXd* x, double pad = 0.05) const;
-  /// Sets the margin to t and every S_k to the Cholesky factor of −G_k − t I (a tiny floor on
-  /// the diagonal where that is not positive definite), leaving the other variables as they are.
-  void SetMarginAndSlacks(double t, Eigen::VectorXd* x) const;
 
   /// The scalar constraints lower ≤ g(x) ≤ upper.
   int num_scalar_constraints() const { return static_cast<int>(scalar_.size()); }
+  const std::string& scalar_constraint_name(int i) const { return scalar_.at(i).name; }
   const Polynomial& scalar_constraint(int i) const { return scalar_.at(i).g; }
   double scalar_lower(int i) const { return scalar_.at(i).lower; }
   double scalar_upper(int i) const { return scalar_.at(i).upper; }
@@ -92,7 +95,6 @@ class LmiProblem {
   struct Inequality {
     std::string name;
     PolyMatrix G;
-    MatrixVariable S;
   };
   struct ScalarConstraint {
     std::string name;
@@ -102,14 +104,13 @@ class LmiProblem {
   VariableSet vars_;
   std::vector<Inequality> ineq_;
   std::vector<ScalarConstraint> scalar_;
+  std::array<std::vector<MatrixVariable>, 2> groups_;
   bool maximize_margin_ = true;
   double t_lower_ = -std::numeric_limits<double>::infinity();
   double t_upper_ = std::numeric_limits<double>::infinity();
   Polynomial objective_;
   MatrixVariable t_;
-  bool transcribed_ = false;
-  double slack_diag_lower_ = 0.0;
-  PolynomialNlp nlp_;
+  bool finalized_ = false;
 };
 
 }  // namespace tausynth::synth

@@ -1,4 +1,4 @@
-#include "tausynth/synth/lmi_barrier.h"
+#include "tausynth/synth/barrier_backend.h"
 
 #include <algorithm>
 #include <chrono>
@@ -59,18 +59,31 @@ class VarMap {
   std::vector<int> globals_;
 };
 
-// Adds sign · p (affine) to entry (i, j) and (j, i) of block b; var coefficients go to
-// per-variable matrices (created on demand).
-void AddAffine(const Polynomial& p, double sign, int i, int j, VarMap* vm, Block* b,
-               std::map<int, int>* slot, const std::string& what) {
+// Adds sign · p to entry (i, j) and (j, i) of block b. p must be affine in the free variables:
+// a fixed variable (fixed[v], may be null) is replaced by its value in x0. Coefficients of free
+// variables go to per-variable matrices (created on demand).
+void AddAffine(const Polynomial& p, double sign, int i, int j, const VectorXd& x0,
+               const std::vector<bool>* fixed, VarMap* vm, Block* b, std::map<int, int>* slot,
+               const std::string& what) {
   for (const Monomial& mo : p.monomials()) {
-    if (mo.degree == 0) {
-      b->F0(i, j) += sign * mo.coef;
-      if (i != j) b->F0(j, i) += sign * mo.coef;
+    double coef = sign * mo.coef;
+    int free_var = -1, free_count = 0;
+    for (int d = 0; d < mo.degree; ++d) {
+      const int v = mo.vars[d];
+      if (fixed && (*fixed)[v]) {
+        coef *= x0[v];
+      } else {
+        free_var = v;
+        ++free_count;
+      }
+    }
+    if (free_count == 0) {
+      b->F0(i, j) += coef;
+      if (i != j) b->F0(j, i) += coef;
       continue;
     }
-    if (mo.degree != 1) throw std::invalid_argument("SolveLmiBarrier: " + what + " is not affine");
-    const int y = vm->Index(mo.vars[0]);
+    if (free_count != 1) throw std::invalid_argument("barrier backend: " + what + " is not affine in the free variables");
+    const int y = vm->Index(free_var);
     auto it = slot->find(y);
     int s;
     if (it == slot->end()) {
@@ -81,14 +94,14 @@ void AddAffine(const Polynomial& p, double sign, int i, int j, VarMap* vm, Block
     } else {
       s = it->second;
     }
-    b->Fi[s](i, j) += sign * mo.coef;
-    if (i != j) b->Fi[s](j, i) += sign * mo.coef;
+    b->Fi[s](i, j) += coef;
+    if (i != j) b->Fi[s](j, i) += coef;
   }
 }
 
 }  // namespace
 
-bool LmiBarrierOptions::IsValid(std::string* why) const {
+bool BarrierOptions::IsValid(std::string* why) const {
   auto fail = [&](const char* msg) {
     if (why) *why = msg;
     return false;
@@ -102,37 +115,40 @@ bool LmiBarrierOptions::IsValid(std::string* why) const {
   return true;
 }
 
-bool LmiBarrierSummary::IsUsable() const {
-  return termination == NlpTermination::kConverged || termination == NlpTermination::kAcceptable;
-}
-
-std::string LmiBarrierSummary::BriefReport() const {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "%s, %d Newton steps, %d centrings, objective %.6g, margin %.6g, %.1f ms",
-                ToString(termination).c_str(), newton_steps, centrings, objective, margin,
-                1e3 * wall_time_s);
-  return buf;
-}
-
-LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
-                                  const LmiBarrierOptions& options, VectorXd* x,
-                                  const std::vector<VectorXd>* margin_weights) {
-  const auto t_start = std::chrono::steady_clock::now();
+BarrierBackend::BarrierBackend(BarrierOptions options) : options_(std::move(options)) {
   std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument("LmiBarrierOptions: " + why);
-  if (!lmi.transcribed()) throw std::invalid_argument("SolveLmiBarrier: LmiProblem not transcribed");
-  if (x0.size() != lmi.variables().size()) throw std::invalid_argument("SolveLmiBarrier: x0 size");
-  if (x == nullptr) throw std::invalid_argument("SolveLmiBarrier: x is null");
-  LmiBarrierSummary sum;
+  if (!options_.IsValid(&why)) throw std::invalid_argument("BarrierOptions: " + why);
+}
+
+BackendSummary BarrierBackend::Solve(const LmiProblem& lmi, const VectorXd& x0, VectorXd* x) const {
+  return SolveWith(lmi, x0, x, nullptr, nullptr);
+}
+
+BackendSummary BarrierBackend::SolveWith(const LmiProblem& lmi, const VectorXd& x0, VectorXd* x,
+                                         const std::vector<VectorXd>* margin_weights,
+                                         const std::vector<bool>* fixed) const {
+  const BarrierOptions& options = options_;
+  const auto t_start = std::chrono::steady_clock::now();
+  if (!lmi.finalized()) throw std::invalid_argument("barrier backend: LmiProblem not finalized");
+  if (x0.size() != lmi.variables().size()) throw std::invalid_argument("barrier backend: x0 size");
+  if (x == nullptr) throw std::invalid_argument("barrier backend: x is null");
+  if (fixed && static_cast<int>(fixed->size()) != lmi.variables().size())
+    throw std::invalid_argument("barrier backend: fixed must have one flag per variable");
+  if (fixed && (*fixed)[lmi.margin_variable().offset])
+    throw std::invalid_argument("barrier backend: the margin cannot be fixed");
+  BackendSummary sum;
+  sum.backend = Backend::kBarrier;
+  sum.convex_solves = 1;
+  int centrings = 0;
   *x = x0;
   const bool maxm = lmi.maximizes_margin();
   if (margin_weights) {
-    if (!maxm) throw std::invalid_argument("SolveLmiBarrier: margin_weights need max-margin mode");
+    if (!maxm) throw std::invalid_argument("barrier backend: margin_weights need max-margin mode");
     if (static_cast<int>(margin_weights->size()) != lmi.num_inequalities())
-      throw std::invalid_argument("SolveLmiBarrier: margin_weights: one vector per inequality");
+      throw std::invalid_argument("barrier backend: margin_weights: one vector per inequality");
     for (int k = 0; k < lmi.num_inequalities(); ++k)
       if ((*margin_weights)[k].size() != lmi.inequality(k).rows() || !((*margin_weights)[k].minCoeff() > 0.0))
-        throw std::invalid_argument("SolveLmiBarrier: margin_weights[" + std::to_string(k) + "] must be positive, of the inequality's size");
+        throw std::invalid_argument("barrier backend: margin_weights[" + std::to_string(k) + "] must be positive, of the inequality's size");
   }
   const int t_global = lmi.margin_variable().offset;
 
@@ -146,7 +162,7 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
     b.F0 = MatrixXd::Zero(b.m, b.m);
     std::map<int, int> slot;
     for (int i = 0; i < b.m; ++i)
-      for (int j = 0; j <= i; ++j) AddAffine(G(i, j), -1.0, i, j, &vm, &b, &slot, lmi.inequality_name(k));
+      for (int j = 0; j <= i; ++j) AddAffine(G(i, j), -1.0, i, j, x0, fixed, &vm, &b, &slot, lmi.inequality_name(k));
     blocks.push_back(std::move(b));
   }
   for (int i = 0; i < lmi.num_scalar_constraints(); ++i) {
@@ -158,7 +174,7 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
       b.m = 1;
       b.F0 = MatrixXd::Constant(1, 1, -sign * bound);
       std::map<int, int> slot;
-      AddAffine(g, sign, 0, 0, &vm, &b, &slot, "scalar constraint");
+      AddAffine(g, sign, 0, 0, x0, fixed, &vm, &b, &slot, "scalar constraint " + lmi.scalar_constraint_name(i));
       blocks.push_back(std::move(b));
     }
   }
@@ -205,9 +221,19 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
     obj.push_back({ty, -1.0});
   } else {
     for (const Monomial& mo : lmi.objective().monomials()) {
-      if (mo.degree == 0) continue;
-      if (mo.degree != 1) throw std::invalid_argument("SolveLmiBarrier: the objective is not affine");
-      obj.push_back({vm.Index(mo.vars[0]), mo.coef});
+      double coef = mo.coef;
+      int free_var = -1, free_count = 0;
+      for (int d = 0; d < mo.degree; ++d) {
+        if (fixed && (*fixed)[mo.vars[d]]) {
+          coef *= x0[mo.vars[d]];
+        } else {
+          free_var = mo.vars[d];
+          ++free_count;
+        }
+      }
+      if (free_count == 0) continue;
+      if (free_count != 1) throw std::invalid_argument("barrier backend: the objective is not affine in the free variables");
+      obj.push_back({vm.Index(free_var), coef});
     }
   }
   for (Block& b : blocks) b.Compress();
@@ -345,10 +371,10 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
   }
   bool done = false, hessian_at_y = false;
   sum.termination = NlpTermination::kIterationLimit;
-  while (!done && sum.newton_steps < options.max_newton_steps) {
+  while (!done && sum.iterations < options.max_newton_steps) {
     // One centring.
     hessian_at_y = false;
-    for (int it = 0; it < 100 && sum.newton_steps < options.max_newton_steps; ++it) {
+    for (int it = 0; it < 100 && sum.iterations < options.max_newton_steps; ++it) {
       derivatives(s);
       hessian_at_y = true;
       dy = -solve(g);
@@ -359,7 +385,7 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
         break;
       }
       const double dec = -g.dot(dy);  // λ²
-      ++sum.newton_steps;
+      ++sum.iterations;
       if (dec / 2.0 <= options.centring_tolerance) break;
       // Backtracking into the domain with Armijo's condition.
       double alpha = 1.0, fn = kInf;
@@ -380,7 +406,7 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
       hessian_at_y = false;
     }
     if (done) break;
-    ++sum.centrings;
+    ++centrings;
     if (static_cast<double>(total_m) / s < options.gap_tolerance * (1.0 + std::abs(c.dot(y)))) {
       sum.termination = NlpTermination::kConverged;
       break;
@@ -410,10 +436,11 @@ LmiBarrierSummary SolveLmiBarrier(const LmiProblem& lmi, const VectorXd& x0,
   if (margin_weights)
     for (const auto& w : *margin_weights) wmin = std::min(wmin, w.minCoeff());
   const double t = maxm ? y[ty] * (y[ty] > 0.0 ? wmin : 1.0) : lmi.margin_lower();
-  lmi.SetMarginAndSlacks(t, x);
+  (*x)[t_global] = t;
   sum.margin = t;
   sum.objective = maxm ? -t : lmi.objective().Evaluate(*x);
   if (sum.message.empty()) sum.message = sum.termination == NlpTermination::kConverged ? "converged" : "Newton step limit";
+  sum.message += " (" + std::to_string(centrings) + " centrings)";
   sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return sum;
 }

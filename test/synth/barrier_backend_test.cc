@@ -1,15 +1,16 @@
-// The barrier method of lmi_barrier.h on small LMIs with known optima.
+// The barrier backend (barrier_backend.h) on small LMIs with known optima.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "tausynth/synth/lmi_barrier.h"
+#include "tausynth/synth/barrier_backend.h"
+#include "tausynth/synth/ipopt_backend.h"
 
 namespace tausynth::synth {
 namespace {
 
 // max t s.t. x − 1 ≺ −t, −x ≺ −t: t* = 1/2 at x = 1/2.
-TEST(LmiBarrier, ScalarIntervalMidpoint) {
+TEST(BarrierBackend, ScalarIntervalMidpoint) {
   LmiProblem lmi;
   const MatrixVariable x = lmi.variables().AddScalar("x", -INFINITY, INFINITY);
   PolyMatrix g1(1, 1), g2(1, 1);
@@ -18,23 +19,28 @@ TEST(LmiBarrier, ScalarIntervalMidpoint) {
   lmi.AddInequality("x<1", g1);
   lmi.AddInequality("x>0", g2);
   lmi.MaximizeMargin();
-  lmi.Transcribe();
+  lmi.Finalize();
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
   x0[x.offset] = 7.0;  // infeasible for the LMIs: the margin starts negative, which is fine
   Eigen::VectorXd sol;
-  const LmiBarrierSummary s = SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &sol);
+  const BackendSummary s = BarrierBackend().Solve(lmi, x0, &sol);
   ASSERT_TRUE(s.IsUsable()) << s.BriefReport();
   EXPECT_NEAR(sol[x.offset], 0.5, 1e-6);
   EXPECT_NEAR(lmi.Margin(sol), 0.5, 1e-6);
-  // The slacks are consistent: every NLP equality holds at the returned point.
-  Eigen::VectorXd g(lmi.nlp().num_constraints());
-  lmi.nlp().Constraints(sol.data(), g.data());
+  EXPECT_EQ(s.backend, Backend::kBarrier);
+  EXPECT_NEAR(s.margin, 0.5, 1e-6);
+  // The point is an exactly consistent start for the Ipopt backend's NLP: with the slack
+  // factors completed, every equality G_k + t I + S_k S_kᵀ = 0 holds.
+  const SlackFactorNlp nlp(lmi, 0.0);
+  const Eigen::VectorXd z = nlp.Extend(sol);
+  Eigen::VectorXd g(nlp.nlp().num_constraints());
+  nlp.nlp().Constraints(z.data(), g.data());
   EXPECT_LT(g.cwiseAbs().maxCoeff(), 1e-9);
 }
 
 // max t s.t. M − x I ≺ −t I and x ≤ 3 (a 1×1 block through a scalar constraint): t* = 3 −
 // λ_max(M), an eigenvalue problem solved independently by Eigen.
-TEST(LmiBarrier, EigenvalueBoundAgreesWithEigen) {
+TEST(BarrierBackend, EigenvalueBoundAgreesWithEigen) {
   Eigen::MatrixXd M(3, 3);
   M << 2.0, 0.5, -0.3, 0.5, 1.0, 0.2, -0.3, 0.2, -1.0;
   LmiProblem lmi;
@@ -44,10 +50,10 @@ TEST(LmiBarrier, EigenvalueBoundAgreesWithEigen) {
   lmi.AddInequality("M-xI", PolyMatrix::Constant(M) - X);
   lmi.AddScalarConstraint("x<=3", Polynomial::Variable(x.offset), -INFINITY, 3.0);
   lmi.MaximizeMargin();
-  lmi.Transcribe();
+  lmi.Finalize();
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
   Eigen::VectorXd sol;
-  const LmiBarrierSummary s = SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &sol);
+  const BackendSummary s = BarrierBackend().Solve(lmi, x0, &sol);
   ASSERT_TRUE(s.IsUsable()) << s.BriefReport();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
   EXPECT_NEAR(lmi.Margin(sol), 3.0 - es.eigenvalues().maxCoeff(), 1e-6);
@@ -55,7 +61,7 @@ TEST(LmiBarrier, EigenvalueBoundAgreesWithEigen) {
 }
 
 // Min mode: min x s.t. M − x I ≺ −t_min I gives x* = λ_max(M) + t_min.
-TEST(LmiBarrier, MinModeFindsTheEigenvalue) {
+TEST(BarrierBackend, MinModeFindsTheEigenvalue) {
   Eigen::MatrixXd M(2, 2);
   M << 1.0, 2.0, 2.0, -1.0;
   LmiProblem lmi;
@@ -64,16 +70,16 @@ TEST(LmiBarrier, MinModeFindsTheEigenvalue) {
   for (int i = 0; i < 2; ++i) X(i, i) = Polynomial::Variable(x.offset);
   lmi.AddInequality("M-xI", PolyMatrix::Constant(M) - X);
   lmi.Minimize(Polynomial::Variable(x.offset), 1e-3);
-  lmi.Transcribe();
+  lmi.Finalize();
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
   x0[x.offset] = 10.0;  // strictly feasible
   Eigen::VectorXd sol;
-  const LmiBarrierSummary s = SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &sol);
+  const BackendSummary s = BarrierBackend().Solve(lmi, x0, &sol);
   ASSERT_TRUE(s.IsUsable()) << s.BriefReport();
   EXPECT_NEAR(sol[x.offset], std::sqrt(5.0) + 1e-3, 1e-6);
   // An infeasible start is a status, not a throw.
   x0[x.offset] = 0.0;
-  const LmiBarrierSummary bad = SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &sol);
+  const BackendSummary bad = BarrierBackend().Solve(lmi, x0, &sol);
   EXPECT_EQ(bad.termination, NlpTermination::kLocallyInfeasible);
   EXPECT_EQ(sol[x.offset], 0.0);
 }
@@ -83,7 +89,7 @@ TEST(LmiBarrier, MinModeFindsTheEigenvalue) {
 // with A, so its unique optimum is P = I (convexity), where AᵀP + PA = −2a I: t* = min(2a, 1).
 // A warm restart from the optimum (small backoff, fitted weight) must find it again, in fewer
 // Newton steps than the cold solve.
-TEST(LmiBarrier, LyapunovMarginOfARotationAndWarmRestart) {
+TEST(BarrierBackend, LyapunovMarginOfARotationAndWarmRestart) {
   const double a = 0.3, w = 2.0;
   Eigen::MatrixXd A = -a * Eigen::MatrixXd::Identity(4, 4);
   A(0, 1) = w; A(1, 0) = -w; A(2, 3) = 0.5 * w; A(3, 2) = -0.5 * w;
@@ -96,40 +102,76 @@ TEST(LmiBarrier, LyapunovMarginOfARotationAndWarmRestart) {
   for (int i = 0; i < 4; ++i) tr += Pe(i, i);
   lmi.AddScalarConstraint("trace", tr, -INFINITY, 4.0);
   lmi.MaximizeMargin();
-  lmi.Transcribe();
+  lmi.Finalize();
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
   // Any start with tr P < 4 (the scalar constraint must hold strictly; the LMIs need not).
   lmi.variables().SetValue(P, 0.8 * (Eigen::MatrixXd::Identity(4, 4) + 0.2 * Eigen::MatrixXd::Ones(4, 4)), &x0);
   Eigen::VectorXd cold, warm;
-  const LmiBarrierSummary c = SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &cold);
+  const BackendSummary c = BarrierBackend().Solve(lmi, x0, &cold);
   ASSERT_TRUE(c.IsUsable()) << c.BriefReport();
   EXPECT_NEAR(lmi.Margin(cold), 2.0 * a, 1e-6);
   EXPECT_LT((lmi.variables().Value(P, cold) - Eigen::MatrixXd::Identity(4, 4)).norm(), 1e-4);
-  LmiBarrierOptions o;
+  BarrierOptions o;
   o.start_backoff = 1e-4;
   o.fit_initial_weight = true;
-  const LmiBarrierSummary r = SolveLmiBarrier(lmi, cold, o, &warm);
+  const BackendSummary r = BarrierBackend(o).Solve(lmi, cold, &warm);
   ASSERT_TRUE(r.IsUsable()) << r.BriefReport();
   EXPECT_NEAR(lmi.Margin(warm), 2.0 * a, 1e-6);
-  EXPECT_LT(r.newton_steps, c.newton_steps) << "warm " << r.BriefReport() << " cold " << c.BriefReport();
+  EXPECT_LT(r.iterations, c.iterations) << "warm " << r.BriefReport() << " cold " << c.BriefReport();
 }
 
-TEST(LmiBarrier, InvalidOptionsAndNonAffineBlocksThrow) {
-  LmiBarrierOptions o;
+TEST(BarrierBackend, InvalidOptionsAndNonAffineBlocksThrow) {
+  BarrierOptions o;
   o.weight_growth = 1.0;
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
-  LmiBarrierOptions o2;
+  BarrierOptions o2;
   o2.start_backoff = 0.0;
   EXPECT_FALSE(o2.IsValid(&why));
   LmiProblem lmi;
   const MatrixVariable p = lmi.variables().AddPositiveDefinite("P", 1);  // P = c², not affine
   lmi.AddInequality("-P", -lmi.variables().Expression(p));
   lmi.MaximizeMargin();
-  lmi.Transcribe();
+  lmi.Finalize();
   Eigen::VectorXd x0 = Eigen::VectorXd::Ones(lmi.variables().size()), sol;
-  EXPECT_THROW(SolveLmiBarrier(lmi, x0, LmiBarrierOptions(), &sol), std::invalid_argument);
-  EXPECT_THROW(SolveLmiBarrier(lmi, x0, o, &sol), std::invalid_argument);
+  EXPECT_THROW(BarrierBackend().Solve(lmi, x0, &sol), std::invalid_argument);
+  EXPECT_THROW(BarrierBackend{o}, std::invalid_argument);
+  // Fixing the non-affine variable makes the block affine (a constant): no throw.
+  std::vector<bool> fixed(lmi.variables().size(), false);
+  fixed[p.offset] = true;
+  const BackendSummary s = BarrierBackend().SolveWith(lmi, x0, &sol, nullptr, &fixed);
+  EXPECT_TRUE(s.IsUsable()) << s.BriefReport();
+  EXPECT_NEAR(lmi.Margin(sol), 1.0, 1e-6);  // −P = −c² = −1 at c = 1
+  EXPECT_EQ(sol[p.offset], 1.0);
+}
+
+// Fixed variables: max t s.t. x·y − 1 ≺ −t, −x ≺ −t is bilinear; with y held at 2 it is an LMI
+// in (x, t) with optimum where 2x − 1 = −x: x = t = 1/3.
+TEST(BarrierBackend, FixedVariablesMakeABilinearBlockAffine) {
+  LmiProblem lmi;
+  const MatrixVariable x = lmi.variables().AddScalar("x", -INFINITY, INFINITY);
+  const MatrixVariable y = lmi.variables().AddScalar("y", -INFINITY, INFINITY);
+  PolyMatrix g1(1, 1), g2(1, 1);
+  g1(0, 0) = Polynomial::Variable(x.offset) * Polynomial::Variable(y.offset) - Polynomial(1.0);
+  g2(0, 0) = Polynomial::Variable(x.offset, -1.0);
+  lmi.AddInequality("xy<1", g1);
+  lmi.AddInequality("x>0", g2);
+  lmi.MaximizeMargin();
+  lmi.Finalize();
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size()), sol;
+  x0[x.offset] = 0.1;
+  x0[y.offset] = 2.0;
+  EXPECT_THROW(BarrierBackend().Solve(lmi, x0, &sol), std::invalid_argument);  // bilinear
+  std::vector<bool> fix_y(lmi.variables().size(), false);
+  fix_y[y.offset] = true;
+  const BackendSummary s = BarrierBackend().SolveWith(lmi, x0, &sol, nullptr, &fix_y);
+  ASSERT_TRUE(s.IsUsable()) << s.BriefReport();
+  EXPECT_NEAR(sol[x.offset], 1.0 / 3.0, 1e-6);
+  EXPECT_NEAR(lmi.Margin(sol), 1.0 / 3.0, 1e-6);
+  EXPECT_EQ(sol[y.offset], 2.0);
+  std::vector<bool> fix_t(lmi.variables().size(), false);
+  fix_t[lmi.margin_variable().offset] = true;
+  EXPECT_THROW(BarrierBackend().SolveWith(lmi, x0, &sol, nullptr, &fix_t), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,104 @@
+#pragma once
+/// \file solver_types.h
+/// The backend-neutral vocabulary of every LMI solve: how a solve ended (NlpTermination), which
+/// backend ran (Backend) and what it reports (BackendSummary, with a typed details struct for
+/// Ipopt). Nothing here includes a solver's own headers.
+
+#include <limits>
+#include <optional>
+#include <string>
+
+namespace tausynth::synth {
+
+/// How a solve ended, whichever backend ran it.
+enum class NlpTermination {
+  kNotRun,             ///< not solved yet
+  kConverged,          ///< optimal to the requested tolerance
+  kAcceptable,         ///< stopped at Ipopt's "acceptable" tolerance
+  kIterationLimit,     ///< max iterations (Ipopt) or Newton steps (barrier) reached
+  kTimeLimit,          ///< the time limit was reached
+  kLocallyInfeasible,  ///< the constraints could not be satisfied (locally), or an infeasible start
+  kDiverging,          ///< the iterates grew without bound
+  kNumericalFailure,   ///< tiny step, restoration failure, step computation or NaN/Inf
+  kCallbackError,      ///< an evaluation callback threw or produced a non-finite value
+  kUserStop,           ///< stopped on request
+  kInvalidProblem,     ///< too few degrees of freedom, invalid option or definition
+  kInternalError,      ///< out of memory, Ipopt internal error, unknown code
+};
+/// "not_run", "converged", … (snake_case of the enumerator).
+std::string ToString(NlpTermination t);
+/// Throws std::invalid_argument for an unknown name.
+NlpTermination NlpTerminationFromString(const std::string& s);
+
+/// The LMI backends (lmi_backend.h), one file each.
+enum class Backend {
+  kBarrier,      ///< "barrier": dense log-barrier Newton method, convex problems (barrier_backend.h)
+  kIpopt,        ///< "ipopt": the slack-factor NLP over Cholesky factors in Ipopt (ipopt_backend.h)
+  kAlternation,  ///< "alternation": bilinear problems by alternating convex halves (alternation_backend.h)
+};
+std::string ToString(Backend b);
+/// Throws std::invalid_argument for an unknown name.
+Backend BackendFromString(const std::string& s);
+
+/// Mirror of Ipopt::SolverReturn (IpAlgTypes.hpp), same order and values (checked by
+/// static_assert in the adapter, which is the only file that includes Ipopt).
+enum class IpoptSolverReturn {
+  kSuccess,
+  kMaxiterExceeded,
+  kCputimeExceeded,
+  kStopAtTinyStep,
+  kStopAtAcceptablePoint,
+  kLocalInfeasibility,
+  kUserRequestedStop,
+  kFeasiblePointFound,
+  kDivergingIterates,
+  kRestorationFailure,
+  kErrorInStepComputation,
+  kInvalidNumberDetected,
+  kTooFewDegreesOfFreedom,
+  kInvalidOption,
+  kOutOfMemory,
+  kInternalError,
+  kUnassigned,
+};
+/// Ipopt's own spelling, e.g. "SUCCESS", "MAXITER_EXCEEDED".
+std::string ToString(IpoptSolverReturn r);
+/// Throws std::invalid_argument for an unknown name.
+IpoptSolverReturn IpoptSolverReturnFromString(const std::string& s);
+
+/// Backend details of one Ipopt run.
+struct IpoptDetails {
+  IpoptSolverReturn solver_return = IpoptSolverReturn::kUnassigned;
+  /// Ipopt::ApplicationReturnStatus of OptimizeTNLP, as its integer value.
+  int application_status = 0;
+  /// A callback's exception message, if one threw.
+  std::string callback_error;
+};
+
+/// What one backend solve did (LmiBackend::Solve).
+struct BackendSummary {
+  Backend backend = Backend::kBarrier;                   ///< which backend ran
+  NlpTermination termination = NlpTermination::kNotRun;  ///< how it ended
+  std::string message;
+  /// Iterations of the backend's own kind: Newton steps (barrier; alternation: over all of its
+  /// convex solves) or Ipopt iterations.
+  int iterations = 0;
+  /// Barrier solves inside the call: 1 for the barrier, one per half-step for the alternation,
+  /// 0 for Ipopt.
+  int convex_solves = 0;
+  /// −t (max margin) or f(x) (min mode) at the returned point.
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  /// The margin t at the returned point (for Ipopt: the smaller of t and the margin the blocks
+  /// have, since its t is a margin only where the slack equalities hold).
+  double margin = std::numeric_limits<double>::quiet_NaN();
+  double wall_time_s = 0.0;
+  /// Set when Ipopt ran.
+  std::optional<IpoptDetails> ipopt;
+
+  /// Converged or acceptable: the returned point is a (local) optimum.
+  bool IsUsable() const;
+  /// One line: backend, termination, iterations, margin, time.
+  std::string BriefReport() const;
+};
+
+}  // namespace tausynth::synth

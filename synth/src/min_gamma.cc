@@ -1,0 +1,97 @@
+// Min γ on top of the max-margin solves: a max-margin phase at a γ with a positive margin, then
+// minimise γ² from there (twice, the disturbance row rescaled by the γ found), then re-centre
+// the point on the margin floor by max-margin solves at slightly larger γ.
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "solve_condition.h"
+
+namespace tausynth::synth {
+
+DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOptions& o, const DesignResult* warm) {
+  const auto t0 = DesignClock::now();
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  DesignSummary total;
+  if (plant.IsPureStability())
+    throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
+  double gamma = o.min_gamma_start > 0.0 ? o.min_gamma_start
+                 : (warm && std::isfinite(warm->gamma) && warm->gamma > 0.0) ? warm->gamma * 1.05
+                                                                             : 10.0;
+  // Phase 1: a max-margin solve at a γ where the margin is positive (×10 until it is).
+  DesignResult phase1;
+  for (int k = 0; k < 5; ++k) {
+    ConditionSpec s1 = spec;
+    s1.min_gamma = false;
+    s1.gamma = gamma;
+    s1.gamma_ref = gamma;
+    DesignSummary t1;
+    phase1 = SolveCondition(plant, s1, o, k == 0 ? warm : nullptr, t0, &t1);
+    total.Accumulate(t1);
+    if (std::isfinite(phase1.margin.raw) && phase1.margin.raw > 0.0) break;
+    gamma *= 10.0;
+  }
+  spec.min_gamma = true;
+  spec.gamma = kNaN;
+  DesignOptions o2 = o;
+  o2.brl_seed = false;
+  o2.random_starts = 0;
+  o2.seed_gains.clear();
+  // The margin floor must leave the first phase's point strictly feasible, and it must be small
+  // against the margins the problem can reach at all: some plants (large γ, small L) have
+  // margins ~1e-5 even well above the optimal γ. The point on the floor is re-centred below.
+  if (std::isfinite(phase1.margin.raw) && phase1.margin.raw > 0.0)
+    o2.min_gamma_margin = std::min(o.min_gamma_margin, 1e-3 * phase1.margin.raw);
+  // Phase 2: minimise γ², then again with the disturbance row rescaled by the γ found
+  // (γ_ref = γ), so that the margin floor t_min is relative to the final γ² and not to the
+  // first phase's.
+  DesignResult r = phase1;
+  DesignResult last = phase1;
+  double ref = gamma;
+  for (int pass = 0; pass < 3; ++pass) {
+    spec.gamma_ref = ref;
+    DesignSummary t2;
+    DesignResult cand = SolveCondition(plant, spec, o2, &last, t0, &t2);
+    total.Accumulate(t2);
+    if (cand.certified && (!r.certified || cand.gamma <= r.gamma)) r = cand;
+    if (!std::isfinite(cand.gamma) || !(cand.gamma > 0.0)) break;
+    const bool settled = std::abs(cand.gamma - ref) < 1e-3 * ref;
+    last = cand;
+    ref = cand.gamma;
+    if (settled && cand.certified) break;
+  }
+  // Phase 3: the min-γ point sits on the margin floor, where the (7), (8) form of the
+  // certificate can be too tight: re-centre it by a max-margin solve at a slightly larger γ.
+  if (std::isfinite(last.gamma) && last.gamma > 0.0 && !(r.certified && r.gamma <= last.gamma * 1.001)) {
+    for (double up : {1e-3, 2e-3, 3e-3, 5e-3, 1e-2, 3e-2, 0.1, 0.3, 0.6, 1.0}) {
+      const double g = last.gamma * (1.0 + up);
+      if (r.certified && g >= r.gamma) break;
+      ConditionSpec s3 = spec;
+      s3.min_gamma = false;
+      s3.gamma = g;
+      s3.gamma_ref = g;
+      DesignSummary t3;
+      DesignResult c3 = SolveCondition(plant, s3, o2, &last, t0, &t3);
+      total.Accumulate(t3);
+      if (c3.certified) {
+        r = c3;
+        break;
+      }
+    }
+  }
+  if (!r.certified && phase1.certified) r = phase1;
+  double reached = kNaN;  // the smallest γ of a min-γ pass whose point kept a positive margin
+  for (const DesignResult* c : {&last, &r})
+    if (std::isfinite(c->gamma) && c->gamma > 0.0 && std::isfinite(c->margin.raw) && c->margin.raw > 0.0 &&
+        !(c->gamma >= reached))
+      reached = c->gamma;
+  r.summary.solver_min_gamma = reached;
+  r.summary.solves = total.solves;
+  r.summary.newton_steps = total.newton_steps;
+  r.summary.ipopt_iterations = total.ipopt_iterations;
+  r.summary.wall_time_s = std::chrono::duration<double>(DesignClock::now() - t0).count();
+  return r;
+}
+
+}  // namespace tausynth::synth

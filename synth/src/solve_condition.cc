@@ -1,0 +1,229 @@
+#include "solve_condition.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "starts.h"
+#include "tausynth/synth/alternation_backend.h"
+#include "tausynth/synth/barrier_backend.h"
+#include "tausynth/synth/ipopt_backend.h"
+#include "tausynth/synth/plant_scaling.h"
+
+namespace tausynth::synth {
+namespace {
+
+using Eigen::MatrixXd;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+MatrixXd Sym(const MatrixXd& M) { return 0.5 * (M + M.transpose()); }
+
+struct Attempt {
+  DesignResult result;
+  Eigen::VectorXd x;
+  bool valid = false;
+};
+
+// λ_max of the Jacobi-scaled blocks D G_k D (D = diag|G_ii|^{−1/2}), the quantity the
+// certificate tests, and the weights |diag G_k| for the next re-weighted solve.
+double JacobiWorst(const LmiProblem& lmi, const Eigen::VectorXd& x, std::vector<Eigen::VectorXd>* w) {
+  double worst = -kInf;
+  w->clear();
+  for (int k = 0; k < lmi.num_inequalities(); ++k) {
+    const MatrixXd G = lmi.InequalityValue(k, x);
+    Eigen::VectorXd d = G.diagonal().cwiseAbs();
+    d = d.cwiseMax(1e-300 + 1e-12 * d.maxCoeff());
+    const Eigen::VectorXd is = d.cwiseSqrt().cwiseInverse();
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(is.asDiagonal() * G * is.asDiagonal(), Eigen::EigenvaluesOnly);
+    worst = std::max(worst, es.eigenvalues().maxCoeff());
+    w->push_back(d);
+  }
+  return worst;
+}
+
+// A convex condition by the barrier backend. The certificate tests the Jacobi-scaled
+// eigenvalues λ_max(D G D): when the blocks differ in size by orders of magnitude a positive
+// margin t can still be below that test's resolution, so the max-margin point is re-solved for
+// the margin weighted by |diag G_k| at that point, a few times (the weights move with the
+// point), kept while it helps.
+BackendSummary SolveConvex(const Condition& cond, const Eigen::VectorXd& x0, const DesignOptions& o,
+                           Eigen::VectorXd* x) {
+  const BarrierBackend barrier(o.barrier);
+  BackendSummary bs = barrier.Solve(cond.lmi(), x0, x);
+  if (cond.spec().min_gamma || !bs.IsUsable() || !(cond.lmi().Margin(*x) > 0.0)) return bs;
+  std::vector<Eigen::VectorXd> w;
+  double worst = JacobiWorst(cond.lmi(), *x, &w);
+  for (int round = 0; round < 4 && worst > -1e3 * o.certificate.eps_scaled; ++round) {
+    Eigen::VectorXd x2;
+    const BackendSummary b2 = barrier.SolveWith(cond.lmi(), *x, &x2, &w, nullptr);
+    bs.iterations += b2.iterations;
+    bs.convex_solves += 1;
+    if (!(b2.IsUsable() && x2.allFinite() && cond.lmi().Margin(x2) > 0.0)) break;
+    std::vector<Eigen::VectorXd> w2;
+    const double worst2 = JacobiWorst(cond.lmi(), x2, &w2);
+    if (!(worst2 < worst)) break;
+    *x = x2;
+    w = std::move(w2);
+    worst = worst2;
+    bs.margin = b2.margin;
+    if (round == 0) bs.message += "; Jacobi-weighted margin";
+  }
+  return bs;
+}
+
+// Solves one start with the selected backend and certifies the result in the original
+// coordinates.
+Attempt SolveStart(const Condition& cond, const Start& start, const Plant& plant, const PlantScaling& sc,
+                   const DesignOptions& o) {
+  Attempt a;
+  const ConditionSpec& spec = cond.spec();
+  const Eigen::VectorXd x0 = cond.StartVector(start);
+  BackendSummary bs;
+  if (o.backend == Backend::kIpopt) {
+    IpoptBackendOptions io = o.ipopt;
+    io.ipopt.warm_start = io.ipopt.warm_start || start.label == "warm";
+    if (spec.method == Method::kBrl) io.slack_diagonal_lower = -kInf;
+    bs = IpoptBackend(io).Solve(cond.lmi(), x0, &a.x);
+  } else if (spec.method == Method::kTheorem1) {
+    bs = AlternationBackend(o.alternation).Solve(cond.lmi(), x0, &a.x);
+  } else {
+    bs = SolveConvex(cond, x0, o, &a.x);
+  }
+  DesignResult& r = a.result;
+  DesignSummary& s = r.summary;
+  s.termination = bs.termination;
+  s.message = ToString(bs.backend) + ": " + bs.message;
+  s.backend = bs.backend;
+  s.iterations = bs.iterations;
+  s.solves = 1;
+  if (bs.backend == Backend::kIpopt) {
+    s.ipopt_iterations = bs.iterations;
+  } else {
+    s.newton_steps = bs.iterations;
+  }
+  s.ipopt = bs.ipopt;
+  s.start = start.label;
+  r.method = spec.method;
+  r.tau_bar_s = spec.method == Method::kBrl ? 0.0 : spec.tau;
+  if (!a.x.allFinite()) return a;
+  a.valid = true;
+  const Start p = cond.AsStart(a.x);
+  r.gamma = cond.Gamma(a.x);
+  r.K = sc.GainToOriginal(cond.Gain(a.x));
+  r.margin.raw = cond.lmi().Margin(a.x);
+  const double scale = cond.lmi().BlockScale(a.x);
+  r.margin.relative = scale > 0.0 ? r.margin.raw / scale : r.margin.raw;
+  CertificateReport rep;
+  if (spec.method == Method::kBrl) {
+    r.certificate["L"] = Sym(sc.InverseFormToOriginal(p.L));
+    r.certificate["V"] = sc.VToOriginal(p.V);
+    r.certificate["P"] = Sym(r.certificate["L"].inverse());
+    rep = CheckBrl(plant, r.K, r.gamma, r.certificate, o.certificate);
+  } else {
+    r.certificate["P"] = Sym(sc.FormToOriginal(p.P));
+    r.certificate["X"] = Sym(sc.FormToOriginal(p.X));
+    r.certificate["Y"] = sc.FormToOriginal(p.Y);
+    r.certificate["Z"] = Sym(sc.FormToOriginal(p.Z));
+    r.certificate["Q"] = Sym(sc.FormToOriginal(p.Q));
+    AddTheorem1LForm(r.K, &r.certificate);
+    rep = CheckTheorem1(plant, r.K, r.gamma, spec.tau, r.certificate, o.certificate);
+  }
+  r.checks = rep.checks;
+  r.gain_consistency = rep.gain_consistency;
+  r.certified = rep.certified;
+  r.certificate_message = rep.message;
+  if (!r.certified && std::isfinite(r.margin.raw) && r.margin.raw <= 0.0)
+    r.certificate_message = "margin " + std::to_string(r.margin.raw) + " <= 0 (infeasible at this point); " + rep.message;
+  return a;
+}
+
+// Better: certified beats not; then smaller γ (min-γ mode) or larger relative margin.
+bool Better(const Attempt& a, const Attempt& b, bool min_gamma) {
+  if (!b.valid) return a.valid;
+  if (!a.valid) return false;
+  if (a.result.certified != b.result.certified) return a.result.certified;
+  if (min_gamma && a.result.certified) return a.result.gamma < b.result.gamma;
+  const double ma = std::isfinite(a.result.margin.relative) ? a.result.margin.relative : -kInf;
+  const double mb = std::isfinite(b.result.margin.relative) ? b.result.margin.relative : -kInf;
+  return ma > mb;
+}
+
+// The loop over starts: the best attempt; counts added to *total.
+Attempt RunStarts(const Condition& cond, const std::vector<Start>& starts, const Plant& plant,
+                  const PlantScaling& sc, const DesignOptions& o, DesignSummary* total) {
+  Attempt best;
+  for (const auto& s : starts) {
+    Attempt a = SolveStart(cond, s, plant, sc, o);
+    total->Accumulate(a.result.summary);
+    // An invalid attempt is kept only while nothing better exists, for its message.
+    if (Better(a, best, cond.spec().min_gamma) || (!best.valid && !a.valid)) best = std::move(a);
+    if (best.valid && best.result.certified && o.stop_at_first_certified) break;
+  }
+  return best;
+}
+
+DesignResult Finalize(Attempt best, const DesignSummary& total, DesignClock::time_point t0, const ConditionSpec& spec) {
+  DesignResult r = std::move(best.result);
+  if (!best.valid) {
+    r.method = spec.method;
+    r.tau_bar_s = spec.method == Method::kBrl ? 0.0 : spec.tau;
+    r.gamma = spec.gamma;
+    r.certified = false;
+    if (r.summary.message.empty()) r.summary.message = "no start produced a point";
+  }
+  r.summary.solves = total.solves;
+  r.summary.newton_steps = total.newton_steps;
+  r.summary.ipopt_iterations = total.ipopt_iterations;
+  r.summary.wall_time_s = std::chrono::duration<double>(DesignClock::now() - t0).count();
+  if (!r.certified && !r.certificate_message.empty()) r.summary.message += "; not certified: " + r.certificate_message;
+  return r;
+}
+
+}  // namespace
+
+void ApplyOptions(const DesignOptions& o, ConditionSpec* spec) {
+  spec->cholesky = o.backend == Backend::kIpopt;
+  spec->cholesky_delta = o.cholesky_delta;
+  spec->min_gamma_margin = o.min_gamma_margin;
+}
+
+DesignResult SolveCondition(const Plant& plant, ConditionSpec spec, const DesignOptions& o, const DesignResult* warm,
+                            DesignClock::time_point t0, DesignSummary* total) {
+  ApplyOptions(o, &spec);
+  const PlantScaling sc = o.balance ? PlantScaling::Balance(plant) : PlantScaling::Identity(plant.n(), plant.m());
+  const Plant sp = sc.ToScaled(plant);
+  if (spec.K_fixed.size()) spec.K_fixed = sc.GainToScaled(spec.K_fixed);
+  const Condition cond(sp, spec);
+  std::vector<Start> starts = spec.method == Method::kBrl ? BrlStarts(cond, sc, o, warm)
+                                                           : EarlyTheorem1Starts(cond, sc, o, warm);
+  // A convex problem has one optimum: the first start is enough (every start is feasible in
+  // max-margin mode, and in min mode the first one is the feasible warm start).
+  const bool convex = spec.method != Method::kTheorem1 && o.backend == Backend::kBarrier;
+  if (convex && starts.size() > 1) starts.resize(1);
+  Attempt best = RunStarts(cond, starts, plant, sc, o, total);
+  if (spec.method == Method::kTheorem1 && !(best.valid && best.result.certified && o.stop_at_first_certified)) {
+    // The BRL gain at the same γ seeds the late starts: solved here, only when the cheap starts
+    // failed, and handed to the start generator.
+    MatrixXd brl_gain;
+    if (o.brl_seed) {
+      DesignOptions ob = o;
+      ob.brl_seed = false;
+      ob.random_starts = 0;
+      ob.seed_gains.clear();
+      ConditionSpec bs;
+      bs.method = Method::kBrl;
+      bs.gamma = std::isfinite(spec.gamma) ? spec.gamma : spec.gamma_ref;
+      bs.gamma_ref = bs.gamma;
+      DesignSummary brl_total;
+      const DesignResult brl = SolveCondition(plant, bs, ob, nullptr, t0, &brl_total);
+      total->Accumulate(brl_total);
+      if (brl.K.size() && brl.K.allFinite() && brl.certificate.count("L")) brl_gain = sc.GainToScaled(brl.K);
+    }
+    Attempt late = RunStarts(cond, LateTheorem1Starts(cond, o, brl_gain), plant, sc, o, total);
+    if (Better(late, best, spec.min_gamma)) best = std::move(late);
+  }
+  return Finalize(std::move(best), *total, t0, spec);
+}
+
+}  // namespace tausynth::synth

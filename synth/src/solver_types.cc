@@ -1,0 +1,99 @@
+#include "tausynth/synth/solver_types.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "enum_names.h"
+
+namespace tausynth::synth {
+
+std::string ToString(NlpTermination t) {
+  switch (t) {
+    case NlpTermination::kNotRun: return "not_run";
+    case NlpTermination::kConverged: return "converged";
+    case NlpTermination::kAcceptable: return "acceptable";
+    case NlpTermination::kIterationLimit: return "iteration_limit";
+    case NlpTermination::kTimeLimit: return "time_limit";
+    case NlpTermination::kLocallyInfeasible: return "locally_infeasible";
+    case NlpTermination::kDiverging: return "diverging";
+    case NlpTermination::kNumericalFailure: return "numerical_failure";
+    case NlpTermination::kCallbackError: return "callback_error";
+    case NlpTermination::kUserStop: return "user_stop";
+    case NlpTermination::kInvalidProblem: return "invalid_problem";
+    case NlpTermination::kInternalError: return "internal_error";
+  }
+  return "internal_error";
+}
+
+NlpTermination NlpTerminationFromString(const std::string& s) {
+  return EnumFromString(
+      s,
+      {NlpTermination::kNotRun, NlpTermination::kConverged, NlpTermination::kAcceptable,
+       NlpTermination::kIterationLimit, NlpTermination::kTimeLimit, NlpTermination::kLocallyInfeasible,
+       NlpTermination::kDiverging, NlpTermination::kNumericalFailure, NlpTermination::kCallbackError,
+       NlpTermination::kUserStop, NlpTermination::kInvalidProblem, NlpTermination::kInternalError},
+      "NlpTermination");
+}
+
+std::string ToString(Backend b) {
+  switch (b) {
+    case Backend::kBarrier: return "barrier";
+    case Backend::kIpopt: return "ipopt";
+    case Backend::kAlternation: return "alternation";
+  }
+  return "barrier";
+}
+
+Backend BackendFromString(const std::string& s) {
+  return EnumFromString(s, {Backend::kBarrier, Backend::kIpopt, Backend::kAlternation}, "backend");
+}
+
+std::string ToString(IpoptSolverReturn r) {
+  switch (r) {
+    case IpoptSolverReturn::kSuccess: return "SUCCESS";
+    case IpoptSolverReturn::kMaxiterExceeded: return "MAXITER_EXCEEDED";
+    case IpoptSolverReturn::kCputimeExceeded: return "CPUTIME_EXCEEDED";
+    case IpoptSolverReturn::kStopAtTinyStep: return "STOP_AT_TINY_STEP";
+    case IpoptSolverReturn::kStopAtAcceptablePoint: return "STOP_AT_ACCEPTABLE_POINT";
+    case IpoptSolverReturn::kLocalInfeasibility: return "LOCAL_INFEASIBILITY";
+    case IpoptSolverReturn::kUserRequestedStop: return "USER_REQUESTED_STOP";
+    case IpoptSolverReturn::kFeasiblePointFound: return "FEASIBLE_POINT_FOUND";
+    case IpoptSolverReturn::kDivergingIterates: return "DIVERGING_ITERATES";
+    case IpoptSolverReturn::kRestorationFailure: return "RESTORATION_FAILURE";
+    case IpoptSolverReturn::kErrorInStepComputation: return "ERROR_IN_STEP_COMPUTATION";
+    case IpoptSolverReturn::kInvalidNumberDetected: return "INVALID_NUMBER_DETECTED";
+    case IpoptSolverReturn::kTooFewDegreesOfFreedom: return "TOO_FEW_DEGREES_OF_FREEDOM";
+    case IpoptSolverReturn::kInvalidOption: return "INVALID_OPTION";
+    case IpoptSolverReturn::kOutOfMemory: return "OUT_OF_MEMORY";
+    case IpoptSolverReturn::kInternalError: return "INTERNAL_ERROR";
+    case IpoptSolverReturn::kUnassigned: return "UNASSIGNED";
+  }
+  return "UNASSIGNED";
+}
+
+IpoptSolverReturn IpoptSolverReturnFromString(const std::string& s) {
+  using R = IpoptSolverReturn;
+  return EnumFromString(
+      s,
+      {R::kSuccess, R::kMaxiterExceeded, R::kCputimeExceeded, R::kStopAtTinyStep, R::kStopAtAcceptablePoint,
+       R::kLocalInfeasibility, R::kUserRequestedStop, R::kFeasiblePointFound, R::kDivergingIterates,
+       R::kRestorationFailure, R::kErrorInStepComputation, R::kInvalidNumberDetected,
+       R::kTooFewDegreesOfFreedom, R::kInvalidOption, R::kOutOfMemory, R::kInternalError, R::kUnassigned},
+      "IpoptSolverReturn");
+}
+
+bool BackendSummary::IsUsable() const {
+  return termination == NlpTermination::kConverged || termination == NlpTermination::kAcceptable;
+}
+
+std::string BackendSummary::BriefReport() const {
+  char buf[320];
+  const char* unit = backend == Backend::kIpopt ? "iterations" : "Newton steps";
+  std::snprintf(buf, sizeof buf, "%s: %s%s%s, %d %s, margin %.6g, %.1f ms", ToString(backend).c_str(),
+                ToString(termination).c_str(), ipopt ? " " : "",
+                ipopt ? ("(" + ToString(ipopt->solver_return) + ")").c_str() : "", iterations, unit, margin,
+                1e3 * wall_time_s);
+  return buf;
+}
+
+}  // namespace tausynth::synth

@@ -1,0 +1,209 @@
+#include "starts.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "tausynth/synth/certificate.h"
+#include "tausynth/synth/lyapunov.h"
+
+namespace tausynth::synth {
+namespace {
+
+using Eigen::MatrixXd;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+MatrixXd Sym(const MatrixXd& M) { return 0.5 * (M + M.transpose()); }
+MatrixXd Eye(int n) { return MatrixXd::Identity(n, n); }
+
+// A Theorem 1 start from a gain and a Lyapunov shape P1 (normalised to max |entry| 1), with P,
+// Y, Q scaled by c and Z = c r P1.
+Start Theorem1StartFromShape(const Plant& sp, const MatrixXd& K, const MatrixXd& P1, double tau,
+                             double c, double r, const std::string& label) {
+  const int n = sp.n();
+  Start s;
+  s.label = label;
+  s.K = K;
+  const MatrixXd B2K = sp.B2 * K;
+  s.P = c * P1;
+  // Y = P B2 K zeroes block (1,2) of (27) and leaves (A + B2K)ᵀ P + P (A + B2K) in (1,1).
+  s.Y = s.P * B2K;
+  s.Z = (c * r) * P1;
+  const double unit = c * P1.trace() / n;
+  // (19) needs X ⪰ Y Z⁻¹ Yᵀ.
+  s.X = Sym(s.Y * s.Z.llt().solve(s.Y.transpose())) + 1e-3 * unit * Eye(n);
+  // (2,2) needs Q above the Schur terms of the ẋ and z blocks.
+  s.Q = 1.5 * Sym(tau * B2K.transpose() * s.Z * B2K) + 1e-2 * unit * Eye(n);
+  if (HasOutputBlock(sp)) s.Q += 1.5 * Sym((sp.D12 * K).transpose() * (sp.D12 * K));
+  return s;
+}
+
+// The Lyapunov shape for a gain: the solution of (A+B2K)ᵀ P + P (A+B2K) = −W if A + B2K is
+// Hurwitz, else I; or the given P.
+MatrixXd LyapunovShape(const Plant& sp, const MatrixXd& K, const MatrixXd& P_in) {
+  const int n = sp.n();
+  MatrixXd P = P_in;
+  if (P.size() == 0) {
+    const MatrixXd Acl = sp.A + sp.B2 * K;
+    Eigen::EigenSolver<MatrixXd> es(Acl, false);
+    // The closed-loop observability Gramian plus I: it makes the output block's Schur term
+    // (C1 + D12 K)ᵀ(C1 + D12 K) cancel, so that the start's (1,1) block is about −I.
+    // In (27) the output enters as C1ᵀC1 in (1,1) and (D12 K)ᵀ(D12 K) in (2,2), which Q
+    // (+Q in (1,1), −Q in (2,2)) carries over: hence W = I + C1ᵀC1 + 2 (D12 K)ᵀ(D12 K).
+    MatrixXd W = Eye(n);
+    if (HasOutputBlock(sp)) {
+      const MatrixXd DK = sp.D12 * K;
+      W += sp.C1.transpose() * sp.C1 + 2.0 * DK.transpose() * DK;
+    }
+    if (es.eigenvalues().real().maxCoeff() < 0.0) P = SolveLyapunov(Acl, W);
+    if (P.size() == 0 || !P.allFinite() || Eigen::LLT<MatrixXd>(P).info() != Eigen::Success) P = Eye(n);
+  }
+  return Sym(P);
+}
+
+}  // namespace
+
+MatrixXd RandomSpd(int n, std::mt19937_64* rng) {
+  std::normal_distribution<double> N(0.0, 1.0);
+  MatrixXd G(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) G(i, j) = N(*rng);
+  return Sym(G * G.transpose()) / n + 0.5 * Eye(n);
+}
+
+Start Theorem1Start(const Condition& cond, const MatrixXd& K, const MatrixXd& P_in, const std::string& label) {
+  const Plant& sp = cond.plant();
+  const double tau = cond.spec().tau;
+  const MatrixXd P1 = LyapunovShape(sp, K, P_in);
+  double best = -kInf, bc = 1.0, br = 1.0;
+  for (int ic = -6; ic <= 6; ++ic)
+    for (int ir = -3; ir <= 3; ++ir) {
+      const double c = std::pow(10.0, 0.5 * ic), r = std::pow(10.0, 1.0 * ir);
+      const double t = cond.StartMargin(Theorem1StartFromShape(sp, K, P1, tau, c, r, label));
+      if (t > best) {
+        best = t;
+        bc = c;
+        br = r;
+      }
+    }
+  return Theorem1StartFromShape(sp, K, P1, tau, bc, br, label);
+}
+
+bool StartFromResult(const DesignResult& r, const PlantScaling& sc, const Condition& cond, Start* s) {
+  const Plant& sp = cond.plant();
+  const int n = sp.n(), m = sp.m();
+  if (r.K.rows() != m || r.K.cols() != n) return false;
+  s->label = "warm";
+  s->gamma = r.gamma;
+  const MatrixXd Kt = sc.GainToScaled(r.K);
+  const auto& c = r.certificate;
+  auto has = [&](const char* k) { return c.count(k) && c.at(k).rows() == n; };
+  if (cond.spec().method == Method::kBrl) {
+    if (has("L") && c.count("V")) {
+      s->L = sc.InverseFormToScaled(c.at("L"));
+      s->V = sc.VToScaled(c.at("V"));
+    } else if (has("P")) {
+      s->L = sc.InverseFormToScaled(c.at("P").inverse());
+      s->V = Kt * s->L;
+    } else {
+      return false;
+    }
+    return true;
+  }
+  if (has("P") && has("X") && has("Y") && has("Z") && has("Q")) {
+    s->K = Kt;
+    s->P = sc.FormToScaled(c.at("P"));
+    s->X = sc.FormToScaled(c.at("X"));
+    s->Y = sc.FormToScaled(c.at("Y"));
+    s->Z = sc.FormToScaled(c.at("Z"));
+    s->Q = sc.FormToScaled(c.at("Q"));
+    return true;
+  }
+  // A BRL result: its gain with the Lyapunov shape L⁻¹.
+  MatrixXd P;
+  if (has("L")) P = sc.FormToScaled(c.at("L").inverse());
+  const double g = s->gamma;
+  *s = Theorem1Start(cond, Kt, P, "warm");
+  s->gamma = g;
+  return true;
+}
+
+std::vector<Start> EarlyTheorem1Starts(const Condition& cond, const PlantScaling& sc, const DesignOptions& o,
+                                       const DesignResult* warm) {
+  std::vector<Start> starts;
+  const Plant& sp = cond.plant();
+  const int n = sp.n(), m = sp.m();
+  Start w;
+  if (warm && StartFromResult(*warm, sc, cond, &w)) starts.push_back(w);
+  if (cond.spec().method == Method::kFixedGain) {
+    const MatrixXd& K = cond.spec().K_fixed;
+    starts.push_back(Theorem1Start(cond, K, MatrixXd(), "lyapunov"));
+    std::mt19937_64 rng(o.random_seed);
+    for (int k = 0; k < o.random_starts; ++k)
+      starts.push_back(Theorem1Start(cond, K, RandomSpd(n, &rng), "random " + std::to_string(k)));
+    return starts;
+  }
+  for (size_t k = 0; k < o.seed_gains.size(); ++k) {
+    const MatrixXd& K = o.seed_gains[k];
+    if (K.rows() != m || K.cols() != n)
+      throw std::invalid_argument("options.seed_gains[" + std::to_string(k) + "] must be m x n");
+    starts.push_back(Theorem1Start(cond, sc.GainToScaled(K), MatrixXd(), "seed " + std::to_string(k)));
+  }
+  return starts;
+}
+
+std::vector<Start> LateTheorem1Starts(const Condition& cond, const DesignOptions& o, const MatrixXd& brl_gain) {
+  std::vector<Start> starts;
+  if (cond.spec().method != Method::kTheorem1) return starts;
+  const int n = cond.plant().n(), m = cond.plant().m();
+  // The Lyapunov shape of the BRL gain, not L⁻¹: the max-margin L can be ill-conditioned.
+  if (brl_gain.size()) starts.push_back(Theorem1Start(cond, brl_gain, MatrixXd(), "brl"));
+  std::mt19937_64 rng(o.random_seed);
+  std::normal_distribution<double> N(0.0, 1.0);
+  for (int k = 0; k < o.random_starts; ++k) {
+    MatrixXd K(m, n);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j) K(i, j) = brl_gain.size() ? brl_gain(i, j) * (1.0 + 0.3 * N(rng)) : N(rng);
+    starts.push_back(Theorem1Start(cond, K, RandomSpd(n, &rng), "random " + std::to_string(k)));
+  }
+  return starts;
+}
+
+std::vector<Start> BrlStarts(const Condition& cond, const PlantScaling& sc, const DesignOptions& o,
+                             const DesignResult* warm) {
+  std::vector<Start> starts;
+  Start w;
+  if (warm && StartFromResult(*warm, sc, cond, &w)) starts.push_back(w);
+  const int n = cond.plant().n(), m = cond.plant().m();
+  // L = c L1, V = c V1 with the c of the best starting margin.
+  auto scaled = [&](const MatrixXd& L1, const MatrixXd& V1, const std::string& label) {
+    double best = -kInf, bc = 1.0;
+    Start s;
+    s.label = label;
+    for (int ic = -6; ic <= 8; ++ic) {
+      const double c = std::pow(10.0, 0.5 * ic);
+      s.L = c * L1;
+      s.V = c * V1;
+      const double t = cond.StartMargin(s);
+      if (t > best) {
+        best = t;
+        bc = c;
+      }
+    }
+    s.L = bc * L1;
+    s.V = bc * V1;
+    return s;
+  };
+  starts.push_back(scaled(Eye(n), MatrixXd::Zero(m, n), "identity"));
+  std::mt19937_64 rng(o.random_seed);
+  std::normal_distribution<double> N(0.0, 1.0);
+  for (int k = 0; k < o.random_starts; ++k) {
+    MatrixXd V(m, n);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j) V(i, j) = N(rng);
+    starts.push_back(scaled(RandomSpd(n, &rng), V, "random " + std::to_string(k)));
+  }
+  return starts;
+}
+
+}  // namespace tausynth::synth
