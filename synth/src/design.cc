@@ -59,6 +59,7 @@ bool DesignOptions::IsValid(std::string* why) const {
   if (!certificate.IsValid(&sub)) return fail("options." + sub);
   if (!(cholesky_delta > 0.0) || !std::isfinite(cholesky_delta)) return fail("options.cholesky_delta must be > 0");
   if (!(min_gamma_margin > 0.0) || !std::isfinite(min_gamma_margin)) return fail("options.min_gamma_margin must be > 0");
+  if (!(min_gamma_tolerance > 0.0) || !(min_gamma_tolerance < 1.0)) return fail("options.min_gamma_tolerance must be in (0, 1)");
   if (!(min_gamma_start >= 0.0) || !std::isfinite(min_gamma_start)) return fail("options.min_gamma_start must be >= 0");
   if (random_starts < 0) return fail("options.random_starts must be >= 0");
   for (const auto& K : seed_gains)

@@ -61,22 +61,45 @@ DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOption
     ref = cand.gamma;
     if (settled && cand.certified) break;
   }
-  // Phase 3: the min-γ point sits on the margin floor, where the (7), (8) form of the
-  // certificate can be too tight: re-centre it by a max-margin solve at a slightly larger γ.
-  if (std::isfinite(last.gamma) && last.gamma > 0.0 && !(r.certified && r.gamma <= last.gamma * 1.001)) {
-    for (double up : {1e-3, 2e-3, 3e-3, 5e-3, 1e-2, 3e-2, 0.1, 0.3, 0.6, 1.0}) {
-      const double g = last.gamma * (1.0 + up);
-      if (r.certified && g >= r.gamma) break;
-      ConditionSpec s3 = spec;
-      s3.min_gamma = false;
-      s3.gamma = g;
-      s3.gamma_ref = g;
-      DesignSummary t3;
-      DesignResult c3 = SolveCondition(plant, s3, o2, &last, t0, &t3);
-      total.Accumulate(t3);
-      if (c3.certified) {
-        r = c3;
-        break;
+  // Phase 3: the min-γ point sits on the margin floor, where the certificate (the (7), (8) form
+  // in particular, and its 1e-7 resolution on badly balanced blocks) can fail; the certified
+  // γ is then sought by max-margin solves between the reached γ and a certified one: first
+  // upward in growing steps until one certifies, then bisection to min_gamma_tolerance. So the
+  // answer is the smallest certified γ to that tolerance, never a fallback of the first phase.
+  auto probe = [&](double g) {
+    ConditionSpec s3 = spec;
+    s3.min_gamma = false;
+    s3.gamma = g;
+    s3.gamma_ref = g;
+    DesignSummary t3;
+    DesignResult c3 = SolveCondition(plant, s3, o2, r.certified ? &r : &last, t0, &t3);
+    total.Accumulate(t3);
+    return c3;
+  };
+  const double tol = o.min_gamma_tolerance;
+  if (std::isfinite(last.gamma) && last.gamma > 0.0 && !(r.certified && r.gamma <= last.gamma * (1.0 + tol))) {
+    double lo = last.gamma;
+    double hi = r.certified ? r.gamma : std::numeric_limits<double>::infinity();
+    // Upward: γ (1 + u) with u = 1e-3, 4e-3, 1.6e-2, … while below the certified γ.
+    for (double u = 1e-3; !std::isfinite(hi) && u < 1e3; u *= 4.0) {
+      const double g = last.gamma * (1.0 + u);
+      DesignResult c = probe(g);
+      if (c.certified) {
+        hi = g;
+        r = std::move(c);
+      } else {
+        lo = g;
+      }
+    }
+    // Bisection on [lo, hi]: lo not certified (or the reached γ), hi certified.
+    for (int k = 0; k < 40 && std::isfinite(hi) && hi - lo > tol * hi; ++k) {
+      const double g = 0.5 * (lo + hi);
+      DesignResult c = probe(g);
+      if (c.certified) {
+        hi = g;
+        r = std::move(c);
+      } else {
+        lo = g;
       }
     }
   }

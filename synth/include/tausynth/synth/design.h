@@ -17,8 +17,8 @@
 /// Two modes for each condition:
 ///  - max margin at fixed γ (Design, AnalyzeFixedGain): maximise the margin t;
 ///  - min γ at fixed τ̄ (DesignMinGamma, AnalyzeFixedGainMinGamma): minimise γ² with t ≥ t_min,
-///    then re-centre the point by a max-margin solve at a slightly larger γ so that the (7), (8)
-///    form certifies too.
+///    then find the smallest certified γ above the one reached, to min_gamma_tolerance, by
+///    max-margin solves (upward steps, then bisection), each certified independently.
 ///
 /// Scaling. The problems are solved in balanced coordinates; the block row of the disturbance
 /// is congruence-scaled by 1/γ_ref and the ẋ block of (27) by 1/√τ̄, so that its diagonal blocks
@@ -80,6 +80,9 @@ struct DesignOptions {
   /// Min-γ mode: the margin floor t ≥ t_min (the block-scaled LMI, where the output block is −I).
   /// Larger values leave more room for the certificate, at a slightly larger γ. > 0.
   double min_gamma_margin = 1e-5;
+  /// Min-γ mode: the certified γ is found to this relative accuracy above the smallest γ the
+  /// min-γ solve reached (bisection on certified max-margin solves). > 0.
+  double min_gamma_tolerance = 1e-3;
   /// Min-γ mode: γ of the first (max-margin) phase that provides the start; if its margin is not
   /// positive, γ is multiplied by 10 (up to 4 times). 0 = the warm start's γ, else 10.
   double min_gamma_start = 0.0;
