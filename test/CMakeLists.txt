@@ -20,6 +20,9 @@ endfunction()
 tausynth_add_tests(roads tausynth::roads)
 tausynth_add_tests(sim tausynth::sim)
 tausynth_add_tests(synth tausynth::synth)
+# Theorem 1's delay bound for a fixed gain is checked against the exact delay margin of the
+# validator (the test uses sim; the certificate itself never does).
+target_link_libraries(synth_theorem1_test PRIVATE tausynth::sim)
 tausynth_add_tests(cli tausynth_cli_core)
 
 if(TAUSYNTH_BUILD_BENCHMARKS)
