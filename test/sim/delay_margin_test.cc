@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/loop_gain_delay_margin.h"
 #include "tausynth/sim/characteristic_roots.h"
 #include "tausynth/sim/quarter_car.h"
 
@@ -248,6 +249,49 @@ TEST(DelayMargin, MultiInputAgreesWithKroneckerAndRightmostRoots) {
   EXPECT_GE(checked, 1);
 }
 
+TEST(DelayMargin, SingleInputRandomPlantAgreesWithTheLoopGainScan) {
+  // A seeded random 5-state single-input plant, shifted so that A + B2 K is stable (abscissa
+  // −0.2) with a finite delay margin; both finders against the loop-gain scan of the test.
+  std::mt19937 rng(20240917);
+  std::normal_distribution<double> N(0.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 20 && checked < 1; ++trial) {
+    Eigen::MatrixXd A(5, 5), B2(5, 1), K(1, 5);
+    for (int i = 0; i < A.size(); ++i) A(i) = N(rng);
+    for (int i = 0; i < B2.size(); ++i) B2(i) = N(rng);
+    for (int i = 0; i < K.size(); ++i) K(i) = 3.0 * N(rng);
+    const Eigen::VectorXcd mu = (A + B2 * K).eigenvalues();
+    A -= (mu.real().maxCoeff() + 0.2) * Eigen::MatrixXd::Identity(5, 5);
+    const test_support::LoopGainDelayMargin ref = test_support::SingleInputDelayMargin(A, B2, K);
+    if (!std::isfinite(ref.tau_s)) continue;
+    ++checked;
+    const DelayedPlant g = Plant(A, B2);
+    DelayMarginOptions o;
+    o.tau_max_s = 2.0 * ref.tau_s;
+    const DelayMarginResult r = ComputeDelayMargin(g, K, o);
+    ASSERT_TRUE(r.summary.IsUsable()) << r.summary.BriefReport();
+    std::printf("random plant (trial %d): delay margin %.9f s, reference %.9f s at %.4f rad/s "
+                "(relative difference %.2e), %zu crossing frequencies\n",
+                trial, r.delay_margin_s, ref.tau_s, ref.omega_rad_s, r.delay_margin_s / ref.tau_s - 1,
+                ref.crossings.size());
+    EXPECT_TRUE(r.stable_at_zero);
+    EXPECT_NEAR(r.delay_margin_s, ref.tau_s, 1e-4 * ref.tau_s);
+    ASSERT_EQ(r.crossing_frequencies_rad_s.size(), ref.crossings.size());
+    for (std::size_t i = 0; i < ref.crossings.size(); ++i)
+      EXPECT_NEAR(r.crossing_frequencies_rad_s[i], ref.crossings[i].omega_rad_s,
+                  1e-4 * ref.crossings[i].omega_rad_s);
+    DelayMarginOptions ok = o;
+    ok.method = CrossingMethod::kKronecker;
+    const DelayMarginResult rk = ComputeDelayMargin(g, K, ok);
+    ASSERT_TRUE(rk.summary.IsUsable()) << rk.summary.BriefReport();
+    EXPECT_NEAR(rk.delay_margin_s, ref.tau_s, 1e-4 * ref.tau_s);
+    // The reference itself: stable just below, unstable just above (rightmost roots).
+    EXPECT_LT(Abscissa(g, K, ref.tau_s * (1 - 1e-3)), 0.0);
+    EXPECT_GT(Abscissa(g, K, ref.tau_s * (1 + 1e-3)), 0.0);
+  }
+  EXPECT_EQ(checked, 1);
+}
+
 const Eigen::MatrixXd kKI = Row({-3292, -6361, -10125, -20});
 const Eigen::MatrixXd kKII = Row({-89220, -1447, -36650, 1491});
 
@@ -262,8 +306,16 @@ TEST(DelayMargin, QuarterCarControllerIKeepsStabilityToAboutThePapersDelay) {
   for (double w : r.crossing_frequencies_rad_s) std::printf(" %.4f", w);
   std::printf(" rad/s\n  %s\n", r.summary.BriefReport().c_str());
   EXPECT_TRUE(r.stable_at_zero);
-  EXPECT_GT(r.delay_margin_s, 0.10);
-  EXPECT_LT(r.delay_margin_s, 0.20);
+  // Against the loop-gain scan written in the test (test/common/loop_gain_delay_margin.h).
+  const test_support::LoopGainDelayMargin ref = test_support::SingleInputDelayMargin(g.A, g.B2, kKI);
+  std::printf("  reference: %.9f s at %.4f rad/s (relative difference %.2e)\n", ref.tau_s,
+              ref.omega_rad_s, r.delay_margin_s / ref.tau_s - 1);
+  EXPECT_NEAR(ref.tau_s, 0.1490, 0.0005);  // about 149 ms
+  EXPECT_NEAR(r.delay_margin_s, ref.tau_s, 1e-4 * ref.tau_s);
+  ASSERT_EQ(r.crossing_frequencies_rad_s.size(), ref.crossings.size());
+  for (std::size_t i = 0; i < ref.crossings.size(); ++i)
+    EXPECT_NEAR(r.crossing_frequencies_rad_s[i], ref.crossings[i].omega_rad_s,
+                1e-4 * ref.crossings[i].omega_rad_s);
   ASSERT_FALSE(r.stable_intervals_s.empty());
   EXPECT_NEAR(r.stable_intervals_s[0][1], r.delay_margin_s, 1e-12);
   const double ts = r.delay_margin_s;
@@ -283,6 +335,11 @@ TEST(DelayMargin, QuarterCarControllerIIIsUnstableAt24ms) {
   ASSERT_TRUE(r.summary.IsUsable()) << r.summary.BriefReport();
   std::printf("Controller II: delay margin %.6f s\n", r.delay_margin_s);
   EXPECT_TRUE(r.stable_at_zero);
+  const test_support::LoopGainDelayMargin ref = test_support::SingleInputDelayMargin(g.A, g.B2, kKII);
+  std::printf("  reference: %.9f s at %.4f rad/s (relative difference %.2e)\n", ref.tau_s,
+              ref.omega_rad_s, r.delay_margin_s / ref.tau_s - 1);
+  EXPECT_NEAR(ref.tau_s, 0.02367, 0.00005);  // about 23.67 ms
+  EXPECT_NEAR(r.delay_margin_s, ref.tau_s, 1e-4 * ref.tau_s);
   EXPECT_LT(r.delay_margin_s, 0.024);
   EXPECT_FALSE(r.IsStableAt(0.024));
   EXPECT_GT(Abscissa(g, kKII, 0.024), 0.0);
