@@ -1,10 +1,12 @@
 // Config loading: every bad input is an InputError that names the file, the line and the key.
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "../common/test_temp_dir.h"
 #include "config.h"
 #include "errors.h"
 #include "gain_source.h"
@@ -13,16 +15,13 @@
 namespace tausynth::cli {
 namespace {
 
-std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
-
-// Expect an InputError at `line` whose key is `key`.
+// Expect an InputError at `line` whose key is `key`. The config is a file in the test's own
+// folder (removed on return).
 void ExpectInputError(const std::string& toml, int line, const std::string& key,
                       const std::string& fragment) {
-  const std::string path = WriteTemp("bad.toml", toml);
+  const test_support::TestTempDir dir;
+  const std::string path = dir.File("bad.toml");
+  std::ofstream(path) << toml;
   try {
     LoadConfig(path);
     FAIL() << "no error for:\n" << toml;
@@ -46,7 +45,12 @@ TEST(Config, PaperConfigLoadsWithTheCorrectedA) {
   EXPECT_DOUBLE_EQ((*c.gain)(0, 2), -10125.0);
   EXPECT_EQ(c.design.method, "theorem1");
   EXPECT_DOUBLE_EQ(c.design.tau_bar_s, 0.026);
-  EXPECT_EQ(c.sha256.size(), 64u);
+  // The hash of the file's bytes (Sha256Hex is checked on known vectors below).
+  std::ifstream in(std::string(TAUSYNTH_SOURCE_DIR) + "/data/quarter_car.toml", std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  EXPECT_EQ(c.sha256, Sha256Hex(bytes.str()));
+  EXPECT_NE(c.sha256, Sha256Hex(""));
   // Eq. (5): C1 row 2 is alpha e1', row 3 beta e2'; D12 = [1/ms; 0; 0].
   EXPECT_DOUBLE_EQ(c.plant.performance.C(1, 0), 21.0);
   EXPECT_DOUBLE_EQ(c.plant.performance.C(2, 1), 42.0);

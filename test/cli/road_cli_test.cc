@@ -10,10 +10,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../common/test_temp_dir.h"
+
 namespace {
 
-int Exec(const std::string& args, std::string* err = nullptr) {
-  const std::string e = ::testing::TempDir() + "tausynth_road_err.txt";
+using tausynth::test_support::TestTempDir;
+
+// Runs the executable; its stderr goes to a file in dir (the test's own folder).
+int Exec(const TestTempDir& dir, const std::string& args, std::string* err = nullptr) {
+  const std::string e = dir.File("stderr.txt");
   const std::string cmd = std::string(TAUSYNTH_BINARY) + " " + args + " > /dev/null 2>" + e;
   const int st = std::system(cmd.c_str());
   if (err) {
@@ -26,10 +31,10 @@ int Exec(const std::string& args, std::string* err = nullptr) {
 }
 
 TEST(RoadCli, GenerateFitAndDriveTheCarWithTheFittedModel) {
-  const std::string dir = ::testing::TempDir();
-  const std::string csv = dir + "tausynth_road.csv", fit = dir + "tausynth_fit.json";
-  ASSERT_EQ(Exec("road generate --Sg0 256e-6 --n1 2 --n2 1.5 --length 10000 --dx 0.05 --seed 3 -q -o " + csv), 0);
-  ASSERT_EQ(Exec("road fit " + csv + " -q -o " + fit), 0);
+  const TestTempDir dir;
+  const std::string csv = dir.File("road.csv"), fit = dir.File("fit.json");
+  ASSERT_EQ(Exec(dir, "road generate --Sg0 256e-6 --n1 2 --n2 1.5 --length 10000 --dx 0.05 --seed 3 -q -o " + csv), 0);
+  ASSERT_EQ(Exec(dir, "road fit " + csv + " -q -o " + fit), 0);
   nlohmann::json j;
   std::ifstream(fit) >> j;
   for (const char* k : {"Sg0", "n1", "n2", "Omega0", "stderr", "iso8608_class", "psd", "band"}) EXPECT_TRUE(j.contains(k)) << k;
@@ -41,11 +46,11 @@ TEST(RoadCli, GenerateFitAndDriveTheCarWithTheFittedModel) {
   EXPECT_EQ(j["iso8608_class"], "C");
 
   // A config whose road is the fitted model drives rms.
-  const std::string cfg = dir + "tausynth_fitted.toml";
+  const std::string cfg = dir.File("fitted.toml");
   std::ofstream(cfg) << "[plant]\ntype = \"quarter_car\"\n[gain]\nK = [[-3292.0, -6361.0, -10125.0, -20.0]]\n"
                         "[road]\ntype = \"fitted\"\nfile = \"" << fit << "\"\n";
-  const std::string rms = dir + "tausynth_fitted_rms.json";
-  ASSERT_EQ(Exec("rms -c " + cfg + " -q -o " + rms), 0);
+  const std::string rms = dir.File("fitted_rms.json");
+  ASSERT_EQ(Exec(dir, "rms -c " + cfg + " -q -o " + rms), 0);
   nlohmann::json r;
   std::ifstream(rms) >> r;
   // Close to the paper's Table 1 cell at 256e-6, tau = 0 (0.36 m/s^2), within the fit's accuracy.
@@ -53,23 +58,23 @@ TEST(RoadCli, GenerateFitAndDriveTheCarWithTheFittedModel) {
 }
 
 TEST(RoadCli, MalformedProfilesAreExit2WithTheLine) {
-  const std::string dir = ::testing::TempDir();
-  const std::string nan = dir + "tausynth_nan.csv";
+  const TestTempDir dir;
+  const std::string nan = dir.File("nan.csv");
   std::ofstream(nan) << "distance_m,elevation_m\n0,0\n0.05,0.001\n0.1,nan\n";
   std::string err;
-  EXPECT_EQ(Exec("road fit " + nan, &err), 2);
+  EXPECT_EQ(Exec(dir, "road fit " + nan, &err), 2);
   EXPECT_NE(err.find(nan + ":4"), std::string::npos) << err;
-  const std::string back = dir + "tausynth_back.csv";
+  const std::string back = dir.File("back.csv");
   std::ofstream(back) << "distance_m,elevation_m\n0,0\n0.05,0.001\n0.02,0.0\n";
-  EXPECT_EQ(Exec("road fit " + back, &err), 2);
+  EXPECT_EQ(Exec(dir, "road fit " + back, &err), 2);
   EXPECT_NE(err.find(back + ":4"), std::string::npos) << err;
-  const std::string shortp = dir + "tausynth_short.csv";
+  const std::string shortp = dir.File("short.csv");
   {
     std::ofstream s(shortp);
     s << "distance_m,elevation_m\n";
     for (int i = 0; i < 2000; ++i) s << i * 0.05 << "," << 1e-3 * std::sin(0.3 * i) << "\n";
   }
-  EXPECT_EQ(Exec("road fit " + shortp, &err), 2);
+  EXPECT_EQ(Exec(dir, "road fit " + shortp, &err), 2);
   EXPECT_NE(err.find("39.5 m"), std::string::npos) << err;
 }
 

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/test_temp_dir.h"
+
 namespace tausynth::roads {
 namespace {
 
@@ -132,13 +134,19 @@ TEST(HarmonicRoad, WritesCsv) {
   }
   EXPECT_EQ(rows, 101);
   EXPECT_NEAR(t, 1.0, 1e-12);
-  const std::string path = ::testing::TempDir() + "/harmonic_road_test.csv";
+  // The file holds exactly what the stream gets: the header and t = 0, 0.01, …, 0.5.
+  const test_support::TestTempDir dir;
+  const std::string path = dir.File("harmonic_road.csv");
   r.WriteCsv(path, 0.5, 0.01);
+  std::ostringstream expected;
+  r.WriteCsv(expected, 0.5, 0.01);
   std::ifstream f(path);
+  std::stringstream written;
+  written << f.rdbuf();
+  EXPECT_EQ(written.str(), expected.str());
   int n = 0;
-  while (std::getline(f, line)) ++n;
+  for (std::istringstream lines(written.str()); std::getline(lines, line);) ++n;
   EXPECT_EQ(n, 52);
-  std::remove(path.c_str());
 }
 
 TEST(HarmonicRoad, InvalidParamsThrow) {

@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "../common/test_temp_dir.h"
 #include "tausynth/roads/psd_fit.h"
 
 namespace tausynth::roads {
@@ -18,20 +19,18 @@ namespace {
 
 static_assert(std::is_base_of_v<std::runtime_error, InputError>, "InputError is a runtime_error");
 
-std::string TempPath(const std::string& name) {
-  return ::testing::TempDir() + "tausynth_road_io_" + name;
-}
+using test_support::TestTempDir;
 
-std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = TempPath(name);
+std::string WriteTemp(const TestTempDir& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir.File(name);
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }
 
 // Reads `text` as a file and expects an InputError at `line` whose message contains `needle`.
-void ExpectInputError(const std::string& name, const std::string& text, int line, const std::string& needle,
-                      const ProfileCsvOptions& o = {}) {
-  const std::string path = WriteTemp(name, text);
+void ExpectInputError(const TestTempDir& dir, const std::string& name, const std::string& text, int line,
+                      const std::string& needle, const ProfileCsvOptions& o = {}) {
+  const std::string path = WriteTemp(dir, name, text);
   try {
     ReadProfileCsv(path, o);
     ADD_FAILURE() << name << ": expected an InputError";
@@ -45,7 +44,8 @@ void ExpectInputError(const std::string& name, const std::string& text, int line
 }
 
 TEST(ReadProfileCsv, HeaderDistanceColumns) {
-  const std::string path = WriteTemp("ok.csv", "distance_m,elevation_m\n0,0.001\n0.05,0.002\n0.1,-0.001\n0.15,0\n");
+  const TestTempDir dir;
+  const std::string path = WriteTemp(dir, "ok.csv", "distance_m,elevation_m\n0,0.001\n0.05,0.002\n0.1,-0.001\n0.15,0\n");
   std::vector<std::string> warnings;
   const RoadProfile p = ReadProfileCsv(path, {}, &warnings);
   EXPECT_TRUE(warnings.empty());
@@ -57,23 +57,29 @@ TEST(ReadProfileCsv, HeaderDistanceColumns) {
 }
 
 TEST(ReadProfileCsv, NoHeaderCommentsBlankLinesCrlfAndWhitespace) {
-  const std::string path = WriteTemp("plain.csv", "# measured\r\n\r\n10.0, 1e-3\r\n10.5 , 2e-3\r\n11.0,3e-3\r\n");
+  const TestTempDir dir;
+  const std::string path = WriteTemp(dir, "plain.csv", "# measured\r\n\r\n10.0, 1e-3\r\n10.5 , 2e-3\r\n11.0,3e-3\r\n");
   const RoadProfile p = ReadProfileCsv(path);
   ASSERT_EQ(p.size(), 3u);
   EXPECT_DOUBLE_EQ(p.x0_m, 10.0);
   EXPECT_DOUBLE_EQ(p.dx_m, 0.5);
   EXPECT_DOUBLE_EQ(p.z_m[1], 2e-3);
   std::remove(path.c_str());
-  const std::string ws = WriteTemp("ws.txt", "0 1\n1\t2\n2 3\n");
-  EXPECT_EQ(ReadProfileCsv(ws).size(), 3u);
+  const std::string ws = WriteTemp(dir, "ws.txt", "0 1\n1\t2\n2 3\n");
+  const RoadProfile q = ReadProfileCsv(ws);
+  ASSERT_EQ(q.size(), 3u);
+  EXPECT_DOUBLE_EQ(q.x0_m, 0.0);
+  EXPECT_DOUBLE_EQ(q.dx_m, 1.0);
+  EXPECT_EQ(q.z_m, (std::vector<double>{1.0, 2.0, 3.0}));
   std::remove(ws.c_str());
 }
 
 TEST(ReadProfileCsv, TimeSeriesAtASpeed) {
+  const TestTempDir dir;
   const std::string text = "t_s,z_m\n0,0.01\n0.0025,0.02\n0.005,0.03\n0.0075,0.04\n";
   ProfileCsvOptions o;
   o.speed_m_per_s = 20.0;
-  const std::string path = WriteTemp("time.csv", text);
+  const std::string path = WriteTemp(dir, "time.csv", text);
   const RoadProfile p = ReadProfileCsv(path, o);
   ASSERT_EQ(p.size(), 4u);
   EXPECT_NEAR(p.dx_m, 0.05, 1e-12);  // v0 · dt
@@ -81,51 +87,55 @@ TEST(ReadProfileCsv, TimeSeriesAtASpeed) {
   std::remove(path.c_str());
   // Without a header, only by option.
   o.columns = ProfileColumns::kTime;
-  const std::string p2 = WriteTemp("time2.csv", "0,0\n0.1,1\n0.2,2\n");
+  const std::string p2 = WriteTemp(dir, "time2.csv", "0,0\n0.1,1\n0.2,2\n");
   EXPECT_NEAR(ReadProfileCsv(p2, o).dx_m, 2.0, 1e-12);
   std::remove(p2.c_str());
   // Without a speed: the header line is at fault.
-  ExpectInputError("time_nospeed.csv", text, 1, "speed");
+  ExpectInputError(dir, "time_nospeed.csv", text, 1, "speed");
   ProfileCsvOptions t;
   t.columns = ProfileColumns::kTime;
-  ExpectInputError("time_nospeed2.csv", "# c\n0,0\n1,1\n", 2, "speed", t);
+  ExpectInputError(dir, "time_nospeed2.csv", "# c\n0,0\n1,1\n", 2, "speed", t);
 }
 
 TEST(ReadProfileCsv, NonFiniteValues) {
-  ExpectInputError("nan.csv", "distance_m,elevation_m\n0,0\n0.05,0\n0.1,nan\n0.15,0\n", 4, "non-finite");
-  ExpectInputError("inf.csv", "0,0\n0.05,inf\n", 2, "non-finite");
-  ExpectInputError("nan_x.csv", "0,0\nNaN,0\n", 2, "non-finite");
-  ExpectInputError("huge.csv", "0,0\n1,1e999\n", 2, "non-finite");
+  const TestTempDir dir;
+  ExpectInputError(dir, "nan.csv", "distance_m,elevation_m\n0,0\n0.05,0\n0.1,nan\n0.15,0\n", 4, "non-finite");
+  ExpectInputError(dir, "inf.csv", "0,0\n0.05,inf\n", 2, "non-finite");
+  ExpectInputError(dir, "nan_x.csv", "0,0\nNaN,0\n", 2, "non-finite");
+  ExpectInputError(dir, "huge.csv", "0,0\n1,1e999\n", 2, "non-finite");
   // Line numbers count comments and blank lines.
-  ExpectInputError("nan_after_comments.csv", "# a\n\ndistance_m,elevation_m\n# b\n0,0\n\n1,-nan\n", 7, "non-finite");
+  ExpectInputError(dir, "nan_after_comments.csv", "# a\n\ndistance_m,elevation_m\n# b\n0,0\n\n1,-nan\n", 7, "non-finite");
 }
 
 TEST(ReadProfileCsv, DistanceNotIncreasing) {
-  ExpectInputError("equal.csv", "0,0\n0.05,0\n0.05,1\n", 3, "not increasing");
-  ExpectInputError("decreasing.csv", "distance_m,elevation_m\n0,0\n0.05,0\n0.1,0\n0.07,1\n", 5, "not increasing");
+  const TestTempDir dir;
+  ExpectInputError(dir, "equal.csv", "0,0\n0.05,0\n0.05,1\n", 3, "not increasing");
+  ExpectInputError(dir, "decreasing.csv", "distance_m,elevation_m\n0,0\n0.05,0\n0.1,0\n0.07,1\n", 5, "not increasing");
   ProfileCsvOptions o;
   o.speed_m_per_s = 10;
-  ExpectInputError("time_back.csv", "t_s,z_m\n0,0\n1,0\n0.5,0\n", 4, "time is not increasing", o);
+  ExpectInputError(dir, "time_back.csv", "t_s,z_m\n0,0\n1,0\n0.5,0\n", 4, "time is not increasing", o);
 }
 
 TEST(ReadProfileCsv, MalformedNumbersAndColumnCounts) {
-  ExpectInputError("malformed.csv", "0,0\n0.05,1.2.3\n", 2, "malformed number '1.2.3'");
-  ExpectInputError("malformed_x.csv", "distance_m,elevation_m\n0,0\n0.05abc,1\n", 3, "malformed number");
-  ExpectInputError("empty_field.csv", "0,0\n0.05,\n", 2, "empty elevation");
-  ExpectInputError("three.csv", "0,0\n0.05,0\n0.1,0,7\n", 3, "wrong column count");
-  ExpectInputError("one.csv", "0,0\n0.05\n", 2, "wrong column count");
-  ExpectInputError("header3.csv", "distance_m,elevation_m,extra\n0,0\n", 1, "wrong column count");
-  ExpectInputError("header_unknown.csv", "speed,elevation_m\n0,0\n", 1, "unknown first column");
-  ExpectInputError("header_unknown2.csv", "distance_m,pressure\n0,0\n", 1, "unknown second column");
+  const TestTempDir dir;
+  ExpectInputError(dir, "malformed.csv", "0,0\n0.05,1.2.3\n", 2, "malformed number '1.2.3'");
+  ExpectInputError(dir, "malformed_x.csv", "distance_m,elevation_m\n0,0\n0.05abc,1\n", 3, "malformed number");
+  ExpectInputError(dir, "empty_field.csv", "0,0\n0.05,\n", 2, "empty elevation");
+  ExpectInputError(dir, "three.csv", "0,0\n0.05,0\n0.1,0,7\n", 3, "wrong column count");
+  ExpectInputError(dir, "one.csv", "0,0\n0.05\n", 2, "wrong column count");
+  ExpectInputError(dir, "header3.csv", "distance_m,elevation_m,extra\n0,0\n", 1, "wrong column count");
+  ExpectInputError(dir, "header_unknown.csv", "speed,elevation_m\n0,0\n", 1, "unknown first column");
+  ExpectInputError(dir, "header_unknown2.csv", "distance_m,pressure\n0,0\n", 1, "unknown second column");
   ProfileCsvOptions o;
   o.columns = ProfileColumns::kTime;
   o.speed_m_per_s = 1;
-  ExpectInputError("header_mismatch.csv", "distance_m,elevation_m\n0,0\n1,0\n", 1, "header names a distance", o);
+  ExpectInputError(dir, "header_mismatch.csv", "distance_m,elevation_m\n0,0\n1,0\n", 1, "header names a distance", o);
 }
 
 TEST(ReadProfileCsv, TooShort) {
-  ExpectInputError("single.csv", "distance_m,elevation_m\n0,0\n", 2, "at least 2");
-  ExpectInputError("empty.csv", "", 0, "at least 2");
+  const TestTempDir dir;
+  ExpectInputError(dir, "single.csv", "distance_m,elevation_m\n0,0\n", 2, "at least 2");
+  ExpectInputError(dir, "empty.csv", "", 0, "at least 2");
   // Too short for the fit: the message gives the minimum length and the reason.
   PsdFitOptions fit;
   ProfileCsvOptions o;
@@ -133,10 +143,11 @@ TEST(ReadProfileCsv, TooShort) {
   o.min_length_reason = MinimumProfileLengthReason(fit, 1.0);
   std::string text = "distance_m,elevation_m\n";
   for (int i = 0; i <= 1000; ++i) text += std::to_string(i) + "," + std::to_string(0.001 * (i % 7)) + "\n";
-  ExpectInputError("short_for_fit.csv", text, 1002, "too short for the fit", o);
-  const std::string path = WriteTemp("short_for_fit2.csv", text);
+  ExpectInputError(dir, "short_for_fit.csv", text, 1002, "too short for the fit", o);
+  const std::string path = WriteTemp(dir, "short_for_fit2.csv", text);
   try {
     ReadProfileCsv(path, o);
+    ADD_FAILURE() << "expected an InputError for a profile too short for the fit";
   } catch (const InputError& e) {
     EXPECT_NE(e.message().find("39.5 m"), std::string::npos) << e.message();  // wavelengths of Ω0
     EXPECT_NE(e.message().find("1000 m"), std::string::npos) << e.message();  // what it spans
@@ -145,8 +156,9 @@ TEST(ReadProfileCsv, TooShort) {
 }
 
 TEST(ReadProfileCsv, MissingFileIsLineZero) {
+  const TestTempDir dir;
   try {
-    ReadProfileCsv(TempPath("does_not_exist.csv"));
+    ReadProfileCsv(dir.File("does_not_exist.csv"));
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 0);
@@ -155,11 +167,12 @@ TEST(ReadProfileCsv, MissingFileIsLineZero) {
 }
 
 TEST(ReadProfileCsv, UnevenSpacingIsResampledWithAWarning) {
+  const TestTempDir dir;
   // z = 2x + 1 on an uneven grid: linear interpolation reproduces it exactly.
   const std::vector<double> xs = {0.0, 0.1, 0.2, 0.35, 0.4, 0.5, 0.6, 0.72, 0.8, 0.9, 1.0};
   std::string text = "distance_m,elevation_m\n";
   for (double x : xs) text += std::to_string(x) + "," + std::to_string(2 * x + 1) + "\n";
-  const std::string path = WriteTemp("uneven.csv", text);
+  const std::string path = WriteTemp(dir, "uneven.csv", text);
   std::vector<std::string> warnings;
   const RoadProfile p = ReadProfileCsv(path, {}, &warnings);
   ASSERT_EQ(warnings.size(), 1u);
@@ -171,17 +184,20 @@ TEST(ReadProfileCsv, UnevenSpacingIsResampledWithAWarning) {
   for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(p.z_m[i], 2 * p.distance_m(i) + 1, 1e-12);
   std::remove(path.c_str());
   // Without a warnings vector it still reads.
-  const std::string path2 = WriteTemp("uneven2.csv", text);
-  EXPECT_EQ(ReadProfileCsv(path2).size(), 11u);
+  const std::string path2 = WriteTemp(dir, "uneven2.csv", text);
+  const RoadProfile p2 = ReadProfileCsv(path2);
+  EXPECT_EQ(p2.z_m, p.z_m);
+  EXPECT_DOUBLE_EQ(p2.dx_m, p.dx_m);
   std::remove(path2.c_str());
 }
 
 TEST(WriteProfileCsv, RoundTripIsExact) {
+  const TestTempDir dir;
   RoadProfile p;
   p.x0_m = 12.5;
   p.dx_m = 0.05;
   for (int i = 0; i < 500; ++i) p.z_m.push_back(std::sin(0.37 * i) * 1e-3 / 3.0);
-  const std::string path = TempPath("round_trip.csv");
+  const std::string path = dir.File("round_trip.csv");
   WriteProfileCsv(path, p);
   std::vector<std::string> warnings;
   const RoadProfile q = ReadProfileCsv(path, {}, &warnings);

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../common/test_temp_dir.h"
 #include "tausynth/sim/quarter_car.h"
 
 namespace tausynth::sim {
@@ -38,7 +39,8 @@ TEST_F(PaperTablesTest, LoadsPrintedTables) {
   EXPECT_NEAR(p[35].tau_s, 0.040, 1e-15);
   EXPECT_EQ(p[35].quantity, "tyre_defl");
   EXPECT_THROW(LoadPrintedTables(PrintedPath() + ".missing"), std::runtime_error);
-  const std::string bad = ::testing::TempDir() + "/bad_tables.csv";
+  const test_support::TestTempDir dir;
+  const std::string bad = dir.File("bad_tables.csv");
   {
     std::ofstream f(bad);
     f << "# comment\ntable,quantity,Sg0,tau_ms,open_loop,closed_loop\n1,accel,x,0,1,1\n";
@@ -117,6 +119,8 @@ TEST_F(PaperTablesTest, HalvingDefaultStepChangesRmsBelowOnePerMille) {
   const PaperTables a = ComputePaperTables(g, o, ControllerI(), opt);
   opt.monte_carlo.simulator.dt_s /= 2;
   const PaperTables b = ComputePaperTables(g, o, ControllerI(), opt);
+  ASSERT_EQ(a.cells.size(), 9u);  // 3 quantities x 3 delays at one roughness
+  ASSERT_EQ(b.cells.size(), a.cells.size());
   for (size_t i = 0; i < a.cells.size(); ++i) {
     EXPECT_NEAR(a.cells[i].closed_loop, b.cells[i].closed_loop, 1e-3 * b.cells[i].closed_loop);
     EXPECT_NEAR(a.cells[i].open_loop, b.cells[i].open_loop, 1e-3 * b.cells[i].open_loop);
