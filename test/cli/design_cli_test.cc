@@ -10,7 +10,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../common/test_temp_dir.h"
+
 namespace {
+
+using tausynth::test_support::TestTempDir;
 
 const std::string kSrc = TAUSYNTH_SOURCE_DIR;
 
@@ -28,7 +32,8 @@ nlohmann::json Read(const std::string& path) {
 }
 
 TEST(DesignCli, BrlDesignIsCertifiedValidatedAndRechecked) {
-  const std::string out = ::testing::TempDir() + "tausynth_brl.json";
+  const TestTempDir dir;
+  const std::string out = dir.File("brl.json");
   ASSERT_EQ(Exec("design -c " + kSrc + "/data/quarter_car.toml --method brl --gamma 11 -q -o " + out), 0);
   const nlohmann::json d = Read(out);
   for (const char* k : {"certified", "method", "gamma", "tau_bar_s", "K", "margin", "certificate", "validation"})
@@ -38,8 +43,10 @@ TEST(DesignCli, BrlDesignIsCertifiedValidatedAndRechecked) {
   EXPECT_GT(d["margin"]["raw"].get<double>(), 0.0);
   EXPECT_TRUE(d["certificate"].contains("L"));
   EXPECT_TRUE(d["validation"]["passed"].get<bool>()) << d["validation"].dump(1);
-  // The delay-free H-inf norm of the loop is at most gamma.
+  // The delay-free H-inf norm of the loop is at most gamma, and no gain beats the delay-free
+  // optimum (about 5.16, by Riccati bisection in test/synth/brl_test.cc).
   EXPECT_LE(d["validation"]["max_hinf_norm"].get<double>(), 11.0 * (1 + 1e-6));
+  EXPECT_GT(d["validation"]["max_hinf_norm"].get<double>(), 5.0);
 
   // check re-verifies from the stored matrices alone.
   EXPECT_EQ(Exec("check " + out + " -c " + kSrc + "/data/quarter_car.toml -q"), 0);
@@ -47,7 +54,7 @@ TEST(DesignCli, BrlDesignIsCertifiedValidatedAndRechecked) {
   nlohmann::json bad = d;
   for (auto& row : bad["certificate"]["L"])
     for (auto& v : row) v = -v.get<double>();
-  const std::string tampered = ::testing::TempDir() + "tausynth_brl_tampered.json";
+  const std::string tampered = dir.File("brl_tampered.json");
   std::ofstream(tampered) << bad.dump();
   EXPECT_EQ(Exec("check " + tampered + " -c " + kSrc + "/data/quarter_car.toml -q"), 1);
   // An impossible margin requirement fails too.
@@ -55,24 +62,43 @@ TEST(DesignCli, BrlDesignIsCertifiedValidatedAndRechecked) {
 }
 
 TEST(DesignCli, UnstabilisablePlantIsACleanNotCertifiedStatus) {
-  const std::string out = ::testing::TempDir() + "tausynth_unstab.json";
+  const TestTempDir dir;
+  const std::string out = dir.File("unstabilisable.json");
   ASSERT_EQ(Exec("design -c " + kSrc + "/data/examples/unstabilisable.toml -q -o " + out), 1);
   const nlohmann::json d = Read(out);
   EXPECT_FALSE(d["certified"].get<bool>());
-  EXPECT_FALSE(d["solver"]["ipopt_status"].get<std::string>().empty());
+  // The mode at +1 is out of reach of B2: the BRL has no solution (its (1,1) entry is 2 L11 > 0),
+  // so the best margin is negative and the BRL check fails; every gain leaves the loop unstable.
+  EXPECT_LT(d["margin"]["raw"].get<double>(), 0.0);
+  bool brl_failed = false;
+  for (const auto& c : d["checks"])
+    if (c["name"] == "BRL") brl_failed = !c["passed"].get<bool>() && c["max_eig_raw"].get<double>() > 0.0;
+  EXPECT_TRUE(brl_failed) << d["checks"].dump(1);
+  EXPECT_NE(d["certificate_message"].get<std::string>().find("BRL"), std::string::npos);
+  EXPECT_EQ(d["validation"]["delay_margin_s"].get<double>(), 0.0);
+  EXPECT_FALSE(d["validation"]["stable_on_grid"].get<bool>());
+  EXPECT_FALSE(d["validation"]["passed"].get<bool>());
 }
 
 TEST(DesignCli, InfeasibleGammaIsNotCertified) {
   // Below the delay-free optimum (about 5.16 for the quarter car) nothing can be certified.
-  const std::string out = ::testing::TempDir() + "tausynth_lowgamma.json";
+  const TestTempDir dir;
+  const std::string out = dir.File("low_gamma.json");
   ASSERT_EQ(Exec("design -c " + kSrc + "/data/quarter_car.toml --method brl --gamma 4 -q -o " + out), 1);
-  EXPECT_FALSE(Read(out)["certified"].get<bool>());
+  const nlohmann::json d = Read(out);
+  EXPECT_FALSE(d["certified"].get<bool>());
+  EXPECT_LT(d["margin"]["raw"].get<double>(), 0.0);
+  // Whatever gain came back, its true norm is above 4 (above the optimum, in fact).
+  if (d["validation"]["max_hinf_norm"].is_number()) {
+    EXPECT_GT(d["validation"]["max_hinf_norm"].get<double>(), 5.0);
+  }
+  EXPECT_FALSE(d["validation"]["hinf_within_gamma"].get<bool>());
 }
 
 TEST(DesignCli, SweepShardsCoverTheGridAndPassTheCheck) {
   // Two shards of the 3 x 2 grid of data/examples/sweep.toml: together every point once.
-  const std::string dir = ::testing::TempDir();
-  const std::string a = dir + "tausynth_sweep_0.jsonl", b = dir + "tausynth_sweep_1.jsonl";
+  const TestTempDir dir;
+  const std::string a = dir.File("sweep_0.jsonl"), b = dir.File("sweep_1.jsonl");
   const std::string cfg = kSrc + "/data/examples/sweep.toml";
   ASSERT_EQ(Exec("sweep -c " + cfg + " --shard 0/2 --no-validate -q -o " + a), 0);
   ASSERT_EQ(Exec("sweep -c " + cfg + " --shard 1/2 --no-validate -q -o " + b), 0);
@@ -81,8 +107,17 @@ TEST(DesignCli, SweepShardsCoverTheGridAndPassTheCheck) {
     std::ifstream in(f);
     for (std::string line; std::getline(in, line);) {
       const nlohmann::json j = nlohmann::json::parse(line);
-      seen.push_back(j["index"].get<int>());
+      const int index = j["index"].get<int>();
+      seen.push_back(index);
       EXPECT_TRUE(j.contains("certified") && j.contains("K") && j.contains("certificate"));
+      // The grid is gamma-major: index = 2 i_gamma + i_tau_bar over [9, 11, 15] x [0.010, 0.026];
+      // Theorem 1 certifies every point (min gamma at 26 ms is about 8.7).
+      ASSERT_GE(index, 0);
+      ASSERT_LT(index, 6);
+      EXPECT_DOUBLE_EQ(j["gamma"].get<double>(), (std::vector<double>{9.0, 11.0, 15.0})[index / 2]) << index;
+      EXPECT_DOUBLE_EQ(j["tau_bar_s"].get<double>(), (std::vector<double>{0.010, 0.026})[index % 2]) << index;
+      EXPECT_TRUE(j["certified"].get<bool>()) << index;
+      EXPECT_GT(j["margin"]["raw"].get<double>(), 0.0) << index;
     }
     // Every certified point re-verifies from its stored matrices.
     EXPECT_EQ(Exec("check " + f + " -c " + cfg + " -q"), 0) << f;
