@@ -1,6 +1,7 @@
 // Theorem 1 (Eqs. 7, 8 ⇔ 27, 19) on the quarter car and the fixed-gain analysis (condition 3).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -191,7 +192,10 @@ void ExpectIndependentlyCertified(const Plant& p, const DesignResult& r) {
   EXPECT_TRUE(r.certified);
 }
 
-// The same matrices must fail where Theorem 1 cannot hold: a larger τ̄ or a smaller γ.
+// The same matrices offered at a clearly larger τ̄ or a smaller γ must be rejected by the same
+// route: a check that accepted anything would pass ExpectIndependentlyCertified too. (On the
+// quarter car (7) already fails at 1.05 τ̄, and at γ / 1.25 at the latest; the factors used are
+// 1.5 and 0.8.)
 void ExpectRejectedWhenPerturbed(const Plant& p, const DesignResult& r, double tau_factor,
                                  double gamma_factor) {
   const SecondRoute at_tau = CheckBySecondRoute(p, r.K, r.gamma, tau_factor * r.tau_bar_s, r.certificate);
