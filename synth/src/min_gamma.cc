@@ -78,11 +78,9 @@ DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOption
   };
   const double tol = o.min_gamma_tolerance;
   if (std::isfinite(last.gamma) && last.gamma > 0.0 && !(r.certified && r.gamma <= last.gamma * (1.0 + tol))) {
-    double lo = last.gamma;
-    double hi = r.certified ? r.gamma : std::numeric_limits<double>::infinity();
-    // Upward: γ (1 + u) with u = 1e-3, 4e-3, 1.6e-2, … while below the certified γ.
-    for (double u = 1e-3; !std::isfinite(hi) && u < 1e3; u *= 4.0) {
-      const double g = last.gamma * (1.0 + u);
+    double lo = last.gamma;  // not certified (or the reached γ)
+    double hi = r.certified ? r.gamma : std::numeric_limits<double>::infinity();  // certified
+    auto step = [&](double g) {
       DesignResult c = probe(g);
       if (c.certified) {
         hi = g;
@@ -90,18 +88,10 @@ DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOption
       } else {
         lo = g;
       }
-    }
-    // Bisection on [lo, hi]: lo not certified (or the reached γ), hi certified.
-    for (int k = 0; k < 40 && std::isfinite(hi) && hi - lo > tol * hi; ++k) {
-      const double g = 0.5 * (lo + hi);
-      DesignResult c = probe(g);
-      if (c.certified) {
-        hi = g;
-        r = std::move(c);
-      } else {
-        lo = g;
-      }
-    }
+    };
+    // Upward: γ (1 + u) with u = 1e-3, 4e-3, 1.6e-2, … until one certifies; then bisection.
+    for (double u = 1e-3; !std::isfinite(hi) && u < 1e3; u *= 4.0) step(last.gamma * (1.0 + u));
+    for (int k = 0; k < 40 && std::isfinite(hi) && hi - lo > tol * hi; ++k) step(0.5 * (lo + hi));
   }
   if (!r.certified && phase1.certified) r = phase1;
   double reached = kNaN;  // the smallest γ of a min-γ pass whose point kept a positive margin
