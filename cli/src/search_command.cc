@@ -30,6 +30,7 @@ struct SearchCommandOptions {
   double gamma = -1, tau_bar_s = -1, tau_bar_max_s = -1;
   double tol_s = 1e-4, rel_tol = 1e-3;
   int points = 20;
+  bool tau_bar_max_given = false;
   SolverFlags solver;
   bool no_paper_seeds = false;
 };
@@ -59,7 +60,20 @@ int RunSearch(SearchCommandOptions o) {
   } else {
     if (o.points < 2) throw UsageError("--points: at least 2");
     req.points = o.points;
-    req.tau_bar_max_s = o.tau_bar_max_s > 0 ? o.tau_bar_max_s : 2.0 * config.design.tau_bar_s;
+    // The frontier needs a range: [0, tau_bar_max] with tau_bar_max > 0 (an empty range would
+    // compute the same delay-free point --points times).
+    if (o.tau_bar_max_given) {
+      if (!(o.tau_bar_max_s > 0.0) || !std::isfinite(o.tau_bar_max_s))
+        throw UsageError("--tau-bar-max: expected a delay > 0 s, got " + std::to_string(o.tau_bar_max_s));
+      req.tau_bar_max_s = o.tau_bar_max_s;
+    } else {
+      req.tau_bar_max_s = 2.0 * config.design.tau_bar_s;
+      if (!(req.tau_bar_max_s > 0.0))
+        throw UsageError("--frontier: the range [0, 2 x [design] tau_bar] is empty (tau_bar = " +
+                         std::to_string(config.design.tau_bar_s) + " s" +
+                         (o.common.config_path.empty() ? "" : " in " + o.common.config_path) +
+                         "); give --tau-bar-max");
+    }
     const nlohmann::json r = Frontier(config, req);
     j.update(r);
     if (!o.csv_path.empty()) WriteFileAtomic(o.csv_path, FrontierCsv(r));
@@ -100,7 +114,8 @@ void AddSearchCommand(CLI::App& app, CommandRunner* run) {
   sub->add_option("--gain-file", o->gain_file, "K for --fixed-gain from a design JSON file");
   sub->add_option("--gamma", o->gamma, "H-inf level for --max-tau-bar (default: [design] gamma)");
   sub->add_option("--tau-bar", o->tau_bar_s, "delay bound for --min-gamma, s (default: [design] tau_bar)");
-  sub->add_option("--tau-bar-max", o->tau_bar_max_s, "right end of the frontier, s (default 2 x [design] tau_bar)");
+  sub->add_option("--tau-bar-max", o->tau_bar_max_s, "right end of the frontier, s > 0 (default 2 x [design] tau_bar)")
+      ->each([o](const std::string&) { o->tau_bar_max_given = true; });
   sub->add_option("--points", o->points, "frontier points including tau_bar = 0 (default 20)");
   sub->add_option("--tol", o->tol_s, "bracket width for tau_bar, s (default 1e-4)");
   sub->add_option("--rel-tol", o->rel_tol, "relative bracket width for gamma (default 1e-3)");

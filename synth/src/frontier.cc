@@ -25,8 +25,14 @@ FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars
   if (!o.IsValid(&why)) throw std::invalid_argument(why);
   if (plant.IsPureStability())
     throw std::invalid_argument("frontier: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
-  for (double t : tau_bars_s)
+  if (tau_bars_s.empty()) throw std::invalid_argument("frontier: no tau_bar given");
+  for (size_t i = 0; i < tau_bars_s.size(); ++i) {
+    const double t = tau_bars_s[i];
     if (!(t >= 0.0) || !std::isfinite(t)) throw std::invalid_argument("frontier: every tau_bar must be >= 0 and finite");
+    for (size_t j = 0; j < i; ++j)
+      if (tau_bars_s[j] == t)
+        throw std::invalid_argument("frontier: tau_bar " + std::to_string(t) + " s is given twice (an empty range?)");
+  }
   const DesignOptions& d = o.design;
   const std::optional<Eigen::MatrixXd>& K = o.fixed_gain;
   FrontierSummary out;

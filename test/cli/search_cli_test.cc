@@ -111,4 +111,17 @@ TEST(SearchCli, SameSeedSameAnswer) {
   EXPECT_EQ(a["design"]["K"], b["design"]["K"]);
 }
 
+TEST(SearchCli, FrontierOverAnEmptyRangeIsRefused) {
+  // Controller II's config has tau_bar = 0: the default range [0, 2 tau_bar] is empty. Refused
+  // (exit 2) before any work, and no output is written; so is a negative --tau-bar-max.
+  const tausynth::test_support::TestTempDir dir;
+  int code = -1;
+  EXPECT_TRUE(RunJson(dir, "search -c " + kSrc + "/data/controller_II.toml --frontier", &code).is_null());
+  EXPECT_EQ(code, 2);
+  EXPECT_TRUE(RunJson(dir, "search -c " + kSrc + "/data/quarter_car.toml --frontier --tau-bar-max -1", &code).is_null());
+  EXPECT_EQ(code, 2);
+  EXPECT_TRUE(RunJson(dir, "search -c " + kSrc + "/data/quarter_car.toml --frontier --tau-bar-max 0", &code).is_null());
+  EXPECT_EQ(code, 2);
+}
+
 }  // namespace

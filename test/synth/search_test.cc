@@ -102,6 +102,9 @@ TEST(Search, InvalidCallsThrow) {
   std::string why;
   EXPECT_FALSE(bad.IsValid(&why));
   EXPECT_NE(why.find("tau_tolerance_s"), std::string::npos) << why;
+  // A frontier over a repeated (empty) range is refused, not computed twice.
+  EXPECT_THROW(Frontier(testing::QuarterCarPlant(), {0.0, 0.0}, o), std::invalid_argument);
+  EXPECT_THROW(Frontier(testing::QuarterCarPlant(), {}, o), std::invalid_argument);
   bad = o;
   bad.fixed_gain = Eigen::MatrixXd::Ones(2, 4);
   EXPECT_THROW(SearchMaxTauBar(testing::QuarterCarPlant(), 11.0, bad), std::invalid_argument);

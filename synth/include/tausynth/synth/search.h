@@ -133,7 +133,8 @@ struct FrontierSummary {
 /// The frontier at each τ̄ of tau_bars_s (≥ 0 s; τ̄ = 0 is the delay-free optimum, the BRL, since
 /// Theorem 1 at τ̄ → 0 differs: ../shared/paper/NOTES.md item 10). Each point continues from the
 /// last certified one; an uncertified min-γ point is backed off in γ a little (up to 3 times).
-/// progress(done, total) after every point (may be empty).
+/// progress(done, total) after every point (may be empty). Throws std::invalid_argument for an
+/// empty list, a repeated or negative τ̄, or a plant without an H∞ channel.
 FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars_s, const SearchOptions& options,
                          const std::function<void(int, int)>& progress = {});
 
