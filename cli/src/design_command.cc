@@ -37,7 +37,15 @@ int RunDesign(DesignCommandOptions o) {
   if (!std::isfinite(tau_bar) || tau_bar > 10) throw UsageError("--tau-bar: in seconds, finite, <= 10");
   o.solver.paper_seeds = !o.no_paper_seeds;
   const synth::Plant plant = ToSynthPlant(config.plant);
-  const synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
+  synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
+  if (!o.common.quiet) {
+    // Progress of long solves: one line per start.
+    opts.on_start = [](const std::string& start, const synth::DesignResult& r) {
+      std::fprintf(stderr, "  start %s: %s (margin %.3g, %s, %.2f s)\n", start.c_str(),
+                   r.certified ? "certified" : "not certified", r.margin.relative,
+                   synth::ToString(r.summary.termination).c_str(), r.summary.wall_time_s);
+    };
+  }
   const synth::Method m = synth::MethodFromString(method);
   if (!o.common.quiet)
     std::fprintf(stderr, "design: %s, %s at %s ...\n", method.c_str(),

@@ -33,6 +33,9 @@ synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& 
   o.ipopt.ipopt.print_level = f.print_level;
   o.random_starts = f.random_starts;
   o.random_seed = f.seed;
+  if (!(f.time_limit_s >= 0.0) || !std::isfinite(f.time_limit_s))
+    throw UsageError("--time-limit: expected seconds >= 0 (0 = none), got " + std::to_string(f.time_limit_s));
+  o.time_limit_s = f.time_limit_s;
   o.brl_seed = f.brl_seed;
   if (f.solver == "ipopt") {
     o.backend = synth::Backend::kIpopt;
@@ -57,6 +60,9 @@ void AddSolverFlags(CLI::App* sub, SolverFlags* f, bool* no_paper_seeds) {
   sub->add_option("--seed", f->seed, "seed of the random starts (default 1)");
   sub->add_flag("--no-paper-seeds", *no_paper_seeds, "do not start from the published gains (quarter car)");
   sub->add_option("--ipopt-print-level", f->print_level, "Ipopt's own output, 0-12 (default 0)");
+  sub->add_option("--time-limit", f->time_limit_s,
+                  "wall-clock limit in s (0 = none, the default): design ends with termination time_limit and\n"
+                  "the best point so far; search: of the whole search (the bracket so far); sweep: of each point");
   sub->add_option("--solver", f->solver,
                   "barrier (default: LMI log-barrier Newton, Theorem 1 by alternating convex steps) or ipopt\n"
                   "(the NLP over Cholesky/slack factors of DESIGN.md)");

@@ -31,10 +31,12 @@ struct SolverFlags {
   /// "barrier" (default): convex subproblems by the dense log-barrier Newton method, Theorem 1 by
   /// alternating them; "ipopt": the NLP over Cholesky and slack factors, solved by Ipopt.
   std::string solver = "barrier";
+  /// --time-limit in s (0 = none): of the design; search: of the whole search; sweep: of each point.
+  double time_limit_s = 0.0;
 };
 synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& flags);
 /// The solver flags shared by design, search and sweep (--max-iter, --random-starts, --seed,
-/// --no-paper-seeds, --ipopt-print-level, --solver).
+/// --no-paper-seeds, --ipopt-print-level, --solver, --time-limit).
 void AddSolverFlags(CLI::App* sub, SolverFlags* flags, bool* no_paper_seeds);
 
 /// The design's JSON object (no envelope). Validation is added by the caller.

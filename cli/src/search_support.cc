@@ -33,6 +33,9 @@ nlohmann::json Conservatism(const nlohmann::json& design) {
 synth::SearchOptions MakeSearchOptions(const Config& config, const SearchRequest& req, synth::SearchQuantity q) {
   synth::SearchOptions o;
   o.design = MakeDesignOptions(config, req.solver);
+  // The search's time limit is the whole search's; each probe gets what is left of it.
+  o.time_limit_s = o.design.time_limit_s;
+  o.design.time_limit_s = 0.0;
   o.fixed_gain = req.K;
   o.algorithm = req.algorithm;
   o.tau_tolerance_s = req.tol_s;
@@ -130,6 +133,7 @@ nlohmann::json Frontier(const Config& config, const SearchRequest& req) {
   nlohmann::json j;
   j["quantity"] = "frontier";
   j["condition"] = synth::ToString(f.condition);
+  j["termination"] = f.time_limit ? "time_limit" : "completed";
   j["points"] = points;
   j["certified_points"] = f.certified_points;
   j["solves"] = f.solves;

@@ -21,6 +21,7 @@ bool AlternationOptions::IsValid(std::string* why) const {
   if (!(objective_tolerance > 0.0) || !std::isfinite(objective_tolerance)) return fail("objective_tolerance must be > 0");
   if (!(step_gap_tolerance > 0.0) || !std::isfinite(step_gap_tolerance)) return fail("step_gap_tolerance must be > 0");
   if (!(warm_backoff > 0.0) || !std::isfinite(warm_backoff)) return fail("warm_backoff must be > 0");
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) return fail("time_limit_s must be >= 0");
   return true;
 }
 
@@ -52,7 +53,10 @@ BackendSummary AlternationBackend::Solve(const LmiProblem& lmi, const Eigen::Vec
   *x = x0;
   Eigen::VectorXd cur = x0, best;
   double best_objective = std::numeric_limits<double>::infinity(), first = 0.0;
-  bool ok = false;
+  bool ok = false, out_of_time = false;
+  auto remaining = [&] {
+    return options_.time_limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   for (int round = 0; round < options_.max_rounds; ++round) {
     const double before = ok ? best_objective : std::numeric_limits<double>::infinity();
     for (int step = 0; step < 2; ++step) {
@@ -67,14 +71,23 @@ BackendSummary AlternationBackend::Solve(const LmiProblem& lmi, const Eigen::Vec
       if (ok)
         os.gap_tolerance = std::max(options_.barrier.gap_tolerance,
                                     std::min(coarse.gap_tolerance, 0.1 * tol * std::abs(best_objective)));
+      if (options_.time_limit_s > 0.0) {
+        if (remaining() <= 0.0) {
+          out_of_time = true;
+          round = options_.max_rounds;
+          break;
+        }
+        os.time_limit_s = remaining();
+      }
       Eigen::VectorXd xn;
       const BackendSummary bs = BarrierBackend(os).SolveWith(lmi, cur, &xn, nullptr, &fixed[step]);
+      if (bs.termination == NlpTermination::kTimeLimit) out_of_time = true;
       sum.iterations += bs.iterations;
       sum.convex_solves += 1;
       if (bs.termination == NlpTermination::kLocallyInfeasible ||
           bs.termination == NlpTermination::kNumericalFailure || !xn.allFinite()) {
         if (!ok) {
-          sum.termination = bs.termination;
+          sum.termination = out_of_time ? NlpTermination::kTimeLimit : bs.termination;
           sum.message = "alternation: first step: " + bs.message;
         } else {
           round = options_.max_rounds;  // keep the best point so far
@@ -98,8 +111,9 @@ BackendSummary AlternationBackend::Solve(const LmiProblem& lmi, const Eigen::Vec
   }
   if (ok) {
     *x = best;
-    sum.termination = NlpTermination::kConverged;
-    sum.message = "alternating barrier (" + std::to_string(sum.convex_solves) + " convex solves)";
+    sum.termination = out_of_time ? NlpTermination::kTimeLimit : NlpTermination::kConverged;
+    sum.message = "alternating barrier (" + std::to_string(sum.convex_solves) + " convex solves" +
+                  (out_of_time ? ", time limit)" : ")");
     sum.margin = lmi.Margin(best);
     sum.objective = minm ? lmi.objective().Evaluate(best) : -sum.margin;
   }

@@ -112,6 +112,7 @@ bool BarrierOptions::IsValid(std::string* why) const {
   if (!(ball_radius_factor > 1.0) || !std::isfinite(ball_radius_factor)) return fail("ball_radius_factor must be > 1");
   if (!(centring_tolerance > 0.0) || !std::isfinite(centring_tolerance)) return fail("centring_tolerance must be > 0");
   if (!(start_backoff > 0.0) || !std::isfinite(start_backoff)) return fail("start_backoff must be > 0");
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) return fail("time_limit_s must be >= 0");
   return true;
 }
 
@@ -375,6 +376,13 @@ BackendSummary BarrierBackend::SolveWith(const LmiProblem& lmi, const VectorXd& 
     // One centring.
     hessian_at_y = false;
     for (int it = 0; it < 100 && sum.iterations < options.max_newton_steps; ++it) {
+      if (options.time_limit_s > 0.0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() > options.time_limit_s) {
+        sum.termination = NlpTermination::kTimeLimit;
+        sum.message = "time limit";
+        done = true;
+        break;
+      }
       derivatives(s);
       hessian_at_y = true;
       dy = -solve(g);

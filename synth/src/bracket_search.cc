@@ -16,6 +16,7 @@ const char* ToString(BracketTermination t) {
     case BracketTermination::kNoCertifiedPoint: return "no_certified_point";
     case BracketTermination::kAllCertified: return "all_certified";
     case BracketTermination::kSolveLimit: return "solve_limit";
+    case BracketTermination::kTimeLimit: return "time_limit";
   }
   return "unknown";
 }
@@ -42,6 +43,7 @@ bool BracketSearchOptions::IsValid(std::string* why) const {
   if (!(abs_tol >= 0) || !(rel_tol >= 0) || (abs_tol == 0 && rel_tol == 0))
     return fail("abs_tol, rel_tol must be >= 0 and not both 0");
   if (max_solves < 2) return fail("max_solves must be >= 2");
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) return fail("time_limit_s must be >= 0");
   if (poor_steps_limit < 1) return fail("poor_steps_limit must be >= 1");
   if (!std::isnan(good_known_margin) && !(good_known_margin > 0.0 && std::isfinite(good_known_margin)))
     return fail("good_known_margin must be NaN or a finite value > 0");
@@ -135,6 +137,9 @@ struct Search {
   double Tol() const { return opt->abs_tol + opt->rel_tol * std::abs(good_y); }
   bool Closed() const { return have_good && have_bad && (bad_y - good_y) <= Tol(); }
   bool OutOfSolves() const { return sum->solves >= opt->max_solves; }
+  // The deadline (none when time_limit_s = 0).
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
+  bool OutOfTime() const { return std::chrono::steady_clock::now() >= deadline; }
 };
 
 // Brent's method for a zero of the margin, one probe at a time (R. P. Brent, Algorithms for
@@ -230,6 +235,9 @@ BracketSearchSummary BracketSearch(const BracketOracle& oracle, BracketGoal goal
   const auto t0 = std::chrono::steady_clock::now();
   BracketSearchSummary sum;
   Search s{&oracle, goal, &options, &sum};
+  if (options.time_limit_s > 0.0)
+    s.deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(options.time_limit_s));
   const double sign = goal == BracketGoal::kLargest ? 1.0 : -1.0;
   double y_good = sign * options.good, y_bad = sign * options.bad, y_limit = sign * options.limit;
   if (y_bad < y_good) throw std::invalid_argument("BracketSearchOptions: bad must lie beyond good in the direction of the goal");
@@ -258,11 +266,12 @@ BracketSearchSummary BracketSearch(const BracketOracle& oracle, BracketGoal goal
   while (s.Probe(y_bad).certified) {
     if (y_bad >= y_limit) return finish(BracketTermination::kAllCertified, "certified up to the range limit");
     if (s.OutOfSolves()) return finish(BracketTermination::kSolveLimit, "solve limit during range extension");
+    if (s.OutOfTime()) return finish(BracketTermination::kTimeLimit, "time limit during range extension");
     y_bad = std::min(y_limit, s.good_y + (y_bad - y_good) * options.growth);
   }
 
   // 3. NLopt (COBYLA) inside the bracket.
-  if (options.algorithm == BracketAlgorithm::kNlopt && !s.Closed() && !s.OutOfSolves()) {
+  if (options.algorithm == BracketAlgorithm::kNlopt && !s.Closed() && !s.OutOfSolves() && !s.OutOfTime()) {
     s.nl = nlopt_create(NLOPT_LN_COBYLA, 1);
     const double lb = s.good_y, ub = s.bad_y;
     nlopt_set_lower_bounds(s.nl, &lb);
@@ -272,6 +281,8 @@ BracketSearchSummary BracketSearch(const BracketOracle& oracle, BracketGoal goal
     const double xtol = 0.25 * options.abs_tol + 0.25 * options.rel_tol * std::abs(lb);
     nlopt_set_xtol_abs1(s.nl, xtol);
     nlopt_set_maxeval(s.nl, options.max_solves - sum.solves);
+    if (options.time_limit_s > 0.0)
+      nlopt_set_maxtime(s.nl, std::max(1e-3, std::chrono::duration<double>(s.deadline - std::chrono::steady_clock::now()).count()));
     const double step = 0.25 * (ub - lb);
     nlopt_set_initial_step(s.nl, &step);
     // Start at the secant estimate between the two ends, if margins allow, else the midpoint.
@@ -301,6 +312,7 @@ BracketSearchSummary BracketSearch(const BracketOracle& oracle, BracketGoal goal
   double width_two_ago = INFINITY, width_one_ago = INFINITY;
   while (!s.Closed()) {
     if (s.OutOfSolves()) return finish(BracketTermination::kSolveLimit, "solve limit reached before the tolerance");
+    if (s.OutOfTime()) return finish(BracketTermination::kTimeLimit, "time limit reached before the tolerance");
     if (!s.have_bad) {
       if (s.good_y >= y_limit) return finish(BracketTermination::kAllCertified, "certified up to the range limit");
       s.Probe(std::min(y_limit, s.good_y + extension));

@@ -62,6 +62,7 @@ bool DesignOptions::IsValid(std::string* why) const {
   if (!(min_gamma_tolerance > 0.0) || !(min_gamma_tolerance < 1.0)) return fail("options.min_gamma_tolerance must be in (0, 1)");
   if (!(min_gamma_start >= 0.0) || !std::isfinite(min_gamma_start)) return fail("options.min_gamma_start must be >= 0");
   if (random_starts < 0) return fail("options.random_starts must be >= 0");
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) return fail("options.time_limit_s must be >= 0");
   for (const auto& K : seed_gains)
     if (!K.allFinite()) return fail("options.seed_gains has a non-finite entry");
   return true;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 
@@ -33,12 +34,22 @@ FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars
       if (tau_bars_s[j] == t)
         throw std::invalid_argument("frontier: tau_bar " + std::to_string(t) + " s is given twice (an empty range?)");
   }
-  const DesignOptions& d = o.design;
+  DesignOptions d = o.design;
   const std::optional<Eigen::MatrixXd>& K = o.fixed_gain;
   FrontierSummary out;
   out.condition = K ? Method::kFixedGain : Method::kTheorem1;
   std::shared_ptr<DesignResult> prev;
+  auto remaining = [&] {
+    return o.time_limit_s > 0.0
+               ? o.time_limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+               : std::numeric_limits<double>::infinity();
+  };
   for (size_t i = 0; i < tau_bars_s.size(); ++i) {
+    if (remaining() <= 0.0) {
+      out.time_limit = true;
+      break;
+    }
+    if (std::isfinite(remaining())) d.time_limit_s = remaining();
     const double tau = tau_bars_s[i];
     DesignResult r;
     if (tau == 0.0) {

@@ -19,9 +19,12 @@ DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOption
   double gamma = o.min_gamma_start > 0.0 ? o.min_gamma_start
                  : (warm && std::isfinite(warm->gamma) && warm->gamma > 0.0) ? warm->gamma * 1.05
                                                                              : 10.0;
+  // The call's time limit ends every phase; the best point so far is returned as kTimeLimit.
+  bool timed_out = false;
+  auto out_of_time = [&] { return timed_out = timed_out || RemainingTime(o, t0) <= 0.0; };
   // Phase 1: a max-margin solve at a γ where the margin is positive (×10 until it is).
   DesignResult phase1;
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < 5 && !out_of_time(); ++k) {
     ConditionSpec s1 = spec;
     s1.min_gamma = false;
     s1.gamma = gamma;
@@ -49,7 +52,7 @@ DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOption
   DesignResult r = phase1;
   DesignResult last = phase1;
   double ref = gamma;
-  for (int pass = 0; pass < 3; ++pass) {
+  for (int pass = 0; pass < 3 && !out_of_time(); ++pass) {
     spec.gamma_ref = ref;
     DesignSummary t2;
     DesignResult cand = SolveCondition(plant, spec, o2, &last, t0, &t2);
@@ -90,8 +93,8 @@ DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOption
       }
     };
     // Upward: γ (1 + u) with u = 1e-3, 4e-3, 1.6e-2, … until one certifies; then bisection.
-    for (double u = 1e-3; !std::isfinite(hi) && u < 1e3; u *= 4.0) step(last.gamma * (1.0 + u));
-    for (int k = 0; k < 40 && std::isfinite(hi) && hi - lo > tol * hi; ++k) step(0.5 * (lo + hi));
+    for (double u = 1e-3; !std::isfinite(hi) && u < 1e3 && !out_of_time(); u *= 4.0) step(last.gamma * (1.0 + u));
+    for (int k = 0; k < 40 && std::isfinite(hi) && hi - lo > tol * hi && !out_of_time(); ++k) step(0.5 * (lo + hi));
   }
   if (!r.certified && phase1.certified) r = phase1;
   double reached = kNaN;  // the smallest γ of a min-γ pass whose point kept a positive margin
@@ -104,6 +107,11 @@ DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOption
   r.summary.newton_steps = total.newton_steps;
   r.summary.ipopt_iterations = total.ipopt_iterations;
   r.summary.wall_time_s = std::chrono::duration<double>(DesignClock::now() - t0).count();
+  if (out_of_time()) {
+    r.summary.termination = NlpTermination::kTimeLimit;
+    if (r.summary.message.rfind("time limit", 0) != 0)
+      r.summary.message = "time limit reached (the best point so far); " + r.summary.message;
+  }
   return r;
 }
 

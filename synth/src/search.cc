@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -43,8 +44,16 @@ class ProbeRunner {
   ProbeRunner(const Plant& plant, const SearchOptions& o, SearchQuantity q, double fixed_value)
       : plant_(plant), o_(o), q_(q), fixed_(fixed_value) {}
 
+  // Seconds left of the search's time limit (+∞ without one).
+  double Remaining() const {
+    if (!(o_.time_limit_s > 0.0)) return std::numeric_limits<double>::infinity();
+    return o_.time_limit_s - std::chrono::duration<double>(Clock::now() - t0_).count();
+  }
+
   // A design at `value` with the given options, warm-started from `warm` (may be null).
-  DesignResult Design(double value, const DesignOptions& d, const DesignResult* warm) const {
+  DesignResult Design(double value, const DesignOptions& given, const DesignResult* warm) const {
+    DesignOptions d = given;
+    if (std::isfinite(Remaining())) d.time_limit_s = std::max(1e-3, Remaining());
     const double gamma = q_ == SearchQuantity::kTauBar ? fixed_ : value;
     const double tau = q_ == SearchQuantity::kTauBar ? value : fixed_;
     if (o_.fixed_gain) return AnalyzeFixedGain(plant_, *o_.fixed_gain, gamma, tau, d, warm);
@@ -86,11 +95,16 @@ class ProbeRunner {
 
   SearchSummary Finish(const BracketSearchSummary& s, double wall_s) const {
     SearchSummary out;
+    if (Remaining() <= 0.0 && s.termination != BracketTermination::kConverged) {
+      out.termination = BracketTermination::kTimeLimit;
+      out.message = "time limit (" + std::string(ToString(s.termination)) + ": " + s.message + ")";
+    } else {
+      out.termination = s.termination;
+      out.message = s.message;
+    }
     out.quantity = q_;
     out.condition = o_.fixed_gain ? Method::kFixedGain : Method::kTheorem1;
     out.algorithm = o_.algorithm;
-    out.termination = s.termination;
-    out.message = s.message;
     out.fixed_value = fixed_;
     out.has_certified = s.has_certified;
     out.best_certified = s.best_certified;
@@ -108,6 +122,7 @@ class ProbeRunner {
  private:
   const Plant& plant_;
   const SearchOptions& o_;
+  Clock::time_point t0_ = Clock::now();
   SearchQuantity q_;
   double fixed_;
   std::vector<SearchProbe> probes_;
@@ -121,7 +136,13 @@ class ProbeRunner {
 // at the far end (full_probe); if that certifies, the search continues from it, the bracket
 // reopened just beyond (twice the old width, extended geometrically while certified).
 BracketSearchSummary SearchWithRounds(const BracketOracle& oracle, BracketGoal goal, BracketSearchOptions bo,
-                                      int rounds, const BracketOracle& full_probe) {
+                                      int rounds, const BracketOracle& full_probe,
+                                      const std::function<double()>& remaining) {
+  auto limit = [&] {
+    const double r = remaining();
+    bo.time_limit_s = std::isfinite(r) ? std::max(1e-3, r) : 0.0;
+  };
+  limit();
   BracketSearchSummary s = BracketSearch(oracle, goal, bo);
   const double sign = goal == BracketGoal::kLargest ? 1.0 : -1.0;
   for (int round = 0; round < rounds && s.termination == BracketTermination::kConverged && s.has_bound; ++round) {
@@ -133,6 +154,8 @@ BracketSearchSummary SearchWithRounds(const BracketOracle& oracle, BracketGoal g
     bo.good_known_margin = std::max(p.margin, 1e-300);
     bo.bad = far + sign * step;
     if (goal == BracketGoal::kSmallest) bo.bad = std::max(bo.bad, 0.5 * (far + bo.limit));
+    if (remaining() <= 0.0) break;
+    limit();
     s = BracketSearch(oracle, goal, bo);
   }
   return s;
@@ -166,6 +189,7 @@ bool SearchOptions::IsValid(std::string* why) const {
   if (!(gamma_relative_tolerance > 0.0) || !std::isfinite(gamma_relative_tolerance))
     return fail("options.gamma_relative_tolerance must be > 0");
   if (improvement_rounds < 0) return fail("options.improvement_rounds must be >= 0");
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) return fail("options.time_limit_s must be >= 0");
   return true;
 }
 
@@ -224,7 +248,8 @@ SearchSummary SearchMaxTauBar(const Plant& plant, double gamma, const SearchOpti
   bo.algorithm = o.algorithm;
   // The rounds are not for a fixed gain: its condition is convex, a multi-start finds the same point.
   const int rounds = cold || o.fixed_gain ? 0 : o.improvement_rounds;
-  const BracketSearchSummary s = SearchWithRounds(oracle, BracketGoal::kLargest, bo, rounds, full_probe);
+  const BracketSearchSummary s =
+      SearchWithRounds(oracle, BracketGoal::kLargest, bo, rounds, full_probe, [&] { return run.Remaining(); });
   return run.Finish(s, std::chrono::duration<double>(Clock::now() - t0).count());
 }
 
@@ -238,8 +263,10 @@ SearchSummary SearchMinGamma(const Plant& plant, double tau_bar_s, const SearchO
   const DesignOptions warm_only = WarmOnly(full);
   ProbeRunner run(plant, o, SearchQuantity::kGamma, tau_bar_s);
   // A first estimate from the min-γ solve (γ² as a variable), then a certified bracket.
-  const DesignResult first = o.fixed_gain ? AnalyzeFixedGainMinGamma(plant, *o.fixed_gain, tau_bar_s, full)
-                                          : DesignMinGamma(plant, Method::kTheorem1, tau_bar_s, full);
+  DesignOptions estimate = full;
+  if (o.time_limit_s > 0.0) estimate.time_limit_s = o.time_limit_s;
+  const DesignResult first = o.fixed_gain ? AnalyzeFixedGainMinGamma(plant, *o.fixed_gain, tau_bar_s, estimate)
+                                          : DesignMinGamma(plant, Method::kTheorem1, tau_bar_s, estimate);
   run.Count(first);
   const double g0 = std::isfinite(first.gamma) && first.gamma > 0 ? first.gamma : 100.0;
   if (first.certified) run.SetBest(first, g0);
@@ -264,13 +291,14 @@ SearchSummary SearchMinGamma(const Plant& plant, double tau_bar_s, const SearchO
   bo.rel_tol = o.gamma_relative_tolerance;
   bo.algorithm = o.algorithm;
   const int rounds = cold || o.fixed_gain ? 0 : o.improvement_rounds;
-  BracketSearchSummary s = SearchWithRounds(oracle, BracketGoal::kSmallest, bo, rounds, full_probe);
-  if (s.termination == BracketTermination::kNoCertifiedPoint) {
+  const auto remaining = [&] { return run.Remaining(); };
+  BracketSearchSummary s = SearchWithRounds(oracle, BracketGoal::kSmallest, bo, rounds, full_probe, remaining);
+  if (s.termination == BracketTermination::kNoCertifiedPoint && remaining() > 0.0) {
     // The estimate was off: widen once toward large γ.
     bo.good = 100 * g0;
     bo.good_known_margin = kNaN;
     bo.bad = g0;
-    s = SearchWithRounds(oracle, BracketGoal::kSmallest, bo, rounds, full_probe);
+    s = SearchWithRounds(oracle, BracketGoal::kSmallest, bo, rounds, full_probe, remaining);
   }
   SearchSummary out = run.Finish(s, std::chrono::duration<double>(Clock::now() - t0).count());
   out.estimate = first;

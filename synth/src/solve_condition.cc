@@ -75,10 +75,16 @@ BackendSummary SolveConvex(const Condition& cond, const Eigen::VectorXd& x0, con
 // Solves one start with the selected backend and certifies the result in the original
 // coordinates.
 Attempt SolveStart(const Condition& cond, const Start& start, const Plant& plant, const PlantScaling& sc,
-                   const DesignOptions& o) {
+                   const DesignOptions& options, double remaining_s) {
   Attempt a;
   const ConditionSpec& spec = cond.spec();
   const Eigen::VectorXd x0 = cond.StartVector(start);
+  // Each backend gets the time that is left of the call.
+  DesignOptions o = options;
+  if (std::isfinite(remaining_s)) {
+    o.barrier.time_limit_s = o.alternation.time_limit_s = remaining_s;
+    o.ipopt.ipopt.max_cpu_time_s = remaining_s;
+  }
   BackendSummary bs;
   if (o.backend == Backend::kIpopt) {
     IpoptBackendOptions io = o.ipopt;
@@ -104,6 +110,7 @@ Attempt SolveStart(const Condition& cond, const Start& start, const Plant& plant
   }
   s.ipopt = bs.ipopt;
   s.start = start.label;
+  s.wall_time_s = bs.wall_time_s;
   r.method = spec.method;
   r.tau_bar_s = spec.method == Method::kBrl ? 0.0 : spec.tau;
   if (!a.x.allFinite()) return a;
@@ -149,13 +156,23 @@ bool Better(const Attempt& a, const Attempt& b, bool min_gamma) {
   return ma > mb;
 }
 
-// The loop over starts: the best attempt; counts added to *total.
+// The loop over starts: the best attempt; counts added to *total. Starts are skipped once the
+// call's time is up (total->termination is then kTimeLimit).
 Attempt RunStarts(const Condition& cond, const std::vector<Start>& starts, const Plant& plant,
-                  const PlantScaling& sc, const DesignOptions& o, DesignSummary* total) {
+                  const PlantScaling& sc, const DesignOptions& o, DesignClock::time_point t0, DesignSummary* total) {
   Attempt best;
   for (const auto& s : starts) {
-    Attempt a = SolveStart(cond, s, plant, sc, o);
+    // Out of time: no further start once there is a point (the first one always runs, if only
+    // for its starting point, so that the call returns a point and its verdict).
+    const double remaining = RemainingTime(o, t0);
+    if (remaining <= 0.0) {
+      total->termination = NlpTermination::kTimeLimit;
+      if (best.valid) break;
+    }
+    Attempt a = SolveStart(cond, s, plant, sc, o, std::max(remaining, 1e-6));
+    if (a.result.summary.termination == NlpTermination::kTimeLimit) total->termination = NlpTermination::kTimeLimit;
     total->Accumulate(a.result.summary);
+    if (o.on_start) o.on_start(s.label, a.result);
     // An invalid attempt is kept only while nothing better exists, for its message.
     if (Better(a, best, cond.spec().min_gamma) || (!best.valid && !a.valid)) best = std::move(a);
     if (best.valid && best.result.certified && o.stop_at_first_certified) break;
@@ -176,11 +193,20 @@ DesignResult Finalize(Attempt best, const DesignSummary& total, DesignClock::tim
   r.summary.newton_steps = total.newton_steps;
   r.summary.ipopt_iterations = total.ipopt_iterations;
   r.summary.wall_time_s = std::chrono::duration<double>(DesignClock::now() - t0).count();
+  if (total.termination == NlpTermination::kTimeLimit) {
+    r.summary.termination = NlpTermination::kTimeLimit;
+    r.summary.message = "time limit reached (the best point so far); " + r.summary.message;
+  }
   if (!r.certified && !r.certificate_message.empty()) r.summary.message += "; not certified: " + r.certificate_message;
   return r;
 }
 
 }  // namespace
+
+double RemainingTime(const DesignOptions& o, DesignClock::time_point t0) {
+  if (!(o.time_limit_s > 0.0)) return std::numeric_limits<double>::infinity();
+  return o.time_limit_s - std::chrono::duration<double>(DesignClock::now() - t0).count();
+}
 
 void ApplyOptions(const DesignOptions& o, ConditionSpec* spec) {
   spec->cholesky = o.backend == Backend::kIpopt;
@@ -201,8 +227,9 @@ DesignResult SolveCondition(const Plant& plant, ConditionSpec spec, const Design
   // max-margin mode, and in min mode the first one is the feasible warm start).
   const bool convex = spec.method != Method::kTheorem1 && o.backend == Backend::kBarrier;
   if (convex && starts.size() > 1) starts.resize(1);
-  Attempt best = RunStarts(cond, starts, plant, sc, o, total);
-  if (spec.method == Method::kTheorem1 && !(best.valid && best.result.certified && o.stop_at_first_certified)) {
+  Attempt best = RunStarts(cond, starts, plant, sc, o, t0, total);
+  if (spec.method == Method::kTheorem1 && !(best.valid && best.result.certified && o.stop_at_first_certified) &&
+      RemainingTime(o, t0) > 0.0) {
     // The BRL gain at the same γ seeds the late starts: solved here, only when the cheap starts
     // failed, and handed to the start generator.
     MatrixXd brl_gain;
@@ -218,9 +245,10 @@ DesignResult SolveCondition(const Plant& plant, ConditionSpec spec, const Design
       DesignSummary brl_total;
       const DesignResult brl = SolveCondition(plant, bs, ob, nullptr, t0, &brl_total);
       total->Accumulate(brl_total);
+      if (brl_total.termination == NlpTermination::kTimeLimit) total->termination = NlpTermination::kTimeLimit;
       if (brl.K.size() && brl.K.allFinite() && brl.certificate.count("L")) brl_gain = sc.GainToScaled(brl.K);
     }
-    Attempt late = RunStarts(cond, LateTheorem1Starts(cond, o, brl_gain), plant, sc, o, total);
+    Attempt late = RunStarts(cond, LateTheorem1Starts(cond, o, brl_gain), plant, sc, o, t0, total);
     if (Better(late, best, spec.min_gamma)) best = std::move(late);
   }
   return Finalize(std::move(best), *total, t0, spec);

@@ -21,6 +21,9 @@ DesignResult SolveCondition(const Plant& plant, ConditionSpec spec, const Design
 // re-centre by max-margin solves at slightly larger γ (min_gamma.cc).
 DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOptions& o, const DesignResult* warm);
 
+// Seconds left of the call's time limit (+∞ without one).
+double RemainingTime(const DesignOptions& o, DesignClock::time_point t0);
+
 // spec fields that follow from the options (parameterisation, δ, t_min).
 void ApplyOptions(const DesignOptions& o, ConditionSpec* spec);
 

@@ -37,6 +37,9 @@ struct AlternationOptions {
   /// Warm half-steps start at the previous margin less this fraction of (1 + |margin|), with the
   /// barrier weight fitted to that point (BarrierOptions::fit_initial_weight). > 0.
   double warm_backoff = 1e-4;
+  /// Wall-clock limit of the whole alternation in s (each half-step gets what is left; status
+  /// kTimeLimit with the best point so far); 0 = none. ≥ 0.
+  double time_limit_s = 0.0;
 
   bool IsValid(std::string* why) const;
 };

@@ -48,6 +48,9 @@ struct BarrierOptions {
   /// that balances objective and barrier): for warm starts near a previous optimum, which then
   /// skip the centrings from the analytic centre.
   bool fit_initial_weight = false;
+  /// Wall-clock limit of one solve in s, checked every Newton step (status kTimeLimit, the point
+  /// so far returned); 0 = none. ≥ 0.
+  double time_limit_s = 0.0;
 
   bool IsValid(std::string* why) const;
 };

@@ -41,6 +41,7 @@ enum class BracketTermination {
   kNoCertifiedPoint,  ///< not even the good end of the initial range was certified
   kAllCertified,      ///< certified up to the range limit: the bracket is open
   kSolveLimit,        ///< max_solves reached before the tolerance
+  kTimeLimit,         ///< time_limit_s reached before the tolerance (the bracket so far is kept)
 };
 const char* ToString(BracketTermination t);
 const char* ToString(BracketAlgorithm a);
@@ -65,6 +66,8 @@ struct BracketSearchOptions {
   double rel_tol = 0.0;
   /// Upper bound on oracle calls.
   int max_solves = 60;
+  /// Wall-clock limit in s, checked between probes (a probe is not interrupted); 0 = none. ≥ 0.
+  double time_limit_s = 0.0;
   BracketAlgorithm algorithm = BracketAlgorithm::kNlopt;
   /// kNlopt: COBYLA steps that fail to halve the bracket before the hand-over. >= 1.
   int poor_steps_limit = 2;

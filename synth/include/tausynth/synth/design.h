@@ -30,6 +30,7 @@
 /// BRL). γ is then ignored.
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -56,6 +57,8 @@ enum class Method {
 std::string ToString(Method m);
 /// Throws std::invalid_argument for an unknown name.
 Method MethodFromString(const std::string& s);
+
+struct DesignResult;
 
 /// Options of every entry point.
 struct DesignOptions {
@@ -98,6 +101,13 @@ struct DesignOptions {
   std::uint64_t random_seed = 1;
   /// Stop at the first start that gives a certificate (else try all and keep the best).
   bool stop_at_first_certified = true;
+  /// Wall-clock limit of one call in s (every start, phase and backend solve gets what is left;
+  /// the call then ends with termination kTimeLimit and the best point so far, certified or not);
+  /// 0 = none. ≥ 0.
+  double time_limit_s = 0.0;
+  /// Called after every start's solve with its label and result (progress of long designs). May
+  /// be empty.
+  std::function<void(const std::string& start, const DesignResult& result)> on_start;
 
   /// Names the first invalid field ("options.barrier.gap_tolerance must be > 0").
   bool IsValid(std::string* why) const;

@@ -67,6 +67,10 @@ struct SearchOptions {
   double gamma_relative_tolerance = 1e-3;
   /// kNlopt: full multi-start probes at the far end of a converged bracket (0 = none). ≥ 0.
   int improvement_rounds = 3;
+  /// Wall-clock limit of the whole search in s: checked between probes, and each probe's design
+  /// gets what is left (DesignOptions::time_limit_s). The search then ends with termination
+  /// time_limit and the bracket so far (best certified point included); 0 = none. ≥ 0.
+  double time_limit_s = 0.0;
   /// Called after every probe (progress, logs). May be empty.
   std::function<void(const SearchProbe&)> on_probe;
 
@@ -127,10 +131,12 @@ struct FrontierSummary {
   int certified_points = 0;
   int solves = 0;
   double wall_s = 0.0;
+  bool time_limit = false;  ///< stopped by SearchOptions::time_limit_s before the last point
   std::string BriefReport() const;
 };
 
-/// The frontier at each τ̄ of tau_bars_s (≥ 0 s; τ̄ = 0 is the delay-free optimum, the BRL, since
+/// The frontier at each τ̄ of tau_bars_s (SearchOptions::time_limit_s bounds the whole frontier:
+/// points not reached are left out and `time_limit` is set) (≥ 0 s; τ̄ = 0 is the delay-free optimum, the BRL, since
 /// Theorem 1 at τ̄ → 0 differs: ../shared/paper/NOTES.md item 10). Each point continues from the
 /// last certified one; an uncertified min-γ point is backed off in γ a little (up to 3 times).
 /// progress(done, total) after every point (may be empty). Throws std::invalid_argument for an
