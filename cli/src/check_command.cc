@@ -78,8 +78,9 @@ CheckedDesign CheckOne(const Config& config, const nlohmann::json& d, const Chec
   r["message"] = rep.message;
   out.passed = rep.certified && worst >= o.min_margin;
   if (o.validate) {
-    const GainValidation v = ValidateGain(config.plant, K, tau_bar, gamma);
-    r["validation"] = v.ToJson();
+    const PlantConfig& p = config.plant;
+    const sim::GainValidation v = sim::ValidateGain(p.dynamics, p.performance, p.physical, K, tau_bar, gamma);
+    r["validation"] = ValidationToJson(v);
     out.passed = out.passed && v.passed();
   }
   r["passed"] = out.passed;

@@ -103,15 +103,16 @@ nlohmann::json DesignToJson(const synth::DesignResult& r) {
 }
 
 bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohmann::json* j,
-                      GainValidation* out) {
+                      sim::GainValidation* out) {
   if (r.K.size() == 0 || !r.K.allFinite()) {
     (*j)["validation"] = nullptr;
     return true;
   }
   const double tau_bar = std::isfinite(r.tau_bar_s) ? r.tau_bar_s : 0.0;
   const double gamma = std::isfinite(r.gamma) ? r.gamma : INFINITY;
-  const GainValidation v = ValidateGain(config.plant, r.K, tau_bar, gamma);
-  (*j)["validation"] = v.ToJson();
+  const PlantConfig& p = config.plant;
+  const sim::GainValidation v = sim::ValidateGain(p.dynamics, p.performance, p.physical, r.K, tau_bar, gamma);
+  (*j)["validation"] = ValidationToJson(v);
   if (out) *out = v;
   const bool consistent = !r.certified || v.passed();
   (*j)["validation"]["agrees_with_certificate"] = consistent;

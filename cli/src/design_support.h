@@ -43,7 +43,7 @@ nlohmann::json DesignToJson(const synth::DesignResult& r);
 /// Validate a design in sim and attach `validation`; returns false when a certified design fails
 /// validation (a bug: printed loudly on stderr).
 bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohmann::json* j,
-                      GainValidation* out = nullptr);
+                      sim::GainValidation* out = nullptr);
 
 /// analyze --certify: run AnalyzeFixedGain at (tau_bar, gamma) (negative = from [design]) and
 /// add "certified", "margin", "certify" to *j. Returns the exit code (0 certified, 1 not).
