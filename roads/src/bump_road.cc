@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tausynth/roads/pi.h"
+
 namespace tausynth::roads {
 
 bool BumpRoadParams::IsValid(std::string* why) const {
@@ -20,7 +22,7 @@ BumpRoad::BumpRoad(const BumpRoadParams& params) : params_(params) {
   std::string why;
   if (!params.IsValid(&why)) throw std::invalid_argument("BumpRoadParams: " + why);
   duration_s_ = params.length_m / params.v0_m_per_s;
-  omega_rad_s_ = 2.0 * M_PI * params.v0_m_per_s / params.length_m;
+  omega_rad_s_ = 2.0 * kPi * params.v0_m_per_s / params.length_m;
 }
 
 double BumpRoad::zr_m(double t) const {

@@ -14,10 +14,10 @@
 
 #include <fftw3.h>
 
+#include "tausynth/roads/pi.h"
+
 namespace tausynth::roads {
 namespace {
-
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 
 // FFTW's planner is not thread-safe (fftw_execute is). Monte Carlo samples roads from several
 // threads, so planning and destruction are serialised.
@@ -117,7 +117,7 @@ void HarmonicRoad::Coefficients(RoadQuantity q, Eigen::VectorXd* a, Eigen::Vecto
   if (q == RoadQuantity::kElevation) {
     // s sin(θ) = s cos(θ − π/2)
     *a = amplitudes_m_;
-    *psi = phases_rad_.array() - 0.5 * M_PI;
+    *psi = phases_rad_.array() - 0.5 * kPi;
   } else {
     // d/dt s sin(nω0 t + φ) = s nω0 cos(nω0 t + φ)
     *a = amplitudes_m_.cwiseProduct(omegas_rad_s_);

@@ -4,9 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tausynth/roads/pi.h"
+
 namespace tausynth::roads {
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
 constexpr double kGdA_m3 = 16e-6;  // class A reference; each next class is ×4
 }  // namespace
 

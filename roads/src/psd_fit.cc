@@ -12,10 +12,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tausynth/roads/pi.h"
+
 namespace tausynth::roads {
 namespace {
-constexpr double kPi = 3.141592653589793;
-constexpr double kTwoPi = 6.283185307179586;
 
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fftw_lock.h"
+#include "tausynth/roads/pi.h"
 
 namespace tausynth::roads {
 namespace internal {
@@ -19,7 +20,6 @@ std::mutex& FftwPlannerMutex() {
 }  // namespace internal
 
 namespace {
-constexpr double kTwoPi = 6.283185307179586;
 
 // SplitMix64: a small, fully specified generator, so that a seed gives the same road everywhere.
 class SplitMix64 {

@@ -7,12 +7,10 @@
 #include <stdexcept>
 
 #include "fftw_lock.h"
+#include "tausynth/roads/pi.h"
 
 namespace tausynth::roads {
 namespace {
-constexpr double kPi = 3.141592653589793;
-constexpr double kTwoPi = 6.283185307179586;
-
 bool Fail(std::string* why, const std::string& m) {
   if (why) *why = m;
   return false;

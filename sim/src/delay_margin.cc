@@ -9,12 +9,13 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "tausynth/roads/pi.h"
+
 namespace tausynth::sim {
 namespace {
 
 using Cd = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
+using roads::kTwoPi;
 
 double Now() {
   using clock = std::chrono::steady_clock;

@@ -9,13 +9,14 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "tausynth/roads/pi.h"
 #include "tausynth/sim/closed_loop_response.h"
 
 namespace tausynth::sim {
 namespace {
 
 using Cd = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
+using roads::kPi;
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -6,11 +6,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tausynth/roads/pi.h"
+
 namespace tausynth::roads {
 namespace {
-
-constexpr double kPi = 3.141592653589793;
-constexpr double kTwoPi = 6.283185307179586;
 
 // A reproducible white-ish sequence (a small LCG, mapped to [-1, 1)).
 RoadProfile Noise(std::size_t n, double dx, std::uint64_t seed) {

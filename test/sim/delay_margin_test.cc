@@ -9,13 +9,14 @@
 
 #include <gtest/gtest.h>
 
+#include "tausynth/roads/pi.h"
 #include "tausynth/sim/characteristic_roots.h"
 #include "tausynth/sim/quarter_car.h"
 
 namespace tausynth::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using roads::kPi;
 
 DelayedPlant Plant(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B2) {
   DelayedPlant g;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tausynth/roads/pi.h"
 #include "tausynth/sim/characteristic_roots.h"
 #include "tausynth/sim/closed_loop_response.h"
 #include "tausynth/sim/delay_margin.h"
@@ -17,7 +18,7 @@
 namespace tausynth::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using roads::kPi;
 
 Eigen::MatrixXd Row(std::initializer_list<double> v) {
   Eigen::MatrixXd K(1, static_cast<int>(v.size()));
