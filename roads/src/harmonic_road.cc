@@ -14,6 +14,7 @@
 
 #include <fftw3.h>
 
+#include "tausynth/roads/enum_string.h"
 #include "tausynth/roads/pi.h"
 
 namespace tausynth::roads {
@@ -44,11 +45,10 @@ std::string ToString(SamplerMethod m) {
 }
 
 SamplerMethod SamplerMethodFromString(const std::string& s) {
-  if (s == "auto") return SamplerMethod::kAuto;
-  if (s == "fft") return SamplerMethod::kFft;
-  if (s == "phasor") return SamplerMethod::kPhasor;
-  if (s == "direct") return SamplerMethod::kDirect;
-  throw std::invalid_argument("SamplerMethod: unknown name '" + s + "'");
+  return EnumFromString(s,
+                        {SamplerMethod::kAuto, SamplerMethod::kFft, SamplerMethod::kPhasor,
+                         SamplerMethod::kDirect},
+                        ToString, "SamplerMethod");
 }
 
 double HarmonicRoadParams::base_omega_rad_s() const { return kTwoPi / length_m * v0_m_per_s; }

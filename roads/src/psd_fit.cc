@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tausynth/roads/enum_string.h"
 #include "tausynth/roads/pi.h"
 
 namespace tausynth::roads {
@@ -115,10 +116,8 @@ std::string ToString(RobustLoss l) {
   return "?";
 }
 RobustLoss RobustLossFromString(const std::string& s) {
-  if (s == "none") return RobustLoss::kNone;
-  if (s == "huber") return RobustLoss::kHuber;
-  if (s == "cauchy") return RobustLoss::kCauchy;
-  throw std::invalid_argument("unknown robust loss '" + s + "' (expected none, huber or cauchy)");
+  return EnumFromString(
+      s, {RobustLoss::kNone, RobustLoss::kHuber, RobustLoss::kCauchy}, ToString, "RobustLoss");
 }
 
 std::string ToString(LogBiasCorrection c) {
@@ -130,10 +129,10 @@ std::string ToString(LogBiasCorrection c) {
   return "?";
 }
 LogBiasCorrection LogBiasCorrectionFromString(const std::string& s) {
-  if (s == "none") return LogBiasCorrection::kNone;
-  if (s == "dof") return LogBiasCorrection::kFromDof;
-  if (s == "residuals") return LogBiasCorrection::kFromResiduals;
-  throw std::invalid_argument("unknown log bias correction '" + s + "' (expected none, dof or residuals)");
+  return EnumFromString(s,
+                        {LogBiasCorrection::kNone, LogBiasCorrection::kFromDof,
+                         LogBiasCorrection::kFromResiduals},
+                        ToString, "LogBiasCorrection");
 }
 
 std::string ToString(PsdFitTermination t) {
@@ -147,10 +146,11 @@ std::string ToString(PsdFitTermination t) {
   return "?";
 }
 PsdFitTermination PsdFitTerminationFromString(const std::string& s) {
-  for (auto t : {PsdFitTermination::kNotRun, PsdFitTermination::kConverged, PsdFitTermination::kNoConvergence,
-                 PsdFitTermination::kInsufficientData, PsdFitTermination::kFailed})
-    if (ToString(t) == s) return t;
-  throw std::invalid_argument("unknown PSD fit termination '" + s + "'");
+  return EnumFromString(s,
+                        {PsdFitTermination::kNotRun, PsdFitTermination::kConverged,
+                         PsdFitTermination::kNoConvergence, PsdFitTermination::kInsufficientData,
+                         PsdFitTermination::kFailed},
+                        ToString, "PsdFitTermination");
 }
 PsdFitTermination PsdFitTerminationFromCeres(ceres::TerminationType t) {
   switch (t) {

@@ -14,6 +14,8 @@
 #include <limits>
 #include <sstream>
 
+#include "tausynth/roads/enum_string.h"
+
 namespace tausynth::roads {
 namespace {
 
@@ -91,10 +93,9 @@ std::string ToString(ProfileColumns c) {
   return "?";
 }
 ProfileColumns ProfileColumnsFromString(const std::string& s) {
-  if (s == "auto") return ProfileColumns::kAuto;
-  if (s == "distance") return ProfileColumns::kDistance;
-  if (s == "time") return ProfileColumns::kTime;
-  throw std::invalid_argument("unknown profile columns '" + s + "' (expected auto, distance or time)");
+  return EnumFromString(s,
+                        {ProfileColumns::kAuto, ProfileColumns::kDistance, ProfileColumns::kTime},
+                        ToString, "ProfileColumns");
 }
 
 bool ProfileCsvOptions::IsValid(std::string* why) const {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "fftw_lock.h"
+#include "tausynth/roads/enum_string.h"
 #include "tausynth/roads/pi.h"
 
 namespace tausynth::roads {
@@ -46,10 +47,7 @@ std::string ToString(Detrend d) {
   return "?";
 }
 Detrend DetrendFromString(const std::string& s) {
-  if (s == "none") return Detrend::kNone;
-  if (s == "mean") return Detrend::kMean;
-  if (s == "linear") return Detrend::kLinear;
-  throw std::invalid_argument("unknown detrend '" + s + "' (expected none, mean or linear)");
+  return EnumFromString(s, {Detrend::kNone, Detrend::kMean, Detrend::kLinear}, ToString, "Detrend");
 }
 std::string ToString(WelchWindow w) {
   switch (w) {
@@ -59,9 +57,7 @@ std::string ToString(WelchWindow w) {
   return "?";
 }
 WelchWindow WelchWindowFromString(const std::string& s) {
-  if (s == "hann") return WelchWindow::kHann;
-  if (s == "rectangular") return WelchWindow::kRectangular;
-  throw std::invalid_argument("unknown window '" + s + "' (expected hann or rectangular)");
+  return EnumFromString(s, {WelchWindow::kHann, WelchWindow::kRectangular}, ToString, "WelchWindow");
 }
 
 bool WelchOptions::IsValid(std::string* why) const {

@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "tausynth/roads/enum_string.h"
 #include "tausynth/roads/pi.h"
 
 namespace tausynth::sim {
@@ -63,10 +64,11 @@ std::string ToString(CharacteristicRootsTermination t) {
 }
 
 CharacteristicRootsTermination CharacteristicRootsTerminationFromString(const std::string& s) {
-  for (auto t : {CharacteristicRootsTermination::kNotRun, CharacteristicRootsTermination::kSuccess,
-                 CharacteristicRootsTermination::kNotPolished})
-    if (ToString(t) == s) return t;
-  throw std::invalid_argument("CharacteristicRootsTermination: unknown name '" + s + "'");
+  return roads::EnumFromString(s,
+                               {CharacteristicRootsTermination::kNotRun,
+                                CharacteristicRootsTermination::kSuccess,
+                                CharacteristicRootsTermination::kNotPolished},
+                               ToString, "CharacteristicRootsTermination");
 }
 
 bool CharacteristicRootsOptions::IsValid(std::string* why) const {

@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "tausynth/roads/enum_string.h"
 #include "tausynth/roads/pi.h"
 
 namespace tausynth::sim {
@@ -322,9 +323,8 @@ std::string ToString(CrossingMethod m) {
 }
 
 CrossingMethod CrossingMethodFromString(const std::string& s) {
-  if (s == "frequency_sweep") return CrossingMethod::kFrequencySweep;
-  if (s == "kronecker") return CrossingMethod::kKronecker;
-  throw std::invalid_argument("CrossingMethod: unknown name '" + s + "'");
+  return roads::EnumFromString(
+      s, {CrossingMethod::kFrequencySweep, CrossingMethod::kKronecker}, ToString, "CrossingMethod");
 }
 
 std::string ToString(DelayMarginTermination t) {
@@ -339,11 +339,12 @@ std::string ToString(DelayMarginTermination t) {
 }
 
 DelayMarginTermination DelayMarginTerminationFromString(const std::string& s) {
-  for (auto t : {DelayMarginTermination::kNotRun, DelayMarginTermination::kSuccess,
-                 DelayMarginTermination::kZeroFrequencyRoot, DelayMarginTermination::kInconsistent,
-                 DelayMarginTermination::kTooManyCrossings})
-    if (ToString(t) == s) return t;
-  throw std::invalid_argument("DelayMarginTermination: unknown name '" + s + "'");
+  return roads::EnumFromString(s,
+                               {DelayMarginTermination::kNotRun, DelayMarginTermination::kSuccess,
+                                DelayMarginTermination::kZeroFrequencyRoot,
+                                DelayMarginTermination::kInconsistent,
+                                DelayMarginTermination::kTooManyCrossings},
+                               ToString, "DelayMarginTermination");
 }
 
 // ---------------------------------------------------------------- options / summary

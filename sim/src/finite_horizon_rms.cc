@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "tausynth/roads/enum_string.h"
+
 namespace tausynth::sim {
 
 bool FiniteHorizonRmsOptions::IsValid(std::string* why) const {
@@ -39,10 +41,10 @@ std::string ToString(FiniteHorizonTermination t) {
 }
 
 FiniteHorizonTermination FiniteHorizonTerminationFromString(const std::string& s) {
-  if (s == "not_run") return FiniteHorizonTermination::kNotRun;
-  if (s == "completed") return FiniteHorizonTermination::kCompleted;
-  if (s == "diverged") return FiniteHorizonTermination::kDiverged;
-  throw std::invalid_argument("FiniteHorizonTermination: unknown name '" + s + "' (not_run, completed, diverged)");
+  return roads::EnumFromString(s,
+                               {FiniteHorizonTermination::kNotRun, FiniteHorizonTermination::kCompleted,
+                                FiniteHorizonTermination::kDiverged},
+                               ToString, "FiniteHorizonTermination");
 }
 
 int FiniteHorizonRmsResult::Index(const std::string& name) const {

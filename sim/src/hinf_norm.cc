@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "tausynth/roads/enum_string.h"
 #include "tausynth/roads/pi.h"
 #include "tausynth/sim/closed_loop_response.h"
 
@@ -90,10 +91,11 @@ std::string ToString(HinfNormTermination t) {
 }
 
 HinfNormTermination HinfNormTerminationFromString(const std::string& s) {
-  for (auto t : {HinfNormTermination::kNotRun, HinfNormTermination::kSuccess, HinfNormTermination::kUnstable,
-                 HinfNormTermination::kStabilityUnknown, HinfNormTermination::kNotConverged})
-    if (ToString(t) == s) return t;
-  throw std::invalid_argument("HinfNormTermination: unknown name '" + s + "'");
+  return roads::EnumFromString(s,
+                               {HinfNormTermination::kNotRun, HinfNormTermination::kSuccess,
+                                HinfNormTermination::kUnstable, HinfNormTermination::kStabilityUnknown,
+                                HinfNormTermination::kNotConverged},
+                               ToString, "HinfNormTermination");
 }
 
 bool HinfNormOptions::IsValid(std::string* why) const {

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "tausynth/roads/enum_string.h"
+
 namespace tausynth::sim {
 
 std::uint64_t DrawSeed(std::uint64_t base, std::uint64_t i) {
@@ -50,10 +52,10 @@ std::string ToString(MonteCarloTermination t) {
 }
 
 MonteCarloTermination MonteCarloTerminationFromString(const std::string& s) {
-  if (s == "not_run") return MonteCarloTermination::kNotRun;
-  if (s == "completed") return MonteCarloTermination::kCompleted;
-  if (s == "some_diverged") return MonteCarloTermination::kSomeDiverged;
-  throw std::invalid_argument("MonteCarloTermination: unknown name '" + s + "'");
+  return roads::EnumFromString(s,
+                               {MonteCarloTermination::kNotRun, MonteCarloTermination::kCompleted,
+                                MonteCarloTermination::kSomeDiverged},
+                               ToString, "MonteCarloTermination");
 }
 
 std::string MonteCarloSummary::BriefReport() const {

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tausynth/roads/enum_string.h"
 #include "tausynth/sim/exact_rms.h"
 #include "tausynth/sim/finite_horizon_rms.h"
 
@@ -21,10 +22,10 @@ std::string ToString(TableMethod m) {
 }
 
 TableMethod TableMethodFromString(const std::string& s) {
-  if (s == "exact") return TableMethod::kExact;
-  if (s == "monte_carlo") return TableMethod::kMonteCarlo;
-  if (s == "exact_finite") return TableMethod::kExactFiniteHorizon;
-  throw std::invalid_argument("TableMethod: unknown name '" + s + "' (exact, monte_carlo, exact_finite)");
+  return roads::EnumFromString(s,
+                               {TableMethod::kExact, TableMethod::kMonteCarlo,
+                                TableMethod::kExactFiniteHorizon},
+                               ToString, "TableMethod");
 }
 
 namespace {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "integrator.h"
+#include "tausynth/roads/enum_string.h"
 
 namespace tausynth::sim {
 
@@ -38,10 +39,10 @@ std::string ToString(SimulationTermination t) {
 }
 
 SimulationTermination SimulationTerminationFromString(const std::string& s) {
-  if (s == "not_run") return SimulationTermination::kNotRun;
-  if (s == "completed") return SimulationTermination::kCompleted;
-  if (s == "diverged") return SimulationTermination::kDiverged;
-  throw std::invalid_argument("SimulationTermination: unknown name '" + s + "'");
+  return roads::EnumFromString(s,
+                               {SimulationTermination::kNotRun, SimulationTermination::kCompleted,
+                                SimulationTermination::kDiverged},
+                               ToString, "SimulationTermination");
 }
 
 std::string SimulationResult::BriefReport() const {
