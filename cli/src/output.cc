@@ -1,14 +1,11 @@
 #include "output.h"
 
 #include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <stdexcept>
 
-#include <unistd.h>
-
 #include "config.h"
+#include "tausynth/roads/atomic_file.h"
 
 namespace tausynth::cli {
 
@@ -59,23 +56,7 @@ Eigen::MatrixXd MatrixFromJson(const nlohmann::json& j, const std::string& what)
 
 nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-void WriteFileAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + path + " (cannot create " + tmp + ")");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write " + path);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename the temp file onto " + path);
-  }
-}
+void WriteFileAtomic(const std::string& path, const std::string& text) { roads::WriteFileAtomic(path, text); }
 
 void EmitJson(const nlohmann::json& j, const std::string& out_path, bool to_stdout) {
   const std::string text = j.dump(2) + "\n";

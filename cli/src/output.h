@@ -26,8 +26,8 @@ nlohmann::json MatrixToJson(const Eigen::MatrixXd& M);  ///< array of rows
 Eigen::MatrixXd MatrixFromJson(const nlohmann::json& j, const std::string& what);
 nlohmann::json NumberOrNull(double v);  ///< null for a non-finite value (JSON has no inf/nan)
 
-/// Write `text` to `path` atomically: a temp file in the same folder, flushed, then renamed.
-/// Throws std::runtime_error on failure (and removes the temp file).
+/// Write `text` to `path` atomically (roads::WriteFileAtomic: a temp file in the same folder,
+/// flushed and fsync'ed, then renamed). Throws std::runtime_error naming the path on failure.
 void WriteFileAtomic(const std::string& path, const std::string& text);
 
 /// Emit a JSON result: to `out_path` (atomically) if not empty, and to stdout if `to_stdout`.

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <mutex>
 #include <ostream>
@@ -14,6 +13,7 @@
 
 #include <fftw3.h>
 
+#include "tausynth/roads/atomic_file.h"
 #include "tausynth/roads/enum_string.h"
 #include "tausynth/roads/pi.h"
 
@@ -288,18 +288,9 @@ void HarmonicRoad::WriteCsv(std::ostream& os, double duration_s, double dt_s) co
 }
 
 void HarmonicRoad::WriteCsv(const std::string& path, double duration_s, double dt_s) const {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error("WriteCsv: cannot open '" + tmp + "' for writing");
-    WriteCsv(f, duration_s, dt_s);
-    f.flush();
-    if (!f) throw std::runtime_error("WriteCsv: write to '" + tmp + "' failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("WriteCsv: cannot rename '" + tmp + "' to '" + path + "'");
-  }
+  std::ostringstream os;
+  WriteCsv(os, duration_s, dt_s);
+  WriteFileAtomic(path, os.str());
 }
 
 }  // namespace tausynth::roads

@@ -1,7 +1,5 @@
 #include "tausynth/roads/road_profile_io.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -14,6 +12,7 @@
 #include <limits>
 #include <sstream>
 
+#include "tausynth/roads/atomic_file.h"
 #include "tausynth/roads/enum_string.h"
 
 namespace tausynth::roads {
@@ -249,22 +248,9 @@ void WriteProfileCsv(std::ostream& out, const RoadProfile& p) {
 void WriteProfileCsv(const std::string& path, const RoadProfile& p) {
   std::string why;
   if (!p.IsValid(&why)) throw std::invalid_argument("WriteProfileCsv: profile: " + why);
-  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::out | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp + ": cannot open for writing: " + std::strerror(errno));
-    WriteProfileCsv(out, p);
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(tmp + ": write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string err = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the temporary file into place: " + err);
-  }
+  std::ostringstream out;
+  WriteProfileCsv(out, p);
+  WriteFileAtomic(path, out.str());
 }
 
 }  // namespace tausynth::roads
