@@ -13,6 +13,7 @@
 #include "road_input.h"
 #include "tausynth/sim/exact_rms.h"
 #include "tausynth/sim/monte_carlo.h"
+#include "tausynth/sim/paper_tables.h"
 
 namespace tausynth::cli {
 namespace {
@@ -79,8 +80,10 @@ int RunProfileRms(const RmsOptions& o, const Config& config, const Eigen::Matrix
 int RunRms(const RmsOptions& o) {
   const Config config = LoadConfigOrDefault(o.common.config_path);
   const Eigen::MatrixXd K = RequireGain(o.gain, o.gain_file, config);
-  if (o.method != "exact" && o.method != "montecarlo")
-    throw UsageError("--method: expected exact or montecarlo, got '" + o.method + "'");
+  // The library's names of the methods (sim::TableMethod).
+  const bool exact = o.method == sim::ToString(sim::TableMethod::kExact);
+  const bool monte_carlo = o.method == sim::ToString(sim::TableMethod::kMonteCarlo);
+  if (!exact && !monte_carlo) throw UsageError("--method: expected exact or monte_carlo, got '" + o.method + "'");
   std::vector<double> taus = o.tau_s.empty() ? std::vector<double>{0.0} : o.tau_s;
   CheckDelays(taus, "--tau");
   if (config.road.type == "profile") return RunProfileRms(o, config, K, taus);
@@ -99,15 +102,15 @@ int RunRms(const RmsOptions& o) {
   mc.simulator.dt_s = o.dt_s > 0 ? o.dt_s : config.simulation.dt_s;
   if (!mc.IsValid(&why)) throw UsageError(why);
 
-  nlohmann::json j = Envelope("rms", config, o.method == "montecarlo" ? std::vector<uint64_t>{mc.base_seed} : std::vector<uint64_t>{});
+  nlohmann::json j = Envelope("rms", config, monte_carlo ? std::vector<uint64_t>{mc.base_seed} : std::vector<uint64_t>{});
   j["method"] = o.method;
   j["K"] = MatrixToJson(K);
   j["road"] = {{"Sg0", road.psd.Sg0_m3}, {"n1", road.psd.n1}, {"n2", road.psd.n2}, {"Omega0", road.psd.Omega0_rad_per_m},
                {"v0_m_s", road.v0_m_per_s}, {"l_m", road.length_m}, {"Nf", road.harmonics}, {"T_s", mc.duration_s}};
-  if (o.method == "montecarlo") j["runs"] = mc.runs;
+  if (monte_carlo) j["runs"] = mc.runs;
   nlohmann::json results = nlohmann::json::array();
   nlohmann::json open;
-  if (o.method == "exact") {
+  if (exact) {
     const auto ol = sim::ExactSteadyStateRmsOpenLoop(g, out, road);
     open = PerOutput(out.names, ol.rms);
   } else {
@@ -119,7 +122,7 @@ int RunRms(const RmsOptions& o) {
   int code = kExitOk;
   for (double tau : taus) {
     nlohmann::json row = {{"tau_s", tau}};
-    if (o.method == "exact") {
+    if (exact) {
       const auto r = sim::ExactSteadyStateRms(g, out, K, tau, road);
       row["closed_loop"] = PerOutput(out.names, r.rms);
       row["finite"] = r.finite;
@@ -164,14 +167,14 @@ void AddRmsCommand(CLI::App& app, CommandRunner* run) {
       "RMS values of Eqs. (33)-(35), exact or Monte Carlo\n"
       "RMS of every output on the random road of Eq. (32) (Eqs. 33-35), open and closed loop, at each\n"
       "delay. --method exact: the steady-state expectation at the road's harmonics (exact over the\n"
-      "whole periods of Eq. 32); --method montecarlo: mean over --runs seeded road draws, simulated\n"
+      "whole periods of Eq. 32); --method monte_carlo: mean over --runs seeded road draws, simulated\n"
       "from zero state over T. Non-finite values (an unstable loop) are null.\n"
-      "Example: tausynth rms -c data/quarter_car.toml --tau 0,0.02,0.04 --method montecarlo --runs 100");
+      "Example: tausynth rms -c data/quarter_car.toml --tau 0,0.02,0.04 --method monte_carlo --runs 100");
   AddCommonOptions(sub, &o->common, false);
   sub->add_option("--gain", o->gain, "gain K, rows separated by ';' (default: [gain] K)");
   sub->add_option("--gain-file", o->gain_file, "read K from a design JSON file");
   sub->add_option("--tau", o->tau_s, "delays, s, comma-separated (default 0)")->delimiter(',');
-  sub->add_option("--method", o->method, "exact or montecarlo (default exact)");
+  sub->add_option("--method", o->method, "exact or monte_carlo (default exact)");
   sub->add_option("--runs", o->runs, "Monte Carlo draws (default: [simulation] runs = 100)");
   sub->add_option("--threads", o->threads, "worker threads, 0 = all cores (default: [simulation] threads)");
   sub->add_option("--seed", o->seed, "base seed of the road draws (default: [simulation] seed)");
