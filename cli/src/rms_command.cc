@@ -1,5 +1,5 @@
 // tausynth rms: the RMS values of Eqs. (33)-(35) on the random road of Eq. (32), open and closed
-// loop, at each delay: exactly (the steady-state expectation at the road's harmonics, NOTES.md
+// loop, at each delay: exactly (the steady-state expectation at the road's harmonics, ../shared/paper/NOTES.md
 // item 6) or by seeded Monte Carlo over N road draws (parallel; independent of the thread count).
 
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
 // The disturbance that simulate / rms / tables drive the plant with, from [road] or --road:
 // the bump of Eq. (30), the random road of Eq. (32) (seeded), or a measured profile (CSV of
-// distance and elevation, driven at speed v0). For the quarter car w = ż_r (NOTES.md item 7).
+// distance and elevation, driven at speed v0). For the quarter car w = ż_r (../shared/paper/NOTES.md item 7).
 
 #include <cstdint>
 #include <string>

@@ -117,7 +117,7 @@ MonteCarloSummary RunMonteCarlo(const DelayedPlant& plant, const PlantOutputs& o
         Eigen::MatrixXd W;
         bool periodic;
         if (r.PeriodInSteps(h, &M)) {
-          // One exact period by FFT; the simulator wraps around it (NOTES.md item 6).
+          // One exact period by FFT; the simulator wraps around it (../shared/paper/NOTES.md item 6).
           W = Eigen::MatrixXd::Zero(p, M);
           W.row(options.disturbance_index) = r.SamplePeriod(roads::RoadQuantity::kVelocity, M).transpose();
           periodic = true;

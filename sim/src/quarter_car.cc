@@ -21,7 +21,7 @@ DelayedPlant QuarterCarPlant(const QuarterCarParams& p) {
                ct = p.ct_Ns_per_m;
   DelayedPlant g;
   g.A.resize(4, 4);
-  // Eq. (3), first display; row 4 divides by m_u (NOTES.md item 1, from Newton's law, Eq. 1).
+  // Eq. (3), first display; row 4 divides by m_u (../shared/paper/NOTES.md item 1, from Newton's law, Eq. 1).
   g.A << 0, 0, 1, -1,
          0, 0, 0, 1,
          -ks / ms, 0, -cs / ms, cs / ms,

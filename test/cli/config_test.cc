@@ -39,7 +39,7 @@ TEST(Config, PaperConfigLoadsWithTheCorrectedA) {
   const Config c = LoadConfig(std::string(TAUSYNTH_SOURCE_DIR) + "/data/quarter_car.toml");
   EXPECT_EQ(c.plant.type, "quarter_car");
   EXPECT_EQ(c.plant.dynamics.n(), 4);
-  // NOTES.md item 1: row 4 of A is over m_u.
+  // ../shared/paper/NOTES.md item 1: row 4 of A is over m_u.
   EXPECT_NEAR(c.plant.dynamics.A(3, 1), -101115.0 / 113.6, 1e-9);
   EXPECT_NEAR(c.plant.dynamics.A(3, 3), -(1095.0 + 14.6) / 113.6, 1e-12);
   ASSERT_TRUE(c.gain.has_value());

@@ -37,7 +37,7 @@ TEST(RoadCli, GenerateFitAndDriveTheCarWithTheFittedModel) {
   EXPECT_NEAR(j["n1"].get<double>(), 2.0, 0.1);
   EXPECT_NEAR(j["n2"].get<double>(), 1.5, 0.05);
   EXPECT_GT(j["stderr"]["n1"].get<double>(), 0.0);
-  // The paper's "grade D" road is ISO 8608 class C (NOTES.md item 4).
+  // The paper's "grade D" road is ISO 8608 class C (../shared/paper/NOTES.md item 4).
   EXPECT_EQ(j["iso8608_class"], "C");
 
   // A config whose road is the fitted model drives rms.

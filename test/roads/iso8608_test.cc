@@ -1,4 +1,4 @@
-// ISO 8608 classes, the G_d ↔ S_g conversion and the paper's separate convention (NOTES.md item 4).
+// ISO 8608 classes, the G_d ↔ S_g conversion and the paper's separate convention (../shared/paper/NOTES.md item 4).
 #include "tausynth/roads/iso8608.h"
 
 #include <gtest/gtest.h>

@@ -86,7 +86,7 @@ TEST(ExactRms, AgreesWithSimulatedSteadyState) {
 }
 
 TEST(ExactRms, IndependentOfPhases) {
-  // NOTES.md item 6: every draw has the same steady-state mean square over whole periods.
+  // ../shared/paper/NOTES.md item 6: every draw has the same steady-state mean square over whole periods.
   const QuarterCarParams qp;
   const DelayedPlant g = QuarterCarPlant(qp);
   const PlantOutputs o = QuarterCarOutputs(qp).Select({0, 1, 2});

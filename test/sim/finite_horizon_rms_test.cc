@@ -173,7 +173,7 @@ TEST_F(FiniteHorizonRmsTest, PeriodHorizonReproducesPrintedTables) {
     SCOPED_TRACE(p.quantity + " Sg0 = " + std::to_string(p.Sg0) + " tau = " + std::to_string(p.tau_s));
     EXPECT_EQ(c->quantity, p.quantity);
     EXPECT_NEAR(c->closed_loop, p.closed_loop, 0.011);
-    // The printed open loop scatters around one passive value (NOTES.md item 3).
+    // The printed open loop scatters around one passive value (../shared/paper/NOTES.md item 3).
     EXPECT_NEAR(c->open_loop, p.open_loop, 0.07 * p.open_loop);
     max_closed = std::max(max_closed, std::abs(c->closed_loop - p.closed_loop));
     max_open_rel = std::max(max_open_rel, std::abs(c->open_loop / p.open_loop - 1.0));

@@ -81,7 +81,7 @@ TEST(MonteCarlo, AgreesWithExactExpectationWithinOnePercent) {
     const ExactRmsResult e = ExactSteadyStateRms(qc.g, qc.o, ControllerI(), tau, rp);
     for (int i = 0; i < 3; ++i) {
       EXPECT_NEAR(s.rms(i), e.rms(i), 0.01 * e.rms(i)) << qc.o.names[i] << ", tau = " << tau;
-      // Only the start-up transient differs between draws (NOTES.md item 6): tiny spread.
+      // Only the start-up transient differs between draws (../shared/paper/NOTES.md item 6): tiny spread.
       EXPECT_LT(s.rms_std(i), 0.01 * s.rms(i));
       EXPECT_LE(s.rms_min(i), s.rms(i));
       EXPECT_GE(s.rms_max(i), s.rms_mean(i));

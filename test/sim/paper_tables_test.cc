@@ -65,7 +65,7 @@ TEST_F(PaperTablesTest, ExactClosedLoopMatchesPrintAndOpenLoopWithinScatter) {
       beyond.push_back(p.quantity + "@" + std::to_string(static_cast<int>(std::lround(p.Sg0 * 1e6))) + "e-6," +
                        std::to_string(static_cast<int>(std::lround(p.tau_s * 1e3))) + "ms");
     // The printed open loop is the paper's Monte Carlo scatter around one passive value
-    // (NOTES.md item 3).
+    // (../shared/paper/NOTES.md item 3).
     EXPECT_NEAR(c->open_loop, p.open_loop, 0.07 * p.open_loop);
   }
   // 33 of the 36 closed-loop cells are within ±0.011 of print. The three exceptions are the

@@ -2,7 +2,7 @@
 /// \file bump_road.h
 /// The isolated bump of Eq. (30):
 ///   z_r(t) = (a/2) (1 − cos(2π v0 t / l))   for 0 <= t <= l/v0,   0 otherwise,
-/// and its time derivative, the road velocity w(t) = ż_r(t) that drives the plant (NOTES.md item 7):
+/// and its time derivative, the road velocity w(t) = ż_r(t) that drives the plant (../shared/paper/NOTES.md item 7):
 ///   w(t) = (a/2) (2π v0 / l) sin(2π v0 t / l)   for 0 <= t <= l/v0,   0 otherwise.
 /// Both are continuous; w has a kink at the two ends of the bump.
 

@@ -4,10 +4,10 @@
 ///   z_r(t) = Σ_{n=1}^{N_f} s_n sin(n ω0 t + φ_n),
 ///   s_n = sqrt(2 S_g(n ΔΩ) ΔΩ),  ΔΩ = 2π / l (rad/m),  ω0 = ΔΩ v0 (rad/s),
 /// with S_g of Eq. (31) and phases φ_n uniform in [0, 2π). The plant is driven by the road
-/// velocity w(t) = ż_r(t) = Σ s_n n ω0 cos(n ω0 t + φ_n) (NOTES.md item 7).
+/// velocity w(t) = ż_r(t) = Σ s_n n ω0 cos(n ω0 t + φ_n) (../shared/paper/NOTES.md item 7).
 ///
 /// The road is periodic in time with period l / v0 (5 s for the paper's l = 100 m, v0 = 20 m/s;
-/// NOTES.md item 6). The fast sampler uses that: when the sample spacing divides the period, one
+/// ../shared/paper/NOTES.md item 6). The fast sampler uses that: when the sample spacing divides the period, one
 /// period is computed exactly by an inverse real FFT of the harmonic coefficients and tiled.
 
 #include <cstdint>

@@ -11,10 +11,10 @@
 /// between neighbouring reference values (×/÷ 2), e.g. class A spans [8e−6, 32e−6) m³.
 ///
 /// The paper's Eq. (31) uses the angular spatial frequency Ω = 2πn (rad/m) and S_g(Ω) in m³
-/// (m² per rad/m, NOTES.md item 2). Both describe the same variance, ∫G_d dn = ∫S_g dΩ, so
+/// (m² per rad/m, ../shared/paper/NOTES.md item 2). Both describe the same variance, ∫G_d dn = ∫S_g dΩ, so
 ///   S_g(Ω) = G_d(Ω/2π) / (2π).
 ///
-/// Paper convention (NOTES.md item 4). The paper calls S_g(Ω0) = 16, 64, 256, 1024 × 10⁻⁶ m³ at
+/// Paper convention (../shared/paper/NOTES.md item 4). The paper calls S_g(Ω0) = 16, 64, 256, 1024 × 10⁻⁶ m³ at
 /// Ω0 = 1/(2π) rad/m road "grades" B, C, D, E. Those numbers are ISO 8608's reference values of
 /// classes A–D, but ISO applies them to G_d at n0 = 0.1 cycle/m (Ω = 0.628 rad/m, and per cycle/m),
 /// not to S_g at Ω = 0.159 rad/m. The two do not describe the same road: a paper "grade D" road

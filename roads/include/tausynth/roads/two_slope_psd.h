@@ -2,7 +2,7 @@
 /// \file two_slope_psd.h
 /// The paper's road displacement PSD, Eq. (31):
 ///   S_g(Ω) = S_g(Ω0) (Ω/Ω0)^(−n1) for Ω <= Ω0,   S_g(Ω0) (Ω/Ω0)^(−n2) for Ω >= Ω0.
-/// Units (NOTES.md item 2): Ω, Ω0 spatial angular frequency in rad/m; S_g in m³ (m² per rad/m).
+/// Units (../shared/paper/NOTES.md item 2): Ω, Ω0 spatial angular frequency in rad/m; S_g in m³ (m² per rad/m).
 
 #include <string>
 

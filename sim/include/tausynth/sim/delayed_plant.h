@@ -15,7 +15,7 @@ namespace tausynth::sim {
 /// Dynamics of a linear plant with an input delay. n states, p disturbances, m inputs.
 struct DelayedPlant {
   Eigen::MatrixXd A;   ///< n x n
-  Eigen::MatrixXd B1;  ///< n x p, disturbance input (road velocity for the quarter car, NOTES item 7)
+  Eigen::MatrixXd B1;  ///< n x p, disturbance input (road velocity for the quarter car, ../shared/paper/NOTES.md item 7)
   Eigen::MatrixXd B2;  ///< n x m, delayed control input
 
   int n() const { return static_cast<int>(A.rows()); }

@@ -1,6 +1,6 @@
 #pragma once
 /// \file exact_rms.h
-/// The exact expectation of Eqs. (33)–(35) for the harmonic road of Eq. (32) (NOTES.md item 6).
+/// The exact expectation of Eqs. (33)–(35) for the harmonic road of Eq. (32) (../shared/paper/NOTES.md item 6).
 ///
 /// The road velocity is w(t) = Σ_n s_n n ω0 cos(n ω0 t + φ_n). In the periodic steady state the
 /// output is y(t) = Σ_n s_n n ω0 |H_y(j n ω0)| cos(n ω0 t + φ_n + arg H_y), and over whole periods

@@ -10,7 +10,7 @@
 ///
 /// Like the paper, every (S_g(Ω0), τ, open/closed) combination draws its own roads, so the
 /// open-loop column scatters between τ although the passive system does not depend on τ
-/// (NOTES.md item 3). The RMS scales exactly with sqrt(S_g(Ω0)).
+/// (../shared/paper/NOTES.md item 3). The RMS scales exactly with sqrt(S_g(Ω0)).
 
 #include <cstdint>
 #include <functional>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file quarter_car.h
-/// The quarter-car physics (Eqs. 1-3, with the m_u correction of NOTES.md item 1).
+/// The quarter-car physics (Eqs. 1-3, with the m_u correction of ../shared/paper/NOTES.md item 1).
 /// States x = [z_s − z_u, z_u − z_r, ż_s, ż_u] (Eq. 2), disturbance w = ż_r (road velocity),
 /// input u = actuator force in N, acting between the masses.
 
@@ -22,7 +22,7 @@ struct QuarterCarParams {
   bool IsValid(std::string* why) const;
 };
 
-/// A, B1, B2 of Eq. (3) with row 4 over m_u (NOTES.md item 1).
+/// A, B1, B2 of Eq. (3) with row 4 over m_u (../shared/paper/NOTES.md item 1).
 DelayedPlant QuarterCarPlant(const QuarterCarParams& p);
 
 /// The physical outputs, in this order: accel (ẋ3, m/s²), susp_defl (x1, m), tyre_defl (x2, m),
