@@ -19,7 +19,8 @@ endfunction()
 # sim tests link sim (and roads) only: the validator is tested without the synthesizer.
 tausynth_add_tests(roads tausynth::roads)
 tausynth_add_tests(sim tausynth::sim)
-tausynth_add_tests(synth tausynth::synth)
+# synth tests take the published gains from sim (sim::PaperControllerI); the library does not.
+tausynth_add_tests(synth tausynth::synth tausynth::sim)
 tausynth_add_tests(cli tausynth_cli_core)
 
 if(TAUSYNTH_BUILD_BENCHMARKS)

@@ -99,7 +99,7 @@ int RunReproduce(const ReproduceOptions& o) {
   struct stat st;
   if (::stat(o.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) throw UsageError("--out: cannot create folder " + o.out_dir);
   Reporter rep(o.out_dir, o.common.quiet);
-  const Eigen::MatrixXd K1 = Gain({-3292, -6361, -10125, -20});
+  const Eigen::MatrixXd K1 = sim::PaperControllerI();
   const Eigen::MatrixXd K2 = Gain({-89220, -1447, -36650, 1491});
   const Eigen::MatrixXd K0 = Eigen::MatrixXd::Zero(1, 4);
   const auto& g = config.plant.dynamics;

@@ -64,4 +64,16 @@ PlantOutputs QuarterCarPerformance(const QuarterCarParams& p, double alpha, doub
   return z;
 }
 
+Eigen::MatrixXd PaperControllerI() {
+  Eigen::MatrixXd K(1, 4);
+  K << -3292, -6361, -10125, -20;  // Section 5, Controller I
+  return K;
+}
+
+Eigen::MatrixXd PaperControllerII() {
+  Eigen::MatrixXd K(1, 4);
+  K << -89220, -1447, -36650, 1491;  // Section 5, Controller II
+  return K;
+}
+
 }  // namespace tausynth::sim

@@ -17,11 +17,7 @@ namespace {
 
 using namespace tausynth;
 
-Eigen::MatrixXd ControllerI() {
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;
-  return K;
-}
+Eigen::MatrixXd ControllerI() { return sim::PaperControllerI(); }
 
 // Arg: threads.
 void BM_FiniteHorizonAll24Cells(benchmark::State& state) {

@@ -12,11 +12,7 @@ namespace {
 
 using namespace tausynth::sim;
 
-Eigen::MatrixXd ControllerI() {
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;
-  return K;
-}
+Eigen::MatrixXd ControllerI() { return PaperControllerI(); }
 
 void BM_DelayMarginSweep(benchmark::State& state) {
   const DelayedPlant g = QuarterCarPlant(QuarterCarParams());

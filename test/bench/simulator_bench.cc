@@ -18,11 +18,7 @@ namespace {
 
 using namespace tausynth;
 
-Eigen::MatrixXd ControllerI() {
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;
-  return K;
-}
+Eigen::MatrixXd ControllerI() { return sim::PaperControllerI(); }
 
 // Arg: delay in µs. 0 = no delay; 500 = τ < dt (iterated steps); 20000 and 23456 = the fast loop.
 void BM_SimulatorThroughput(benchmark::State& state) {

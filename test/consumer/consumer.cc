@@ -10,8 +10,7 @@
 int main() {
   const auto plant = tausynth::sim::QuarterCarPlant({});
   const auto z = tausynth::sim::QuarterCarPerformance({}, 21.0, 42.0);
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;
+  const Eigen::MatrixXd K = tausynth::sim::PaperControllerI();
   const auto H = tausynth::sim::ClosedLoopResponse(plant, z, K, 0.0, 10.0);
   tausynth::roads::TwoSlopePsd psd;
   tausynth::synth::BracketSearchOptions opt;

@@ -88,7 +88,7 @@ TEST(CharacteristicRoots, ScalarRealRootMatchesScalarNewton) {
 TEST(CharacteristicRoots, ZeroDelayGivesTheEigenvaluesOfTheClosedLoop) {
   const DelayedPlant g = QuarterCarPlant(QuarterCarParams());
   Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;
+  K = PaperControllerI();
   const CharacteristicRootsResult r = RightmostRoots(g, K, 0.0);
   ASSERT_EQ(r.roots.size(), 4u);
   const Eigen::VectorXcd mu = (g.A + g.B2 * K).eigenvalues();
@@ -105,7 +105,7 @@ TEST(CharacteristicRoots, IndependentOfTheCollocationDegreeAndSatisfyTheEquation
   // agree after polishing, and each has a tiny residual on the true characteristic equation.
   const DelayedPlant g = QuarterCarPlant(QuarterCarParams());
   Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;
+  K = PaperControllerI();
   for (double tau : {0.02, 0.12}) {
     std::vector<CharacteristicRootsResult> rs;
     for (int N : {32, 64, 96}) {

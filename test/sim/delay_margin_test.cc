@@ -249,8 +249,8 @@ TEST(DelayMargin, MultiInputAgreesWithKroneckerAndRightmostRoots) {
   EXPECT_GE(checked, 1);
 }
 
-const Eigen::MatrixXd kKI = Row({-3292, -6361, -10125, -20});
-const Eigen::MatrixXd kKII = Row({-89220, -1447, -36650, 1491});
+const Eigen::MatrixXd kKI = PaperControllerI();
+const Eigen::MatrixXd kKII = PaperControllerII();
 
 TEST(DelayMargin, QuarterCarControllerIKeepsStabilityToAboutThePapersDelay) {
   const DelayedPlant g = QuarterCarPlant(QuarterCarParams());

@@ -22,8 +22,8 @@ Eigen::MatrixXd Row(std::initializer_list<double> v) {
   return K;
 }
 
-const Eigen::MatrixXd kKI = Row({-3292, -6361, -10125, -20});
-const Eigen::MatrixXd kKII = Row({-89220, -1447, -36650, 1491});
+const Eigen::MatrixXd kKI = PaperControllerI();
+const Eigen::MatrixXd kKII = PaperControllerII();
 
 // Brute force: σ_max on a very fine log grid (independent of the refinement logic).
 double BruteForce(const DelayedPlant& g, const PlantOutputs& z, const Eigen::MatrixXd& K, double tau, double lo,

@@ -27,8 +27,8 @@ Eigen::MatrixXd Row(std::initializer_list<double> v) {
   return K;
 }
 
-const Eigen::MatrixXd kKI = Row({-3292, -6361, -10125, -20});
-const Eigen::MatrixXd kKII = Row({-89220, -1447, -36650, 1491});
+const Eigen::MatrixXd kKI = PaperControllerI();
+const Eigen::MatrixXd kKII = PaperControllerII();
 
 // A road-velocity pulse: one period of a (1 − cos) bump of height 5 cm over 0.2 s, differentiated.
 Disturbance Pulse() {

@@ -2,6 +2,7 @@
 // The quarter-car generalised plant of Eqs. (3) and (5), built in the tests (synth does not
 // depend on sim): row 4 of A over m_u (the paper's first display), α, β the weights of Eq. (5).
 
+#include "tausynth/sim/quarter_car.h"
 #include "tausynth/synth/plant.h"
 
 namespace tausynth::synth::testing {
@@ -28,10 +29,6 @@ inline Plant QuarterCarPlant(double alpha = 21.0, double beta = 42.0) {
 }
 
 /// The published Controller I gain (N/m, N·s/m).
-inline Eigen::MatrixXd ControllerI() {
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;
-  return K;
-}
+inline Eigen::MatrixXd ControllerI() { return sim::PaperControllerI(); }
 
 }  // namespace tausynth::synth::testing

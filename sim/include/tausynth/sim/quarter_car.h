@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include <Eigen/Dense>
+
 #include "tausynth/sim/delayed_plant.h"
 
 namespace tausynth::sim {
@@ -31,5 +33,12 @@ PlantOutputs QuarterCarOutputs(const QuarterCarParams& p);
 
 /// The H∞ performance output of Eq. (5): z = [ẋ3; α x1; β x2] = C1 x + D12 u(t − τ).
 PlantOutputs QuarterCarPerformance(const QuarterCarParams& p, double alpha, double beta);
+
+/// The paper's published gains (Section 5), 1 x 4 on the states of Eq. (2), in N/m, N/m, N s/m,
+/// N s/m. Controller I (Theorem 1, γ = 11 at τ̄ = 26 ms):
+/// K = 10⁴ × [−0.3292 −0.6361 −1.0125 −0.0020].
+Eigen::MatrixXd PaperControllerI();
+/// Controller II (the bounded real lemma, the delay ignored): K = 10⁴ × [−8.9220 −0.1447 −3.6650 0.1491].
+Eigen::MatrixXd PaperControllerII();
 
 }  // namespace tausynth::sim
