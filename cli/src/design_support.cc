@@ -9,6 +9,7 @@
 
 #include "errors.h"
 #include "output.h"
+#include "tausynth/sim/quarter_car.h"
 
 namespace tausynth::cli {
 
@@ -45,10 +46,7 @@ synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& 
     throw UsageError("--solver: expected barrier or ipopt, got '" + f.solver + "'");
   }
   if (f.paper_seeds && config.plant.type == "quarter_car") {
-    Eigen::MatrixXd k1(1, 4), k2(1, 4);
-    k1 << -3292, -6361, -10125, -20;    // Controller I (Section 5)
-    k2 << -89220, -1447, -36650, 1491;  // Controller II
-    o.seed_gains = {k1, k2};
+    o.seed_gains = {sim::PaperControllerI(), sim::PaperControllerII()};  // Section 5
   }
   if (config.gain && config.gain->rows() == config.plant.dynamics.m()) o.seed_gains.push_back(*config.gain);
   return o;
@@ -114,15 +112,16 @@ nlohmann::json DesignToJson(const synth::DesignResult& r) {
 }
 
 bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohmann::json* j,
-                      GainValidation* out) {
+                      sim::GainValidation* out) {
   if (r.K.size() == 0 || !r.K.allFinite()) {
     (*j)["validation"] = nullptr;
     return true;
   }
   const double tau_bar = std::isfinite(r.tau_bar_s) ? r.tau_bar_s : 0.0;
   const double gamma = std::isfinite(r.gamma) ? r.gamma : INFINITY;
-  const GainValidation v = ValidateGain(config.plant, r.K, tau_bar, gamma);
-  (*j)["validation"] = v.ToJson();
+  const PlantConfig& p = config.plant;
+  const sim::GainValidation v = sim::ValidateGain(p.dynamics, p.performance, p.physical, r.K, tau_bar, gamma);
+  (*j)["validation"] = ValidationToJson(v);
   if (out) *out = v;
   const bool consistent = !r.certified || v.passed();
   (*j)["validation"]["agrees_with_certificate"] = consistent;

@@ -2,7 +2,7 @@
 // values beside ours (summary.md), and more than the paper: the certified largest tau_bar and
 // smallest gamma of Theorem 1, the fixed-gain bracket of the published gain, and the frontier.
 //
-//   tables_exact.json, tables_montecarlo.json   Tables 1-3 (closed and open loop) vs print
+//   tables_exact.json, tables_monte_carlo.json   Tables 1-3 (closed and open loop) vs print
 //   analyze_controller_{I,II}.json              exact delay margins (Section 5.1-5.2 observations)
 //   bump_tau{0,24}ms_<case>.csv                 Figs. 2-7 (open loop, Controller I, II, re-design)
 //   rms_ratio_vs_tau.csv                        Figs. 8-12 (exact RMS ratios vs tau, Controller I)
@@ -39,13 +39,6 @@ struct ReproduceOptions {
   bool skip_search = false;
   int frontier_points = 20;
 };
-
-Eigen::MatrixXd Gain(std::initializer_list<double> k) {
-  Eigen::MatrixXd K(1, static_cast<int>(k.size()));
-  int i = 0;
-  for (double v : k) K(0, i++) = v;
-  return K;
-}
 
 class Reporter {
  public:
@@ -99,8 +92,8 @@ int RunReproduce(const ReproduceOptions& o) {
   struct stat st;
   if (::stat(o.out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) throw UsageError("--out: cannot create folder " + o.out_dir);
   Reporter rep(o.out_dir, o.common.quiet);
-  const Eigen::MatrixXd K1 = Gain({-3292, -6361, -10125, -20});
-  const Eigen::MatrixXd K2 = Gain({-89220, -1447, -36650, 1491});
+  const Eigen::MatrixXd K1 = sim::PaperControllerI();
+  const Eigen::MatrixXd K2 = sim::PaperControllerII();
   const Eigen::MatrixXd K0 = Eigen::MatrixXd::Zero(1, 4);
   const auto& g = config.plant.dynamics;
   int failures = 0;
@@ -134,7 +127,7 @@ int RunReproduce(const ReproduceOptions& o) {
   // 2. Tables 1-3.
   md << "\n## Tables 1-3 (RMS; accel m/s^2, deflections cm)\n\n";
   const double period_s = config.road.segment_length_m / config.road.speed_m_s;  // l / v0
-  for (const char* method : {"exact", "exact_finite", "montecarlo"}) {
+  for (const char* method : {"exact", "exact_finite", "monte_carlo"}) {
     rep.Step(std::string("Tables 1-3, ") + method);
     TablesRequest req;
     req.method = method;

@@ -38,7 +38,7 @@ int RunTables(const TablesOptions& o) {
   req.seed = o.seed >= 0 ? static_cast<uint64_t>(o.seed) : config.simulation.seed;
   req.printed_path = o.printed.empty() ? DataDir() + "/paper/tables.csv" : o.printed;
   req.quiet = o.common.quiet;
-  nlohmann::json j = Envelope("tables", config, o.method == "montecarlo" ? std::vector<uint64_t>{req.seed} : std::vector<uint64_t>{});
+  nlohmann::json j = Envelope("tables", config, o.method == "monte_carlo" ? std::vector<uint64_t>{req.seed} : std::vector<uint64_t>{});
   j.update(ComputeTablesJson(config, K, req));
   int code = kExitOk;
   if (o.tolerance >= 0) {
@@ -64,13 +64,13 @@ void AddTablesCommand(CLI::App& app, CommandRunner* run) {
       "differs from print by more. The steady state (exact) lies up to 0.015 above three printed\n"
       "cells; the exact expectation over T = l/v0 = 5 s (the paper's definition under Eq. 35) is\n"
       "within 0.005 of every printed closed-loop cell: --method exact_finite --horizon 5.\n"
-      "Example: tausynth tables -c data/quarter_car.toml --method montecarlo --json");
+      "Example: tausynth tables -c data/quarter_car.toml --method monte_carlo --json");
   AddCommonOptions(sub, &o->common, false);
   sub->add_option("--gain", o->gain, "gain K, rows separated by ';' (default: [gain] K)");
   sub->add_option("--gain-file", o->gain_file, "read K from a design JSON file");
   sub->add_option("--method", o->method,
                   "exact (steady state at the harmonics of Eq. 32), exact_finite (the exact expectation over a\n"
-                  "finite T from rest, --horizon), or montecarlo (default exact)");
+                  "finite T from rest, --horizon), or monte_carlo (default exact)");
   sub->add_option("--horizon", o->horizon_s,
                   "T for exact_finite, s (default [road] T = 100 s; the printed tables match T = l/v0 = 5 s)");
   sub->add_option("--runs", o->runs, "Monte Carlo draws per cell (default: [simulation] runs = 100)");

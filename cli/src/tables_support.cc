@@ -14,8 +14,8 @@ nlohmann::json ComputeTablesJson(const Config& config, const Eigen::MatrixXd& K,
   sim::PaperTablesOptions po;
   if (req.method == "exact") po.method = sim::TableMethod::kExact;
   else if (req.method == "exact_finite") po.method = sim::TableMethod::kExactFiniteHorizon;
-  else if (req.method == "montecarlo") po.method = sim::TableMethod::kMonteCarlo;
-  else throw UsageError("--method: expected exact, exact_finite or montecarlo, got '" + req.method + "'");
+  else if (req.method == "monte_carlo") po.method = sim::TableMethod::kMonteCarlo;
+  else throw UsageError("--method: expected exact, exact_finite or monte_carlo, got '" + req.method + "'");
   if (req.horizon_s < 0 || !std::isfinite(req.horizon_s)) throw UsageError("--horizon: must be >= 0 s");
   po.horizon_s = req.horizon_s;
   po.road = HarmonicRoadFromConfig(config.road);

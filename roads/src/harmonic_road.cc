@@ -3,7 +3,6 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <mutex>
 #include <ostream>
@@ -14,10 +13,12 @@
 
 #include <fftw3.h>
 
+#include "tausynth/roads/atomic_file.h"
+#include "tausynth/roads/enum_string.h"
+#include "tausynth/roads/pi.h"
+
 namespace tausynth::roads {
 namespace {
-
-constexpr double kTwoPi = 6.283185307179586476925286766559;
 
 // FFTW's planner is not thread-safe (fftw_execute is). Monte Carlo samples roads from several
 // threads, so planning and destruction are serialised.
@@ -44,11 +45,10 @@ std::string ToString(SamplerMethod m) {
 }
 
 SamplerMethod SamplerMethodFromString(const std::string& s) {
-  if (s == "auto") return SamplerMethod::kAuto;
-  if (s == "fft") return SamplerMethod::kFft;
-  if (s == "phasor") return SamplerMethod::kPhasor;
-  if (s == "direct") return SamplerMethod::kDirect;
-  throw std::invalid_argument("SamplerMethod: unknown name '" + s + "'");
+  return EnumFromString(s,
+                        {SamplerMethod::kAuto, SamplerMethod::kFft, SamplerMethod::kPhasor,
+                         SamplerMethod::kDirect},
+                        ToString, "SamplerMethod");
 }
 
 double HarmonicRoadParams::base_omega_rad_s() const { return kTwoPi / length_m * v0_m_per_s; }
@@ -117,7 +117,7 @@ void HarmonicRoad::Coefficients(RoadQuantity q, Eigen::VectorXd* a, Eigen::Vecto
   if (q == RoadQuantity::kElevation) {
     // s sin(θ) = s cos(θ − π/2)
     *a = amplitudes_m_;
-    *psi = phases_rad_.array() - 0.5 * M_PI;
+    *psi = phases_rad_.array() - 0.5 * kPi;
   } else {
     // d/dt s sin(nω0 t + φ) = s nω0 cos(nω0 t + φ)
     *a = amplitudes_m_.cwiseProduct(omegas_rad_s_);
@@ -288,18 +288,9 @@ void HarmonicRoad::WriteCsv(std::ostream& os, double duration_s, double dt_s) co
 }
 
 void HarmonicRoad::WriteCsv(const std::string& path, double duration_s, double dt_s) const {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw std::runtime_error("WriteCsv: cannot open '" + tmp + "' for writing");
-    WriteCsv(f, duration_s, dt_s);
-    f.flush();
-    if (!f) throw std::runtime_error("WriteCsv: write to '" + tmp + "' failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("WriteCsv: cannot rename '" + tmp + "' to '" + path + "'");
-  }
+  std::ostringstream os;
+  WriteCsv(os, duration_s, dt_s);
+  WriteFileAtomic(path, os.str());
 }
 
 }  // namespace tausynth::roads

@@ -1,7 +1,5 @@
 #include "tausynth/roads/road_profile_io.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -13,6 +11,9 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+
+#include "tausynth/roads/atomic_file.h"
+#include "tausynth/roads/enum_string.h"
 
 namespace tausynth::roads {
 namespace {
@@ -91,10 +92,9 @@ std::string ToString(ProfileColumns c) {
   return "?";
 }
 ProfileColumns ProfileColumnsFromString(const std::string& s) {
-  if (s == "auto") return ProfileColumns::kAuto;
-  if (s == "distance") return ProfileColumns::kDistance;
-  if (s == "time") return ProfileColumns::kTime;
-  throw std::invalid_argument("unknown profile columns '" + s + "' (expected auto, distance or time)");
+  return EnumFromString(s,
+                        {ProfileColumns::kAuto, ProfileColumns::kDistance, ProfileColumns::kTime},
+                        ToString, "ProfileColumns");
 }
 
 bool ProfileCsvOptions::IsValid(std::string* why) const {
@@ -248,22 +248,9 @@ void WriteProfileCsv(std::ostream& out, const RoadProfile& p) {
 void WriteProfileCsv(const std::string& path, const RoadProfile& p) {
   std::string why;
   if (!p.IsValid(&why)) throw std::invalid_argument("WriteProfileCsv: profile: " + why);
-  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::out | std::ios::trunc);
-    if (!out) throw std::runtime_error(tmp + ": cannot open for writing: " + std::strerror(errno));
-    WriteProfileCsv(out, p);
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error(tmp + ": write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string err = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the temporary file into place: " + err);
-  }
+  std::ostringstream out;
+  WriteProfileCsv(out, p);
+  WriteFileAtomic(path, out.str());
 }
 
 }  // namespace tausynth::roads

@@ -7,12 +7,11 @@
 #include <stdexcept>
 
 #include "fftw_lock.h"
+#include "tausynth/roads/enum_string.h"
+#include "tausynth/roads/pi.h"
 
 namespace tausynth::roads {
 namespace {
-constexpr double kPi = 3.141592653589793;
-constexpr double kTwoPi = 6.283185307179586;
-
 bool Fail(std::string* why, const std::string& m) {
   if (why) *why = m;
   return false;
@@ -48,10 +47,7 @@ std::string ToString(Detrend d) {
   return "?";
 }
 Detrend DetrendFromString(const std::string& s) {
-  if (s == "none") return Detrend::kNone;
-  if (s == "mean") return Detrend::kMean;
-  if (s == "linear") return Detrend::kLinear;
-  throw std::invalid_argument("unknown detrend '" + s + "' (expected none, mean or linear)");
+  return EnumFromString(s, {Detrend::kNone, Detrend::kMean, Detrend::kLinear}, ToString, "Detrend");
 }
 std::string ToString(WelchWindow w) {
   switch (w) {
@@ -61,9 +57,7 @@ std::string ToString(WelchWindow w) {
   return "?";
 }
 WelchWindow WelchWindowFromString(const std::string& s) {
-  if (s == "hann") return WelchWindow::kHann;
-  if (s == "rectangular") return WelchWindow::kRectangular;
-  throw std::invalid_argument("unknown window '" + s + "' (expected hann or rectangular)");
+  return EnumFromString(s, {WelchWindow::kHann, WelchWindow::kRectangular}, ToString, "WelchWindow");
 }
 
 bool WelchOptions::IsValid(std::string* why) const {

@@ -9,11 +9,14 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "tausynth/roads/enum_string.h"
+#include "tausynth/roads/pi.h"
+
 namespace tausynth::sim {
 namespace {
 
 using Cd = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
+using roads::kPi;
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -61,10 +64,11 @@ std::string ToString(CharacteristicRootsTermination t) {
 }
 
 CharacteristicRootsTermination CharacteristicRootsTerminationFromString(const std::string& s) {
-  for (auto t : {CharacteristicRootsTermination::kNotRun, CharacteristicRootsTermination::kSuccess,
-                 CharacteristicRootsTermination::kNotPolished})
-    if (ToString(t) == s) return t;
-  throw std::invalid_argument("CharacteristicRootsTermination: unknown name '" + s + "'");
+  return roads::EnumFromString(s,
+                               {CharacteristicRootsTermination::kNotRun,
+                                CharacteristicRootsTermination::kSuccess,
+                                CharacteristicRootsTermination::kNotPolished},
+                               ToString, "CharacteristicRootsTermination");
 }
 
 bool CharacteristicRootsOptions::IsValid(std::string* why) const {

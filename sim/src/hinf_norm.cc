@@ -9,13 +9,15 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "tausynth/roads/enum_string.h"
+#include "tausynth/roads/pi.h"
 #include "tausynth/sim/closed_loop_response.h"
 
 namespace tausynth::sim {
 namespace {
 
 using Cd = std::complex<double>;
-constexpr double kPi = 3.14159265358979323846;
+using roads::kPi;
 
 double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -89,10 +91,11 @@ std::string ToString(HinfNormTermination t) {
 }
 
 HinfNormTermination HinfNormTerminationFromString(const std::string& s) {
-  for (auto t : {HinfNormTermination::kNotRun, HinfNormTermination::kSuccess, HinfNormTermination::kUnstable,
-                 HinfNormTermination::kStabilityUnknown, HinfNormTermination::kNotConverged})
-    if (ToString(t) == s) return t;
-  throw std::invalid_argument("HinfNormTermination: unknown name '" + s + "'");
+  return roads::EnumFromString(s,
+                               {HinfNormTermination::kNotRun, HinfNormTermination::kSuccess,
+                                HinfNormTermination::kUnstable, HinfNormTermination::kStabilityUnknown,
+                                HinfNormTermination::kNotConverged},
+                               ToString, "HinfNormTermination");
 }
 
 bool HinfNormOptions::IsValid(std::string* why) const {

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "tausynth/roads/enum_string.h"
+
 namespace tausynth::sim {
 
 std::uint64_t DrawSeed(std::uint64_t base, std::uint64_t i) {
@@ -50,10 +52,10 @@ std::string ToString(MonteCarloTermination t) {
 }
 
 MonteCarloTermination MonteCarloTerminationFromString(const std::string& s) {
-  if (s == "not_run") return MonteCarloTermination::kNotRun;
-  if (s == "completed") return MonteCarloTermination::kCompleted;
-  if (s == "some_diverged") return MonteCarloTermination::kSomeDiverged;
-  throw std::invalid_argument("MonteCarloTermination: unknown name '" + s + "'");
+  return roads::EnumFromString(s,
+                               {MonteCarloTermination::kNotRun, MonteCarloTermination::kCompleted,
+                                MonteCarloTermination::kSomeDiverged},
+                               ToString, "MonteCarloTermination");
 }
 
 std::string MonteCarloSummary::BriefReport() const {
@@ -115,7 +117,7 @@ MonteCarloSummary RunMonteCarlo(const DelayedPlant& plant, const PlantOutputs& o
         Eigen::MatrixXd W;
         bool periodic;
         if (r.PeriodInSteps(h, &M)) {
-          // One exact period by FFT; the simulator wraps around it (NOTES.md item 6).
+          // One exact period by FFT; the simulator wraps around it (../shared/paper/NOTES.md item 6).
           W = Eigen::MatrixXd::Zero(p, M);
           W.row(options.disturbance_index) = r.SamplePeriod(roads::RoadQuantity::kVelocity, M).transpose();
           periodic = true;

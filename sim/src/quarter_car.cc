@@ -21,7 +21,7 @@ DelayedPlant QuarterCarPlant(const QuarterCarParams& p) {
                ct = p.ct_Ns_per_m;
   DelayedPlant g;
   g.A.resize(4, 4);
-  // Eq. (3), first display; row 4 divides by m_u (NOTES.md item 1, from Newton's law, Eq. 1).
+  // Eq. (3), first display; row 4 divides by m_u (../shared/paper/NOTES.md item 1, from Newton's law, Eq. 1).
   g.A << 0, 0, 1, -1,
          0, 0, 0, 1,
          -ks / ms, 0, -cs / ms, cs / ms,
@@ -62,6 +62,18 @@ PlantOutputs QuarterCarPerformance(const QuarterCarParams& p, double alpha, doub
   z.names = {"accel", "alpha_susp_defl", "beta_tyre_defl"};
   z.units = {"m/s^2", "m", "m"};
   return z;
+}
+
+Eigen::MatrixXd PaperControllerI() {
+  Eigen::MatrixXd K(1, 4);
+  K << -3292, -6361, -10125, -20;  // Section 5, Controller I
+  return K;
+}
+
+Eigen::MatrixXd PaperControllerII() {
+  Eigen::MatrixXd K(1, 4);
+  K << -89220, -1447, -36650, 1491;  // Section 5, Controller II
+  return K;
 }
 
 }  // namespace tausynth::sim

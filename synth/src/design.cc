@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "enum_names.h"
+#include "tausynth/roads/enum_string.h"
 #include "solve_condition.h"
 
 namespace tausynth::synth {
@@ -42,7 +42,7 @@ std::string ToString(Method m) {
 }
 
 Method MethodFromString(const std::string& s) {
-  return EnumFromString(s, {Method::kTheorem1, Method::kBrl, Method::kFixedGain}, "method");
+  return roads::EnumFromString(s, {Method::kTheorem1, Method::kBrl, Method::kFixedGain}, ToString, "method");
 }
 
 bool DesignOptions::IsValid(std::string* why) const {

@@ -4,7 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "enum_names.h"
+#include "tausynth/roads/enum_string.h"
 
 namespace tausynth::synth {
 
@@ -20,10 +20,8 @@ std::string ToString(VariableKind k) {
 }
 
 VariableKind VariableKindFromString(const std::string& s) {
-  return EnumFromString(s,
-                        {VariableKind::kPositiveDefinite, VariableKind::kSymmetric, VariableKind::kFull,
-                         VariableKind::kLowerTriangular, VariableKind::kScalar},
-                        "VariableKind");
+  return roads::EnumFromString(s, {VariableKind::kPositiveDefinite, VariableKind::kSymmetric, VariableKind::kFull,
+                         VariableKind::kLowerTriangular, VariableKind::kScalar}, ToString, "VariableKind");
 }
 
 VariableSet::VariableSet(double cholesky_delta) : delta_(cholesky_delta) {

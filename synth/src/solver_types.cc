@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "enum_names.h"
+#include "tausynth/roads/enum_string.h"
 
 namespace tausynth::synth {
 
@@ -26,13 +26,10 @@ std::string ToString(NlpTermination t) {
 }
 
 NlpTermination NlpTerminationFromString(const std::string& s) {
-  return EnumFromString(
-      s,
-      {NlpTermination::kNotRun, NlpTermination::kConverged, NlpTermination::kAcceptable,
+  return roads::EnumFromString(s, {NlpTermination::kNotRun, NlpTermination::kConverged, NlpTermination::kAcceptable,
        NlpTermination::kIterationLimit, NlpTermination::kTimeLimit, NlpTermination::kLocallyInfeasible,
        NlpTermination::kDiverging, NlpTermination::kNumericalFailure, NlpTermination::kCallbackError,
-       NlpTermination::kUserStop, NlpTermination::kInvalidProblem, NlpTermination::kInternalError},
-      "NlpTermination");
+       NlpTermination::kUserStop, NlpTermination::kInvalidProblem, NlpTermination::kInternalError}, ToString, "NlpTermination");
 }
 
 std::string ToString(Backend b) {
@@ -45,7 +42,7 @@ std::string ToString(Backend b) {
 }
 
 Backend BackendFromString(const std::string& s) {
-  return EnumFromString(s, {Backend::kBarrier, Backend::kIpopt, Backend::kAlternation}, "backend");
+  return roads::EnumFromString(s, {Backend::kBarrier, Backend::kIpopt, Backend::kAlternation}, ToString, "backend");
 }
 
 std::string ToString(IpoptSolverReturn r) {
@@ -73,13 +70,10 @@ std::string ToString(IpoptSolverReturn r) {
 
 IpoptSolverReturn IpoptSolverReturnFromString(const std::string& s) {
   using R = IpoptSolverReturn;
-  return EnumFromString(
-      s,
-      {R::kSuccess, R::kMaxiterExceeded, R::kCputimeExceeded, R::kStopAtTinyStep, R::kStopAtAcceptablePoint,
+  return roads::EnumFromString(s, {R::kSuccess, R::kMaxiterExceeded, R::kCputimeExceeded, R::kStopAtTinyStep, R::kStopAtAcceptablePoint,
        R::kLocalInfeasibility, R::kUserRequestedStop, R::kFeasiblePointFound, R::kDivergingIterates,
        R::kRestorationFailure, R::kErrorInStepComputation, R::kInvalidNumberDetected,
-       R::kTooFewDegreesOfFreedom, R::kInvalidOption, R::kOutOfMemory, R::kInternalError, R::kUnassigned},
-      "IpoptSolverReturn");
+       R::kTooFewDegreesOfFreedom, R::kInvalidOption, R::kOutOfMemory, R::kInternalError, R::kUnassigned}, ToString, "IpoptSolverReturn");
 }
 
 bool BackendSummary::IsUsable() const {

@@ -11,8 +11,7 @@
 int main() {
   const auto plant = tausynth::sim::QuarterCarPlant({});
   const auto z = tausynth::sim::QuarterCarPerformance({}, 21.0, 42.0);
-  Eigen::MatrixXd K(1, 4);
-  K << -3292, -6361, -10125, -20;
+  const Eigen::MatrixXd K = tausynth::sim::PaperControllerI();
   const auto H = tausynth::sim::ClosedLoopResponse(plant, z, K, 0.0, 10.0);
   tausynth::roads::TwoSlopePsd psd;
   bool ok = H.allFinite() && std::abs(psd(psd.Omega0_rad_per_m) - psd.Sg0_m3) < 1e-18;

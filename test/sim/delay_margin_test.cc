@@ -10,13 +10,14 @@
 #include <gtest/gtest.h>
 
 #include "../common/loop_gain_delay_margin.h"
+#include "tausynth/roads/pi.h"
 #include "tausynth/sim/characteristic_roots.h"
 #include "tausynth/sim/quarter_car.h"
 
 namespace tausynth::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using roads::kPi;
 
 DelayedPlant Plant(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B2) {
   DelayedPlant g;
@@ -292,8 +293,8 @@ TEST(DelayMargin, SingleInputRandomPlantAgreesWithTheLoopGainScan) {
   EXPECT_EQ(checked, 1);
 }
 
-const Eigen::MatrixXd kKI = Row({-3292, -6361, -10125, -20});
-const Eigen::MatrixXd kKII = Row({-89220, -1447, -36650, 1491});
+const Eigen::MatrixXd kKI = PaperControllerI();
+const Eigen::MatrixXd kKII = PaperControllerII();
 
 TEST(DelayMargin, QuarterCarControllerIKeepsStabilityToAboutThePapersDelay) {
   const DelayedPlant g = QuarterCarPlant(QuarterCarParams());

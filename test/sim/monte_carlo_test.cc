@@ -81,7 +81,7 @@ TEST(MonteCarlo, AgreesWithExactExpectationWithinOnePercent) {
     const ExactRmsResult e = ExactSteadyStateRms(qc.g, qc.o, ControllerI(), tau, rp);
     for (int i = 0; i < 3; ++i) {
       EXPECT_NEAR(s.rms(i), e.rms(i), 0.01 * e.rms(i)) << qc.o.names[i] << ", tau = " << tau;
-      // Only the start-up transient differs between draws (NOTES.md item 6): tiny spread.
+      // Only the start-up transient differs between draws (../shared/paper/NOTES.md item 6): tiny spread.
       EXPECT_LT(s.rms_std(i), 0.01 * s.rms(i));
       EXPECT_LE(s.rms_min(i), s.rms(i));
       EXPECT_GE(s.rms_max(i), s.rms_mean(i));
@@ -111,8 +111,7 @@ TEST(MonteCarlo, NonDividingStepUsesFullLengthSamples) {
 TEST(MonteCarlo, UnstableLoopIsAStatus) {
   // Controller II (Section 5.1) is unstable at τ = 40 ms.
   QuarterCar qc;
-  Eigen::MatrixXd K2(1, 4);
-  K2 << -89220, -1447, -36650, 1491;
+  const Eigen::MatrixXd K2 = PaperControllerII();
   MonteCarloOptions mc;
   mc.runs = 3;
   mc.duration_s = 30.0;

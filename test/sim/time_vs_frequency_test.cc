@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tausynth/roads/pi.h"
 #include "tausynth/sim/characteristic_roots.h"
 #include "tausynth/sim/closed_loop_response.h"
 #include "tausynth/sim/delay_margin.h"
@@ -17,7 +18,7 @@
 namespace tausynth::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using roads::kPi;
 
 Eigen::MatrixXd Row(std::initializer_list<double> v) {
   Eigen::MatrixXd K(1, static_cast<int>(v.size()));
@@ -26,8 +27,8 @@ Eigen::MatrixXd Row(std::initializer_list<double> v) {
   return K;
 }
 
-const Eigen::MatrixXd kKI = Row({-3292, -6361, -10125, -20});
-const Eigen::MatrixXd kKII = Row({-89220, -1447, -36650, 1491});
+const Eigen::MatrixXd kKI = PaperControllerI();
+const Eigen::MatrixXd kKII = PaperControllerII();
 
 // A road-velocity pulse: one period of a (1 − cos) bump of height 5 cm over 0.2 s, differentiated.
 Disturbance Pulse() {
