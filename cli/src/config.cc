@@ -77,7 +77,6 @@ void LoadMatrices(const TomlReader& plant, const TomlReader& weights, PlantConfi
   } else {
     g.B1 = Eigen::MatrixXd::Zero(n, 1);  // pure stability: no disturbance
   }
-  const int p = static_cast<int>(g.B1.cols());
   Eigen::MatrixXd C1, D12;
   if (plant.Has("C1")) {
     C1 = plant.Matrix("C1");
@@ -96,16 +95,39 @@ void LoadMatrices(const TomlReader& plant, const TomlReader& weights, PlantConfi
     D12.resize(0, m);
   }
   plant.RejectUnknown({"type", "A", "B1", "B2", "C1", "D12"});
+  out->performance.C = C1;
+  out->performance.D = D12;
+  CompleteMatrixPlantOutputs(out);
+}
+
+}  // namespace
+
+void SetQuarterCarParam(const std::string& key, double value, sim::QuarterCarParams* q) {
+  if (key == "ms") q->ms_kg = value;
+  else if (key == "mu") q->mu_kg = value;
+  else if (key == "ks") q->ks_N_per_m = value;
+  else if (key == "cs") q->cs_Ns_per_m = value;
+  else if (key == "kt") q->kt_N_per_m = value;
+  else if (key == "ct") q->ct_Ns_per_m = value;
+  else throw std::invalid_argument("unknown quarter-car parameter '" + key + "'");
+}
+
+void CompleteMatrixPlantOutputs(PlantConfig* out) {
+  const sim::DelayedPlant& g = out->dynamics;
+  const int n = static_cast<int>(g.A.rows()), m = static_cast<int>(g.B2.cols()), p = static_cast<int>(g.B1.cols());
+  const Eigen::MatrixXd C1 = out->performance.C, D12 = out->performance.D;
   sim::PlantOutputs& z = out->performance;
-  z.C = C1;
-  z.D = D12;
+  z.names.clear();
+  z.units.clear();
+  sim::PlantOutputs& y = out->physical;
+  y.names.clear();
+  y.units.clear();
   z.E = Eigen::MatrixXd::Zero(C1.rows(), p);
   for (int i = 0; i < C1.rows(); ++i) {
     z.names.push_back("z" + std::to_string(i + 1));
     z.units.push_back("-");
   }
   // Physical outputs of a general plant: the performance outputs, then the states, then the inputs.
-  sim::PlantOutputs& y = out->physical;
   y.C.resize(C1.rows() + n, n);
   y.C << C1, Eigen::MatrixXd::Identity(n, n);
   y.D.resize(C1.rows() + n, m);
@@ -129,6 +151,8 @@ void LoadMatrices(const TomlReader& plant, const TomlReader& weights, PlantConfi
     y.units.push_back("-");
   }
 }
+
+namespace {
 
 void LoadRoad(const std::string& file, const toml::table& root, RoadConfig* road) {
   const TomlReader r = Section(file, root, "road");
@@ -294,12 +318,19 @@ Config LoadConfig(const std::string& path) {
   if (sweep.present()) {
     SweepConfig& s = c.sweep;
     s.present = true;
+    s.line = LineOfTable(root, "sweep");
+    // A list of numbers, each > 0 (or >= 0), without duplicates (a point is solved once).
     auto list = [&](const char* key, std::vector<double>* out, bool positive) {
       if (!sweep.Has(key)) return;
       *out = sweep.DoubleList(key);
       if (out->empty()) sweep.Fail(key, "empty list");
       for (double v : *out)
         if (positive ? !(v > 0) : !(v >= 0)) sweep.Fail(key, positive ? "every value must be > 0" : "every value must be >= 0");
+      for (size_t i = 0; i < out->size(); ++i)
+        for (size_t j = 0; j < i; ++j)
+          if ((*out)[i] == (*out)[j])
+            sweep.Fail(key, "duplicate value " + nlohmann::json((*out)[i]).dump() + " (entries " + std::to_string(j + 1) +
+                                " and " + std::to_string(i + 1) + "): every grid point is solved once");
     };
     list("gamma", &s.gamma, true);
     list("alpha", &s.alpha, true);
@@ -307,12 +338,45 @@ Config LoadConfig(const std::string& path) {
     list("tau_bar", &s.tau_bar_s, false);
     for (double t : s.tau_bar_s)
       if (t > 10) sweep.Fail("tau_bar", "is in seconds; " + std::to_string(t) + " s looks like milliseconds");
+    // Quarter-car parameter axes, each value checked as the plant's own key would be.
+    for (const char* key : {"ms", "mu", "ks", "cs", "kt", "ct"}) {
+      if (!sweep.Has(key)) continue;
+      if (c.plant.type != "quarter_car")
+        sweep.Fail(key, "plant parameter sweeps need [plant] type = \"quarter_car\"");
+      std::vector<double> values;
+      list(key, &values, false);
+      for (double v : values) {
+        sim::QuarterCarParams q = c.plant.quarter_car;
+        SetQuarterCarParam(key, v, &q);
+        std::string why;
+        if (!q.IsValid(&why)) sweep.Fail(key, why.substr(why.find(' ') + 1) + " (SI units: kg, N/m, N s/m)");
+      }
+      s.plant.emplace_back(key, values);
+    }
     s.method = sweep.String("method", "");
     if (!s.method.empty() && s.method != "theorem1" && s.method != "brl")
       sweep.Fail("method", "unknown method '" + s.method + "' (expected \"theorem1\" or \"brl\")");
     if ((!s.alpha.empty() || !s.beta.empty()) && c.plant.type != "quarter_car")
       sweep.Fail(!s.alpha.empty() ? "alpha" : "beta", "alpha and beta sweeps need [plant] type = \"quarter_car\"");
-    sweep.RejectUnknown({"gamma", "alpha", "beta", "tau_bar", "method"});
+    s.mode = sweep.String("mode", s.mode);
+    if (s.mode != "design" && s.mode != "max_tau_bar" && s.mode != "min_gamma")
+      sweep.Fail("mode", "unknown mode '" + s.mode + "' (expected \"design\", \"max_tau_bar\" or \"min_gamma\")");
+    const std::string method = s.method.empty() ? c.design.method : s.method;
+    if (s.mode != "design" && method != "theorem1")
+      sweep.Fail(s.method.empty() ? "mode" : "method", "mode = \"" + s.mode + "\" searches with Theorem 1; the method is '" + method + "'");
+    if (s.mode == "max_tau_bar" && !s.tau_bar_s.empty())
+      sweep.Fail("tau_bar", "mode = \"max_tau_bar\" searches tau_bar at each point: give no tau_bar list");
+    if (s.mode == "min_gamma" && !s.gamma.empty())
+      sweep.Fail("gamma", "mode = \"min_gamma\" searches gamma at each point: give no gamma list");
+    s.fixed_gain = sweep.Bool("fixed_gain", false);
+    if (s.fixed_gain && !c.gain) sweep.Fail("fixed_gain", "needs the gain in [gain] K");
+    if (s.fixed_gain && s.method == "brl") sweep.Fail("method", "a fixed-gain sweep analyses the gain by Theorem 1 with K fixed; method brl designs one");
+    s.tau_bar_tol_s = sweep.Double("tau_bar_tol", s.tau_bar_tol_s);
+    s.gamma_rel_tol = sweep.Double("gamma_rel_tol", s.gamma_rel_tol);
+    if (!(s.tau_bar_tol_s > 0) || s.tau_bar_tol_s > 1) sweep.Fail("tau_bar_tol", "must be in (0, 1] s");
+    if (!(s.gamma_rel_tol > 0) || s.gamma_rel_tol > 1) sweep.Fail("gamma_rel_tol", "must be in (0, 1]");
+    sweep.RejectUnknown({"gamma", "alpha", "beta", "tau_bar", "method", "mode", "fixed_gain", "tau_bar_tol",
+                         "gamma_rel_tol", "ms", "mu", "ks", "cs", "kt", "ct"});
   }
   return c;
 }

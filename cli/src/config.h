@@ -65,11 +65,22 @@ struct RoadConfig {
 };
 
 /// [sweep]: the grid of `tausynth sweep` (each list may be omitted: then the single value of
-/// [design] / [weights] is used).
+/// [design] / [weights] / [plant] is used). Every list is strictly a set: a duplicate value is an
+/// error, so that a grid point is never solved twice.
 struct SweepConfig {
   bool present = false;
+  int line = 0;                                ///< of the [sweep] header, for messages
   std::vector<double> gamma, alpha, beta, tau_bar_s;
-  std::string method;  ///< empty: [design] method
+  /// Quarter-car parameter axes (keys ms, mu, ks, cs, kt, ct in SI), in that order; only the
+  /// parameters given as lists.
+  std::vector<std::pair<std::string, std::vector<double>>> plant;
+  std::string method;          ///< empty: [design] method
+  /// "design" (a design per point), "max_tau_bar" (the largest certified tau_bar per point, no
+  /// tau_bar list) or "min_gamma" (the smallest certified gamma per point, no gamma list).
+  std::string mode = "design";
+  bool fixed_gain = false;     ///< analyse [gain] K (Theorem 1 with K fixed) instead of designing
+  double tau_bar_tol_s = 1e-4; ///< max_tau_bar: bracket width, s
+  double gamma_rel_tol = 1e-3; ///< min_gamma: relative bracket width
 };
 
 struct Config {
@@ -85,6 +96,15 @@ struct Config {
 
 /// Load and validate a config; every problem is an InputError naming file, line and key.
 Config LoadConfig(const std::string& path);
+
+/// Set one quarter-car parameter by its config key (ms, mu, ks, cs, kt, ct; SI units).
+/// Throws std::invalid_argument for another key.
+void SetQuarterCarParam(const std::string& key, double value, sim::QuarterCarParams* q);
+
+/// Fill a matrix plant's derived outputs from dynamics and performance.C/D: performance.E, names
+/// and units (z1, z2, ...), and the physical outputs (the performance outputs, then the states,
+/// then the inputs). Used for type = "matrices" and for plants read back from a design file.
+void CompleteMatrixPlantOutputs(PlantConfig* plant);
 
 /// A config with every default (the paper's quarter car), for commands run without --config.
 Config DefaultConfig();

@@ -110,6 +110,35 @@ TEST(Config, SyntaxErrorHasItsLine) {
   ExpectInputError("[plant]\ntype = \"quarter_car\"\nms = = 3\n", 3, "", "TOML syntax error");
 }
 
+TEST(Config, SweepSectionKeys) {
+  const test_support::TestTempDir dir;
+  const std::string path = dir.File("sweep.toml");
+  std::ofstream(path) << "[plant]\ntype = \"quarter_car\"\n[gain]\nK = [[-3292.0, -6361.0, -10125.0, -20.0]]\n"
+                         "[sweep]\nmode = \"max_tau_bar\"\nfixed_gain = true\nks = [40000.0, 45000]\nms = [900.0]\n"
+                         "gamma = [11.0]\ntau_bar_tol = 2e-4\n";
+  const Config c = LoadConfig(path);
+  EXPECT_EQ(c.sweep.mode, "max_tau_bar");
+  EXPECT_TRUE(c.sweep.fixed_gain);
+  EXPECT_DOUBLE_EQ(c.sweep.tau_bar_tol_s, 2e-4);
+  EXPECT_DOUBLE_EQ(c.sweep.gamma_rel_tol, 1e-3);
+  // Plant axes in the fixed order ms, mu, ks, cs, kt, ct, whatever the order in the file.
+  ASSERT_EQ(c.sweep.plant.size(), 2u);
+  EXPECT_EQ(c.sweep.plant[0].first, "ms");
+  EXPECT_EQ(c.sweep.plant[1].first, "ks");
+  EXPECT_EQ(c.sweep.plant[1].second, (std::vector<double>{40000.0, 45000.0}));
+}
+
+TEST(Config, SweepListsAreSets) {
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\n[sweep]\ntau_bar = [0.01, 0.02, 0.010]\n", 4, "sweep.tau_bar",
+                   "duplicate value 0.01 (entries 1 and 3)");
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\n[sweep]\nkt = [1e5, 100000]\n", 4, "sweep.kt", "duplicate value");
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\n[sweep]\nmode = \"min_gamma\"\ngamma = [9.0]\n", 5, "sweep.gamma",
+                   "give no gamma list");
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\n[sweep]\nmode = \"max_tau_bar\"\nmethod = \"brl\"\n", 5, "sweep.method",
+                   "searches with Theorem 1");
+  ExpectInputError("[plant]\ntype = \"quarter_car\"\n[sweep]\ngama = [9.0]\n", 4, "sweep.gama", "unknown key");
+}
+
 TEST(GainString, ParsesRowsAndRejectsGarbage) {
   const Eigen::MatrixXd K = ParseGainString("1, 2; 3 4");
   ASSERT_EQ(K.rows(), 2);
