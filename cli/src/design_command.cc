@@ -46,6 +46,7 @@ int RunDesign(DesignCommandOptions o) {
   const synth::DesignResult r = o.min_gamma ? synth::DesignMinGamma(plant, m, tau_bar, opts)
                                             : synth::Design(plant, m, gamma, method == "brl" ? 0.0 : tau_bar, opts);
   nlohmann::json j = Envelope("design", config, {o.solver.seed});
+  j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
   nlohmann::json d = DesignToJson(r);
   bool consistent = true;
   if (!o.no_validate) consistent = AttachValidation(config, r, &d);

@@ -62,6 +62,95 @@ void AddSolverFlags(CLI::App* sub, SolverFlags* f, bool* no_paper_seeds) {
                   "(the NLP over Cholesky/slack factors of DESIGN.md)");
 }
 
+nlohmann::json PlantToJson(const PlantConfig& p) {
+  const synth::Plant s = ToSynthPlant(p);
+  nlohmann::json j;
+  j["type"] = p.type;
+  j["A"] = MatrixToJson(s.A);
+  j["B1"] = MatrixToJson(s.B1);
+  j["B2"] = MatrixToJson(s.B2);
+  j["C1"] = MatrixToJson(s.C1);
+  j["D12"] = MatrixToJson(s.D12);
+  if (p.type == "quarter_car") {
+    const sim::QuarterCarParams& q = p.quarter_car;
+    j["quarter_car"] = {{"ms", q.ms_kg}, {"mu", q.mu_kg}, {"ks", q.ks_N_per_m},
+                        {"cs", q.cs_Ns_per_m}, {"kt", q.kt_N_per_m}, {"ct", q.ct_Ns_per_m}};
+    j["weights"] = {{"alpha", p.alpha}, {"beta", p.beta}};
+  }
+  return j;
+}
+
+PlantConfig PlantFromJson(const nlohmann::json& j, const std::string& where) {
+  if (!j.is_object()) throw InputError(where, 0, "plant", "expected an object");
+  PlantConfig p;
+  auto matrix = [&](const char* key) {
+    if (!j.contains(key)) throw InputError(where, 0, std::string("plant.") + key, "missing in the design's plant");
+    try {
+      return MatrixFromJson(j[key], key);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(where, 0, std::string("plant.") + key, e.what());
+    }
+  };
+  p.type = j.value("type", std::string("matrices"));
+  p.dynamics.A = matrix("A");
+  p.dynamics.B1 = matrix("B1");
+  p.dynamics.B2 = matrix("B2");
+  const Eigen::MatrixXd C1 = matrix("C1"), D12 = matrix("D12");
+  const long n = p.dynamics.A.rows();
+  if (p.dynamics.A.cols() != n || p.dynamics.B1.rows() != n || p.dynamics.B2.rows() != n || C1.cols() != n ||
+      D12.rows() != C1.rows() || D12.cols() != p.dynamics.B2.cols())
+    throw InputError(where, 0, "plant", "the matrices' sizes do not fit together (A n x n, B1 n x p, B2 n x m, C1 q x n, D12 q x m)");
+  // ToSynthPlant writes one zero row for a plant without performance output (pure stability).
+  const bool no_output = C1.isZero(0.0) && D12.isZero(0.0);
+  p.performance.C = no_output ? Eigen::MatrixXd(0, n) : C1;
+  p.performance.D = no_output ? Eigen::MatrixXd(0, p.dynamics.B2.cols()) : D12;
+  std::string why;
+  if (!p.dynamics.IsValid(&why)) throw InputError(where, 0, "plant", why);
+  if (p.type == "quarter_car" && j.contains("quarter_car")) {
+    const nlohmann::json& q = j["quarter_car"];
+    try {
+      for (const char* key : {"ms", "mu", "ks", "cs", "kt", "ct"}) SetQuarterCarParam(key, q.at(key).get<double>(), &p.quarter_car);
+      p.alpha = j.at("weights").at("alpha").get<double>();
+      p.beta = j.at("weights").at("beta").get<double>();
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(where, 0, "plant.quarter_car", std::string("malformed: ") + e.what());
+    }
+    if (!p.quarter_car.IsValid(&why)) throw InputError(where, 0, "plant.quarter_car", why);
+    // The physical outputs of the car (acceleration, deflections, force); the performance output
+    // stays the stored C1, D12 that the certificate was made for.
+    p.physical = sim::QuarterCarOutputs(p.quarter_car);
+    const Eigen::MatrixXd C = p.performance.C, D = p.performance.D;
+    p.performance = sim::QuarterCarPerformance(p.quarter_car, p.alpha, p.beta);
+    if (C.rows() != p.performance.C.rows() || C.cols() != p.performance.C.cols())
+      throw InputError(where, 0, "plant.C1", "a quarter car's C1 is 3 x 4");
+    p.performance.C = C;
+    p.performance.D = D;
+  } else {
+    p.type = "matrices";
+    CompleteMatrixPlantOutputs(&p);
+  }
+  return p;
+}
+
+double PlantDistance(const synth::Plant& a, const synth::Plant& b) {
+  double worst = 0.0;
+  auto cmp = [&](const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+    if (x.rows() != y.rows() || x.cols() != y.cols()) {
+      worst = INFINITY;
+      return;
+    }
+    for (long i = 0; i < x.rows(); ++i)
+      for (long k = 0; k < x.cols(); ++k)
+        worst = std::max(worst, std::abs(x(i, k) - y(i, k)) / std::max(1.0, std::abs(x(i, k))));
+  };
+  cmp(a.A, b.A);
+  cmp(a.B1, b.B1);
+  cmp(a.B2, b.B2);
+  cmp(a.C1, b.C1);
+  cmp(a.D12, b.D12);
+  return worst;
+}
+
 nlohmann::json DesignToJson(const synth::DesignResult& r) {
   nlohmann::json j;
   j["certified"] = r.certified;

@@ -37,6 +37,19 @@ synth::DesignOptions MakeDesignOptions(const Config& config, const SolverFlags& 
 /// --no-paper-seeds, --ipopt-print-level, --solver).
 void AddSolverFlags(CLI::App* sub, SolverFlags* flags, bool* no_paper_seeds);
 
+/// The plant a design was made for, as a design file embeds it (DESIGN.md: a design file is
+/// self-contained): {"type", "A", "B1", "B2", "C1", "D12"} (the matrices synth worked on, original
+/// coordinates), and for a quarter car also "quarter_car" {ms, mu, ks, cs, kt, ct} and "weights"
+/// {alpha, beta}.
+nlohmann::json PlantToJson(const PlantConfig& plant);
+/// The plant back from PlantToJson's object, with the outputs validation needs (the physical
+/// outputs from the quarter-car parameters, or those of a matrix plant). `where` names the file
+/// (and line) in errors; throws InputError for a malformed object.
+PlantConfig PlantFromJson(const nlohmann::json& j, const std::string& where);
+/// Largest |a - b| / max(1, |a|) over A, B1, B2, C1, D12 of two plants (infinity if the sizes
+/// differ): how far a design file's plant is from a config's.
+double PlantDistance(const synth::Plant& a, const synth::Plant& b);
+
 /// The design's JSON object (no envelope). Validation is added by the caller.
 nlohmann::json DesignToJson(const synth::DesignResult& r);
 
