@@ -1,17 +1,27 @@
-// tausynth sweep: batch designs over the grid of [sweep] gamma x alpha x beta x tau_bar, one
-// JSON line per point (certified, method, gamma, tau_bar_s, K, margin, certificate, validation).
-// --shard I/N runs the points whose index is I mod N, so that N cluster jobs split one grid;
-// concatenating the shards' files gives the whole sweep (scripts/sweep_slurm.sh, sweep_local.sh).
+// tausynth sweep: one computation per point of the grid of [sweep] (sweep_plan.h), one JSON line
+// per finished point, appended and fsync'ed as soon as the point is done (sweep_io.h), so that a
+// killed sweep keeps every finished point and --resume continues it. Points run on --jobs threads;
+// a point's line depends on the point and the config alone, never on the threads, the shards, the
+// order or an earlier run. --shard I/N runs the points whose index is I mod N (cluster arrays:
+// scripts/sweep_slurm.sh); `tausynth merge` joins the shards.
 
-#include <cmath>
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cstdio>
-#include <sstream>
+#include <memory>
+#include <set>
+#include <sys/stat.h>
+#include <thread>
 
 #include "app.h"
 #include "command_support.h"
 #include "design_support.h"
 #include "errors.h"
 #include "output.h"
+#include "sweep_io.h"
+#include "sweep_plan.h"
 
 namespace tausynth::cli {
 namespace {
@@ -20,94 +30,133 @@ struct SweepOptions {
   CommonOptions common;
   std::string shard = "0/1";
   SolverFlags solver;
+  int jobs = 0;  // 0: not given, all cores
+  bool resume = false;
   bool no_validate = false;
   bool require_all = false;
   bool no_paper_seeds = false;
+  bool dry_run = false;
 };
 
-struct Shard {
-  int index = 0, count = 1;
-};
+int AvailableCores() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
 
-Shard ParseShard(const std::string& s) {
-  Shard sh;
-  char slash = 0;
-  std::istringstream in(s);
-  if (!(in >> sh.index >> slash >> sh.count) || slash != '/' || sh.count < 1 || sh.index < 0 || sh.index >= sh.count ||
-      !in.eof())
-    throw UsageError("--shard: expected I/N with 0 <= I < N, e.g. 3/16; got '" + s + "'");
-  return sh;
+bool FileHasBytes(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && st.st_size > 0;
 }
 
 int RunSweep(SweepOptions o) {
+  // Every usage and input check comes before the output file is touched.
+  if (o.resume && o.common.output_path.empty())
+    throw UsageError("--resume needs -o FILE: the JSON Lines file of the sweep to continue");
   const Config base = LoadConfig(o.common.config_path);
   const Shard shard = ParseShard(o.shard);
-  const SweepConfig& sw = base.sweep;
-  const std::vector<double> gammas = sw.gamma.empty() ? std::vector<double>{base.design.gamma} : sw.gamma;
-  const std::vector<double> alphas = sw.alpha.empty() ? std::vector<double>{base.plant.alpha} : sw.alpha;
-  const std::vector<double> betas = sw.beta.empty() ? std::vector<double>{base.plant.beta} : sw.beta;
-  const std::vector<double> taus = sw.tau_bar_s.empty() ? std::vector<double>{base.design.tau_bar_s} : sw.tau_bar_s;
-  const std::string method = sw.method.empty() ? base.design.method : sw.method;
   o.solver.paper_seeds = !o.no_paper_seeds;
-  const long total = static_cast<long>(gammas.size() * alphas.size() * betas.size() * taus.size());
-  long mine = 0;
-  for (long i = 0; i < total; ++i) mine += (i % shard.count == shard.index);
-  if (!o.common.quiet)
-    std::fprintf(stderr, "sweep: %ld points in the grid, %ld in shard %d/%d, method %s\n", total, mine, shard.index,
-                 shard.count, method.c_str());
-  auto progress = ProgressPrinter("sweep", o.common.quiet);
-  std::ostringstream lines;
-  long index = 0, done = 0, certified = 0;
-  const nlohmann::json env = Envelope("sweep", base, {o.solver.seed});
-  for (double alpha : alphas)
-    for (double beta : betas) {
-      Config c = base;
-      if (c.plant.type == "quarter_car") {
-        c.plant.alpha = alpha;
-        c.plant.beta = beta;
-        c.plant.performance = sim::QuarterCarPerformance(c.plant.quarter_car, alpha, beta);
-      }
-      const synth::Plant plant = ToSynthPlant(c.plant);
-      const synth::DesignOptions opts = MakeDesignOptions(c, o.solver);
-      std::shared_ptr<synth::DesignResult> warm;  // continuation along the grid
-      for (double gamma : gammas)
-        for (double tau : taus) {
-          const long i = index++;
-          if (i % shard.count != shard.index) continue;
-          const synth::Method m = synth::MethodFromString(method);
-          synth::DesignResult r;
-          nlohmann::json line = env;
-          line["index"] = i;
-          line["alpha"] = alpha;
-          line["beta"] = beta;
-          try {
-            if (m == synth::Method::kTheorem1 && !(tau > 0)) throw std::invalid_argument("theorem1 needs tau_bar > 0");
-            r = synth::Design(plant, m, gamma, m == synth::Method::kBrl ? 0.0 : tau, opts, warm.get());
-            nlohmann::json d = DesignToJson(r);
-            if (!o.no_validate) AttachValidation(c, r, &d);
-            line.update(d);
-            if (r.certified) {
-              ++certified;
-              warm = std::make_shared<synth::DesignResult>(r);
-            }
-          } catch (const std::invalid_argument& e) {
-            line["certified"] = false;
-            line["method"] = method;
-            line["gamma"] = gamma;
-            line["tau_bar_s"] = tau;
-            line["error"] = e.what();
-          }
-          line["gamma"] = gamma;
-          line["tau_bar_s"] = m == synth::Method::kBrl ? 0.0 : tau;
-          lines << line.dump() << "\n";
-          if (o.common.json) std::printf("%s\n", line.dump().c_str());
-          if (progress) progress(static_cast<int>(++done), static_cast<int>(mine));
-        }
+  MakeDesignOptions(base, o.solver);  // rejects a bad --solver now
+  SweepRunOptions run;
+  run.solver = o.solver;
+  run.validate = !o.no_validate;
+  const SweepGrid grid(base);
+  const nlohmann::json header = SweepLineHeader(grid, run);
+
+  std::vector<long> mine;
+  for (long i = 0; i < grid.size(); ++i)
+    if (shard.Contains(i)) mine.push_back(i);
+  if (o.dry_run) {
+    // The grid alone: one line per point of the shard, nothing solved, nothing written.
+    if (!o.common.quiet)
+      std::fprintf(stderr, "sweep: %ld points in the grid (mode %s, %s, %s), %zu in shard %d/%d\n", grid.size(),
+                   grid.mode().c_str(), grid.method().c_str(), grid.grid_hash().c_str(), mine.size(), shard.index,
+                   shard.count);
+    if (o.common.json)
+      for (long i : mine) std::printf("%s\n", grid.Point(i).dump().c_str());
+    return kExitOk;
+  }
+
+  // What an earlier run of this sweep finished (--resume).
+  const std::string& out = o.common.output_path;
+  std::set<long> finished;
+  long finished_certified = 0;
+  JsonlFile previous;
+  if (!out.empty() && FileHasBytes(out)) {
+    if (!o.resume)
+      throw UsageError("-o " + out + ": the file exists; give --resume to continue that sweep, or remove the file");
+    previous = ReadJsonl(out);
+    for (const JsonlLine& l : previous.lines) {
+      const nlohmann::json& j = l.value;
+      if (!j.contains("grid_hash") || !j.contains("point"))
+        throw InputError(out, l.line, "grid_hash", "not a line of a tausynth.sweep/2 sweep: cannot resume it");
+      if (j["grid_hash"] != grid.grid_hash())
+        throw InputError(out, l.line, "grid_hash",
+                         "the file belongs to another sweep (" + j["grid_hash"].dump() + ", this config's grid is " +
+                             grid.grid_hash() + ": another grid, plant, method, mode or [gain]); cannot resume it");
+      if (j.value("options_hash", std::string()) != header["options_hash"].get<std::string>())
+        throw InputError(out, l.line, "options_hash",
+                         "the file was made with other options (" + (j.contains("options") ? j["options"].dump() : "?") +
+                             ", now " + header["options"].dump() + "); resume with the same --solver, --seed, "
+                             "--random-starts, --max-iter, --no-paper-seeds, --no-validate");
+      const nlohmann::json& p = j["point"];
+      const long index = p.value("index", -1L);
+      if (index < 0 || index >= grid.size() || p != grid.Point(index))
+        throw InputError(out, l.line, "point", "point " + p.dump() + " is not in this grid");
+      if (!shard.Contains(index))
+        throw InputError(out, l.line, "point", "point " + std::to_string(index) + " is not in shard " + o.shard);
+      if (!finished.insert(index).second)
+        throw InputError(out, l.line, "point", "point " + std::to_string(index) + " is in the file twice");
+      finished_certified += j.value("certified", false);
     }
-  if (!o.common.output_path.empty()) WriteFileAtomic(o.common.output_path, lines.str());
-  else if (!o.common.json) std::fputs(lines.str().c_str(), stdout);
-  if (!o.common.quiet) std::fprintf(stderr, "sweep: %ld of %ld points certified\n", certified, done);
-  return (o.require_all && certified < done) ? kExitNotCertified : kExitOk;
+  }
+  std::vector<long> todo;
+  for (long i : mine)
+    if (!finished.count(i)) todo.push_back(i);
+
+  const int cores = AvailableCores();
+  int jobs = o.jobs > 0 ? o.jobs : cores;
+  jobs = static_cast<int>(std::max<long>(1, std::min<long>(jobs, static_cast<long>(todo.size()))));
+  if (!o.common.quiet) {
+    std::fprintf(stderr, "sweep: %ld points in the grid (mode %s, %s), %zu in shard %d/%d", grid.size(),
+                 grid.mode().c_str(), grid.method().c_str(), mine.size(), shard.index, shard.count);
+    if (o.resume && !out.empty())
+      std::fprintf(stderr, "; %s: %zu finished%s, %zu to run", out.c_str(), finished.size(),
+                   previous.dropped_partial_line ? (", a partial last line (line " + std::to_string(previous.partial_line) + ") dropped").c_str() : "",
+                   todo.size());
+    std::fprintf(stderr, "; %d thread%s\n", jobs, jobs > 1 ? "s" : "");
+  }
+
+  std::unique_ptr<JsonlAppender> file;
+  if (!out.empty()) {
+    file = std::make_unique<JsonlAppender>(out, previous.complete_bytes);
+    if (previous.missing_newline) file->Append("\n");
+  }
+  SweepProgress progress(static_cast<long>(mine.size()), static_cast<long>(finished.size()), o.common.quiet);
+  try {
+    SolveSweepPoints(grid, todo, run, header, jobs, [&](long, const nlohmann::json& line) {
+      const std::string text = line.dump() + "\n";
+      if (file) file->Append(text);
+      if (!file || o.common.json) {
+        std::fputs(text.c_str(), stdout);
+        std::fflush(stdout);
+      }
+      progress.Point(line.value("certified", false));
+    });
+  } catch (...) {
+    progress.Finish();
+    throw;
+  }
+  progress.Finish();
+
+  const long certified = finished_certified + progress.certified();
+  if (!o.common.quiet) {
+    const double el = progress.elapsed_s();
+    std::fprintf(stderr, "sweep: %ld of %zu points certified (%ld run in %.1f s, %.3g points/s on %d thread%s%s)\n",
+                 certified, mine.size(), progress.run(), el, el > 0 ? progress.run() / el : 0.0, jobs,
+                 jobs > 1 ? "s" : "", finished.empty() ? "" : (", " + std::to_string(finished.size()) + " resumed").c_str());
+  }
+  return (o.require_all && certified < static_cast<long>(mine.size())) ? kExitNotCertified : kExitOk;
 }
 
 }  // namespace
@@ -115,15 +164,28 @@ int RunSweep(SweepOptions o) {
 void AddSweepCommand(CLI::App& app, CommandRunner* run) {
   auto o = std::make_shared<SweepOptions>();
   CLI::App* sub = app.add_subcommand("sweep",
-      "Batch designs over grids of gamma, alpha, beta, tau_bar (JSON Lines)\n"
-      "Batch designs over the grid of the config's [sweep] section (gamma, alpha, beta, tau_bar\n"
-      "lists; a missing list takes the single value of [design] / [weights]), one JSON line per\n"
-      "point, warm-started along the grid. --shard I/N runs every N-th point (for cluster arrays;\n"
-      "see scripts/sweep_slurm.sh). Gate CI on the result with `tausynth check`.\n"
-      "Example: tausynth sweep -c data/examples/sweep.toml -o sweep.jsonl");
+      "Designs or searches over grids of gamma, alpha, beta, tau_bar, plant parameters (JSON Lines)\n"
+      "One computation per point of the grid of the config's [sweep] section: lists of gamma,\n"
+      "alpha, beta, tau_bar and of quarter-car parameters (ms, mu, ks, cs, kt, ct); a missing list\n"
+      "takes the single value of [design] / [weights] / [plant]. mode = \"design\" (default) designs\n"
+      "at each point, \"max_tau_bar\" searches the largest certified tau_bar, \"min_gamma\" the\n"
+      "smallest certified gamma; fixed_gain = true analyses [gain] K instead of designing.\n"
+      "Each finished point is one JSON line, appended to -o and fsync'ed at once: a killed sweep\n"
+      "keeps its finished points and --resume continues it (the file must be this sweep's: same\n"
+      "grid_hash and options_hash). Each line carries its coordinates (\"point\"), its plant, the\n"
+      "design fields and, apart in \"timing\", its wall-clock times. Points run on --jobs threads;\n"
+      "a point's answer does not depend on --jobs, --shard, resuming or the order of points (no\n"
+      "warm start across points). --shard I/N runs every N-th point (cluster arrays, see\n"
+      "scripts/sweep_slurm.sh); `tausynth merge` joins shards; `tausynth check -c` gates on them.\n"
+      "Example: tausynth sweep -c data/examples/sweep.toml -o sweep.jsonl --jobs 2");
   AddCommonOptions(sub, &o->common, true);
   sub->add_option("--shard", o->shard, "I/N: run the points with index % N == I (default 0/1)");
+  sub->add_option("--jobs", o->jobs, "points solved at once, on as many threads (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--resume", o->resume,
+                "continue the sweep in -o: skip its finished points, drop a partial last line, append the rest");
   sub->add_flag("--no-validate", o->no_validate, "skip the simulator validation of each point");
+  sub->add_flag("--dry-run", o->dry_run, "check the config and the grid, solve nothing (--json: the points)");
   sub->add_flag("--require-all", o->require_all, "exit 1 unless every point is certified");
   AddSolverFlags(sub, &o->solver, &o->no_paper_seeds);
   sub->callback([run, o]() { *run = [o]() { return RunSweep(*o); }; });
