@@ -46,6 +46,7 @@ int RunApp(int argc, char** argv) {
   AddRoadCommand(app, &run);
   AddCheckCommand(app, &run);
   AddSweepCommand(app, &run);
+  AddMergeCommand(app, &run);
   AddReproduceCommand(app, &run);
   // The first line of a command's description is its summary in the list; the rest is shown
   // under the command's own --help.

@@ -30,6 +30,7 @@ void AddSearchCommand(CLI::App& app, CommandRunner* run);
 void AddRoadCommand(CLI::App& app, CommandRunner* run);
 void AddCheckCommand(CLI::App& app, CommandRunner* run);
 void AddSweepCommand(CLI::App& app, CommandRunner* run);
+void AddMergeCommand(CLI::App& app, CommandRunner* run);
 void AddReproduceCommand(CLI::App& app, CommandRunner* run);
 
 /// Adds --config, -o, --json, --quiet to a subcommand.

@@ -112,7 +112,7 @@ TEST(DesignCli, SweepShardsCoverTheGridAndPassTheCheck) {
     std::ifstream in(f);
     for (std::string line; std::getline(in, line);) {
       const nlohmann::json j = nlohmann::json::parse(line);
-      const int index = j["index"].get<int>();
+      const int index = j["point"]["index"].get<int>();
       seen.push_back(index);
       EXPECT_TRUE(j.contains("certified") && j.contains("K") && j.contains("certificate"));
       // The grid is gamma-major: index = 2 i_gamma + i_tau_bar over [9, 11, 15] x [0.010, 0.026];
@@ -124,9 +124,14 @@ TEST(DesignCli, SweepShardsCoverTheGridAndPassTheCheck) {
       EXPECT_TRUE(j["certified"].get<bool>()) << index;
       EXPECT_GT(j["margin"]["raw"].get<double>(), 0.0) << index;
     }
-    // Every certified point re-verifies from its stored matrices.
-    EXPECT_EQ(Exec("check " + f + " -c " + cfg + " -q"), 0) << f;
+    // Every certified point re-verifies from its stored matrices (and plant); against the
+    // config's grid one shard alone is incomplete.
+    EXPECT_EQ(Exec("check " + f + " -q"), 0) << f;
+    EXPECT_EQ(Exec("check " + f + " -c " + cfg + " -q"), 1) << f;
   }
+  const std::string all = dir.File("sweep.jsonl");
+  ASSERT_EQ(Exec("merge -c " + cfg + " " + a + " " + b + " -q -o " + all), 0);
+  EXPECT_EQ(Exec("check " + all + " -c " + cfg + " -q"), 0);
   std::sort(seen.begin(), seen.end());
   EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3, 4, 5}));
   EXPECT_EQ(Exec("sweep -c " + cfg + " --shard 2/2 -q"), 2);  // bad shard: usage error
