@@ -1,18 +1,27 @@
 // tausynth check: re-verify designs from their stored matrices alone, for CI gates. For every
 // design in the file (a design.json, or the JSON Lines of a sweep) the eigenvalues of each LMI of
-// the condition are recomputed (synth's certificate check, no solver), and the worst one is
-// compared with --min-margin. Optionally the gain is re-validated in the simulator.
+// the condition are recomputed (synth's certificate check, no solver) on the plant the file
+// embeds, and the worst one is compared with --min-margin. Optionally the gain is re-validated in
+// the simulator. With -c CONFIG the file must belong to that config: a design's plant must be the
+// config's, and a sweep must hold every point of the config's grid once, each of this sweep.
+// --baseline gates on a regression against an earlier sweep; --junit writes a JUnit report.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <memory>
 #include <sstream>
 
 #include "app.h"
 #include "command_support.h"
 #include "design_support.h"
 #include "errors.h"
+#include "junit.h"
 #include "output.h"
+#include "sweep_io.h"
+#include "sweep_plan.h"
 #include "tausynth/synth/certificate.h"
 
 namespace tausynth::cli {
@@ -24,40 +33,162 @@ struct CheckOptions {
   double min_margin = 0.0;
   bool validate = false;
   double eps = 1e-7;
+  std::string junit_path;
+  std::string baseline_path;
+  double max_margin_drop = 0.5;
 };
 
-struct CheckedDesign {
+// The designs of a file: one design.json, or the lines of a sweep.
+struct DesignFile {
+  bool sweep = false;
+  std::vector<JsonlLine> docs;
+  bool dropped_partial_line = false;
+  int partial_line = 0;
+};
+
+DesignFile LoadDesignFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open the design file");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  DesignFile f;
+  try {
+    nlohmann::json j = nlohmann::json::parse(text);
+    if (!j.is_object()) throw InputError(path, 0, "", "expected a JSON object (a design) or JSON Lines (a sweep)");
+    f.sweep = j.contains("point") || j.value("schema", std::string()).rfind("tausynth.sweep/", 0) == 0;
+    f.docs.push_back({std::move(j), path, f.sweep ? 1 : 0});
+    return f;
+  } catch (const nlohmann::json::parse_error&) {
+  }
+  JsonlFile lines = ReadJsonl(path);  // a sweep
+  f.sweep = true;
+  f.docs = std::move(lines.lines);
+  f.dropped_partial_line = lines.dropped_partial_line;
+  f.partial_line = lines.partial_line;
+  if (f.docs.empty()) throw InputError(path, 0, "", "no design in the file");
+  return f;
+}
+
+// The plants the designs are checked on: the one a file embeds, else -c CONFIG's, else (older
+// files) the config the file names.
+class PlantSource {
+ public:
+  explicit PlantSource(const Config* config) : config_(config) {}
+  PlantConfig Get(const nlohmann::json& d, const std::string& where) {
+    if (d.contains("plant") && d["plant"].is_object()) return PlantFromJson(d["plant"], where);
+    if (config_) return config_->plant;
+    if (d.contains("config") && d["config"].is_string()) {
+      const std::string path = d["config"].get<std::string>();
+      auto it = loaded_.find(path);
+      if (it == loaded_.end()) it = loaded_.emplace(path, LoadConfig(path)).first;
+      return it->second.plant;
+    }
+    throw InputError(where, 0, "plant", "the design embeds no plant (an older file) and names no config: give -c CONFIG");
+  }
+
+ private:
+  const Config* config_;
+  std::map<std::string, Config> loaded_;
+};
+
+// The certificate of one design on its plant. (One branch per condition.)
+synth::CertificateReport CheckCertificate(const synth::Plant& plant, const std::string& method, const Eigen::MatrixXd& K,
+                                          double gamma, double tau_bar, const synth::MatrixMap& m,
+                                          const synth::CertificateOptions& co) {
+  if (method == "brl") return synth::CheckBrl(plant, K, gamma, m, co);
+  return synth::CheckTheorem1(plant, K, gamma, tau_bar, m, co);  // theorem1, fixed_gain: (27), (19)
+}
+
+// "gamma=11 tau_bar_s=0.026": a point's coordinates in grid order.
+std::string DescribePoint(const nlohmann::json& p) {
+  static const char* kOrder[] = {"ms", "mu", "ks", "cs", "kt", "ct", "alpha", "beta", "gamma", "tau_bar_s"};
+  std::string s;
+  for (const char* k : kOrder)
+    if (p.contains(k)) s += (s.empty() ? "" : " ") + std::string(k) + "=" + p[k].dump();
+  for (auto it = p.begin(); it != p.end(); ++it)
+    if (it.key() != "index" && std::find(std::begin(kOrder), std::end(kOrder), it.key()) == std::end(kOrder))
+      s += (s.empty() ? "" : " ") + it.key() + "=" + it.value().dump();
+  return s;
+}
+
+// The checked result of one design: its certificate re-verified, the margin, why it failed.
+struct Checked {
   nlohmann::json result;
-  bool passed = false;
+  bool certified = false;     // the certificate re-verified
+  double margin = NAN;        // the worst certificate margin (-lambda_max, scaled)
+  bool failed = false;
+  bool allowed = false;       // uncertified, and uncertified in the baseline too
+  std::string type, reason;   // the first failure
+  std::string name;           // the test case's name
+  std::string key;            // matches the same point of a baseline
+  const nlohmann::json* doc = nullptr;  // the design's JSON (null for a missing point)
+  void Fail(const std::string& t, const std::string& why) {
+    if (!failed) type = t, reason = why;
+    failed = true;
+  }
 };
 
-CheckedDesign CheckOne(const Config& config, const nlohmann::json& d, const CheckOptions& o, const std::string& where) {
-  CheckedDesign out;
+Checked CheckOne(PlantSource* plants, const JsonlLine& doc, const CheckOptions& o, bool sweep) {
+  Checked out;
+  const nlohmann::json& d = doc.value;
+  out.doc = &d;
+  const std::string where = sweep ? doc.where() : doc.file;
   nlohmann::json& r = out.result;
-  auto need = [&](const char* key) -> const nlohmann::json& {
-    if (!d.contains(key) || d[key].is_null()) throw InputError(where, 0, key, "missing in the design");
-    return d[key];
-  };
-  const std::string method = need("method").get<std::string>();
+  r["where"] = where;
+  const std::string method = d.value("method", std::string());
+  if (sweep && d.contains("point") && d["point"].is_object()) {
+    out.name = "point " + d["point"].value("index", nlohmann::json(-1)).dump() + ": " + DescribePoint(d["point"]);
+    out.key = d.value("mode", std::string("design")) + " " + SweepGrid::Key(d["point"]);
+    r["point"] = d["point"];
+  } else if (sweep && d.contains("index")) {
+    out.name = "line " + std::to_string(doc.line) + ": index " + d["index"].dump();
+    out.key = "index " + d["index"].dump();
+    r["index"] = d["index"];
+  } else {
+    out.name = "design " + method + " gamma=" + d.value("gamma", nlohmann::json()).dump() + " tau_bar_s=" +
+               d.value("tau_bar_s", nlohmann::json()).dump();
+    out.key = "design";
+  }
+  r["name"] = out.name;
+  r["method"] = method;
+  r["gamma"] = d.value("gamma", nlohmann::json());
+  r["tau_bar_s"] = d.value("tau_bar_s", nlohmann::json());
+  r["min_margin"] = o.min_margin;
+  const bool has_matrices = d.contains("K") && d["K"].is_array() && d.contains("certificate") && d["certificate"].is_object();
+  if (!has_matrices) {
+    // A point without a design (a search that certified nothing, a rejected point): nothing to
+    // re-verify. A design that claims a certificate must carry its matrices.
+    if (d.value("certified", false)) throw InputError(where, 0, "certificate", "certified, but K or the certificate is missing");
+    if (method.empty() || !d.contains("certified")) throw InputError(where, 0, "method", "missing in the design");
+    r["certified"] = false;
+    r["certificate_margin"] = nullptr;
+    r["checks"] = nlohmann::json::array();
+    r["message"] = d.contains("error") ? d["error"].get<std::string>() : "no design to re-verify (nothing was certified)";
+    out.Fail("uncertified", "not certified: " + r["message"].get<std::string>());
+    return out;
+  }
+  if (method.empty()) throw InputError(where, 0, "method", "missing in the design");
+  if (!d.contains("gamma") || !d["gamma"].is_number()) throw InputError(where, 0, "gamma", "missing in the design");
   Eigen::MatrixXd K;
   synth::MatrixMap m;
   try {
-    K = MatrixFromJson(need("K"), "K");
-    for (auto it = need("certificate").begin(); it != need("certificate").end(); ++it)
+    K = MatrixFromJson(d["K"], "K");
+    for (auto it = d["certificate"].begin(); it != d["certificate"].end(); ++it)
       m[it.key()] = MatrixFromJson(it.value(), it.key());
   } catch (const std::invalid_argument& e) {
     throw InputError(where, 0, "certificate", e.what());
   }
-  const double gamma = need("gamma").get<double>();
-  const double tau_bar = d.contains("tau_bar_s") && !d["tau_bar_s"].is_null() ? d["tau_bar_s"].get<double>() : 0.0;
-  if (K.rows() != config.plant.dynamics.m() || K.cols() != config.plant.dynamics.n())
-    throw InputError(where, 0, "K", "does not fit the plant of the config (" + config.path + ")");
-  const synth::Plant plant = ToSynthPlant(config.plant);
+  const double gamma = d["gamma"].get<double>();
+  const double tau_bar = d.contains("tau_bar_s") && d["tau_bar_s"].is_number() ? d["tau_bar_s"].get<double>() : 0.0;
+  const PlantConfig plant_config = plants->Get(d, where);
+  if (K.rows() != plant_config.dynamics.m() || K.cols() != plant_config.dynamics.n())
+    throw InputError(where, 0, "K", "does not fit the design's plant (m x n = " + std::to_string(plant_config.dynamics.m()) +
+                                        "x" + std::to_string(plant_config.dynamics.n()) + ")");
+  const synth::Plant plant = ToSynthPlant(plant_config);
   synth::CertificateOptions co;
   co.eps_scaled = o.eps;
   synth::CertificateReport rep;
   try {
-    rep = method == "brl" ? synth::CheckBrl(plant, K, gamma, m, co) : synth::CheckTheorem1(plant, K, gamma, tau_bar, m, co);
+    rep = CheckCertificate(plant, method, K, gamma, tau_bar, m, co);
   } catch (const std::invalid_argument& e) {
     throw InputError(where, 0, "certificate", e.what());
   }
@@ -68,88 +199,277 @@ CheckedDesign CheckOne(const Config& config, const nlohmann::json& d, const Chec
     checks.push_back({{"name", c.name}, {"max_eig_scaled", NumberOrNull(c.max_eig_scaled)},
                       {"max_eig_relative", NumberOrNull(c.max_eig_relative)}, {"passed", c.passed}});
   }
-  r["method"] = method;
-  r["gamma"] = gamma;
-  r["tau_bar_s"] = tau_bar;
+  out.certified = rep.certified;
+  out.margin = worst;
   r["certified"] = rep.certified;
   r["certificate_margin"] = NumberOrNull(worst);
-  r["min_margin"] = o.min_margin;
   r["checks"] = checks;
   r["message"] = rep.message;
-  out.passed = rep.certified && worst >= o.min_margin;
-  if (o.validate) {
-    const GainValidation v = ValidateGain(config.plant, K, tau_bar, gamma);
-    r["validation"] = v.ToJson();
-    out.passed = out.passed && v.passed();
+  char margin[64];
+  std::snprintf(margin, sizeof margin, "certificate margin %.6g", worst);
+  if (!rep.certified) out.Fail("uncertified", "not certified (" + std::string(margin) + "): " + rep.message);
+  else if (!(worst >= o.min_margin)) {
+    char b[160];
+    std::snprintf(b, sizeof b, "%s below --min-margin %g", margin, o.min_margin);
+    out.Fail("margin", b);
   }
-  r["passed"] = out.passed;
+  if (o.validate) {
+    const GainValidation v = ValidateGain(plant_config, K, tau_bar, gamma);
+    r["validation"] = v.ToJson();
+    if (!v.passed()) out.Fail("validation", "validation failed in the simulator (" + std::string(margin) + ")");
+  }
   return out;
 }
 
+// The searched value of a search-mode line (tau_bar or gamma), NaN otherwise.
+double SearchedValue(const nlohmann::json& d) {
+  if (!d.contains("search") || !d["search"].is_object()) return NAN;
+  const nlohmann::json& b = d["search"]["best_certified"];
+  return b.is_number() ? b.get<double>() : NAN;
+}
+
 int RunCheck(const CheckOptions& o) {
-  std::ifstream in(o.design_path);
-  if (!in) throw InputError(o.design_path, 0, "", "cannot open the design file");
-  std::vector<nlohmann::json> designs;
-  std::vector<int> lines;
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  try {
-    designs.push_back(nlohmann::json::parse(text));
-    lines.push_back(0);
-  } catch (const nlohmann::json::parse_error&) {
-    // JSON Lines (a sweep).
-    std::istringstream ls(text);
-    std::string line;
-    int no = 0;
-    while (std::getline(ls, line)) {
-      ++no;
-      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-      try {
-        designs.push_back(nlohmann::json::parse(line));
-        lines.push_back(no);
-      } catch (const nlohmann::json::parse_error& e) {
-        throw InputError(o.design_path, no, "", std::string("not valid JSON: ") + e.what());
+  if (!(o.max_margin_drop >= 0)) throw UsageError("--max-margin-drop: must be >= 0 (a fraction: 0.5 = 50 %)");
+  std::unique_ptr<Config> config;
+  if (!o.common.config_path.empty()) config = std::make_unique<Config>(LoadConfig(o.common.config_path));
+  const DesignFile file = LoadDesignFile(o.design_path);
+  PlantSource plants(config.get());
+
+  std::vector<Checked> checked;
+  for (const JsonlLine& doc : file.docs) checked.push_back(CheckOne(&plants, doc, o, file.sweep));
+
+  // Does the file belong to the config, and is the sweep complete?
+  nlohmann::json missing = nlohmann::json::array(), duplicated = nlohmann::json::array(), foreign = nlohmann::json::array();
+  std::unique_ptr<SweepGrid> grid;
+  std::vector<Checked> absent;  // missing points, as results of their own
+  if (file.sweep && config) {
+    grid = std::make_unique<SweepGrid>(*config);
+    const SweepAudit audit = AuditSweep(*grid, file.docs);
+    std::map<std::string, size_t> at;
+    for (size_t i = 0; i < file.docs.size(); ++i) at[file.docs[i].where()] = i;
+    for (const auto& f : audit.foreign) {
+      checked[at[f.where]].Fail("foreign", "foreign point: " + f.reason);
+      foreign.push_back({{"where", f.where}, {"reason", f.reason}});
+    }
+    for (const auto& dup : audit.duplicated) {
+      for (size_t k = 1; k < dup.where.size(); ++k)
+        checked[at[dup.where[k]]].Fail("duplicated", "duplicated point " + std::to_string(dup.index) + " (also at " + dup.where[0] + ")");
+      duplicated.push_back({{"index", dup.index}, {"where", dup.where}});
+    }
+    for (long i : audit.missing) {
+      Checked c;
+      c.name = "point " + std::to_string(i) + ": " + grid->Describe(i);
+      c.key = grid->mode() + " " + SweepGrid::Key(grid->Point(i));
+      c.Fail("missing", "missing: point " + std::to_string(i) + " of the grid of " + o.common.config_path + " has no line");
+      c.result = {{"where", nullptr}, {"name", c.name}, {"point", grid->Point(i)}, {"certified", false}};
+      absent.push_back(c);
+      missing.push_back({{"index", i}, {"point", grid->Point(i)}});
+    }
+  } else if (file.sweep) {
+    // Without the config the grid is unknown; lines can still disagree with each other.
+    std::map<std::string, std::string> first;  // key -> where
+    std::string hash;
+    for (size_t i = 0; i < file.docs.size(); ++i) {
+      const nlohmann::json& d = file.docs[i].value;
+      const std::string h = d.value("grid_hash", std::string());
+      if (i == 0) hash = h;
+      if (h != hash) {
+        const std::string why = "from another sweep than line " + std::to_string(file.docs[0].line) + " (grid_hash differs)";
+        checked[i].Fail("foreign", "foreign point: " + why);
+        foreign.push_back({{"where", file.docs[i].where()}, {"reason", why}});
+        continue;
+      }
+      auto [it, fresh] = first.emplace(checked[i].key, file.docs[i].where());
+      if (!fresh) {
+        checked[i].Fail("duplicated", "duplicated point (also at " + it->second + ")");
+        duplicated.push_back({{"where", {it->second, file.docs[i].where()}}});
+      }
+    }
+  } else if (config) {
+    // A design: its plant must be the config's.
+    const nlohmann::json& d = file.docs[0].value;
+    if (d.contains("plant") && d["plant"].is_object()) {
+      const double dist = PlantDistance(ToSynthPlant(PlantFromJson(d["plant"], o.design_path)), ToSynthPlant(config->plant));
+      if (!(dist <= 1e-9)) {
+        char b[200];
+        std::snprintf(b, sizeof b, "its plant is not the plant of %s (largest relative difference %.3g)",
+                      o.common.config_path.c_str(), dist);
+        checked[0].Fail("foreign", std::string("foreign design: ") + b);
+        foreign.push_back({{"where", o.design_path}, {"reason", b}});
       }
     }
   }
-  if (designs.empty()) throw InputError(o.design_path, 0, "", "no design in the file");
-  std::string config_path = o.common.config_path;
-  if (config_path.empty()) {
-    if (!designs[0].contains("config") || !designs[0]["config"].is_string())
-      throw UsageError("check: give --config (the design file does not name its config)");
-    config_path = designs[0]["config"].get<std::string>();
+
+  // The regression gate.
+  nlohmann::json baseline_json = nullptr;
+  int lost = 0, shrunk = 0, allowed = 0;
+  if (!o.baseline_path.empty()) {
+    const DesignFile base = LoadDesignFile(o.baseline_path);
+    if (base.sweep != file.sweep)
+      throw InputError(o.baseline_path, 0, "", std::string("the baseline is ") + (base.sweep ? "a sweep" : "a design") +
+                                                   ", the file checked is " + (file.sweep ? "a sweep" : "a design"));
+    CheckOptions bo = o;
+    bo.validate = false;
+    bo.min_margin = -INFINITY;
+    std::map<std::string, std::pair<Checked, const JsonlLine*>> before;
+    for (const JsonlLine& doc : base.docs) {
+      Checked b = CheckOne(&plants, doc, bo, base.sweep);
+      const std::string key = b.key;
+      before.emplace(key, std::make_pair(std::move(b), &doc));
+    }
+    std::vector<Checked> gone;  // certified in the baseline, not in the file
+    std::map<std::string, Checked*> now;
+    for (Checked& c : checked) now.emplace(c.key, &c);
+    for (Checked& c : absent) now.emplace(c.key, &c);
+    for (auto& [key, entry] : before) {
+      const Checked& b = entry.first;
+      const nlohmann::json& bd = entry.second->value;
+      auto it = now.find(key);
+      char bm[64];
+      std::snprintf(bm, sizeof bm, "%.6g", b.margin);
+      if (it == now.end()) {
+        if (!b.certified) continue;  // not there, and not certified before: nothing lost
+        Checked c;
+        c.name = b.name;
+        c.key = key;
+        c.Fail("regression", "certified in the baseline (" + b.result["where"].get<std::string>() +
+                                 ", certificate margin " + bm + ") but missing now");
+        c.result = {{"where", nullptr}, {"name", c.name}, {"certified", false}};
+        if (b.result.contains("point")) c.result["point"] = b.result["point"];
+        gone.push_back(c);
+        ++lost;
+        continue;
+      }
+      Checked& c = *it->second;
+      c.result["baseline"] = {{"where", b.result["where"]}, {"certified", b.certified},
+                              {"certificate_margin", NumberOrNull(b.margin)}};
+      if (!b.certified) {
+        if (!c.certified && (c.type == "uncertified" || !c.failed)) {
+          c.failed = false;
+          c.allowed = true;
+          c.type.clear();
+          c.reason = "uncertified, as in the baseline (" + b.result["where"].get<std::string>() + ")";
+          ++allowed;
+        }
+        continue;
+      }
+      if (!c.certified) {
+        // Lost: the regression is the reason to report, whatever else failed.
+        c.reason = (c.type == "missing" ? "certified in the baseline (certificate margin " + std::string(bm) + ") but " + c.reason
+                                        : "lost its certificate: certified in the baseline (certificate margin " +
+                                              std::string(bm) + "), now " + c.reason);
+        c.type = "regression";
+        c.failed = true;
+        ++lost;
+        continue;
+      }
+      const nlohmann::json& cd = *c.doc;
+      const std::string mode = cd.value("mode", std::string("design"));
+      double drop = NAN;
+      std::string what;
+      if (mode == "max_tau_bar" || mode == "min_gamma") {
+        const double vb = SearchedValue(bd), vc = SearchedValue(cd);
+        drop = mode == "max_tau_bar" ? (vb - vc) / vb : (vc - vb) / vb;
+        char b2[200];
+        std::snprintf(b2, sizeof b2, "%s %s from %.6g to %.6g", mode == "max_tau_bar" ? "the largest certified tau_bar" : "the smallest certified gamma",
+                      mode == "max_tau_bar" ? "fell" : "rose", vb, vc);
+        what = b2;
+      } else {
+        drop = (b.margin - c.margin) / b.margin;
+        char b2[200];
+        std::snprintf(b2, sizeof b2, "the certificate margin fell from %.6g to %.6g", b.margin, c.margin);
+        what = b2;
+      }
+      c.result["baseline"]["relative_drop"] = NumberOrNull(drop);
+      if (std::isfinite(drop) && drop > o.max_margin_drop) {
+        char b3[300];
+        std::snprintf(b3, sizeof b3, "regression: %s (%.1f %%, more than --max-margin-drop %.1f %%)", what.c_str(),
+                      100 * drop, 100 * o.max_margin_drop);
+        c.Fail("regression", b3);
+        ++shrunk;
+      }
+    }
+    for (Checked& c : gone) absent.push_back(std::move(c));
+    baseline_json = {{"file", o.baseline_path}, {"points", base.docs.size()}, {"lost", lost},
+                     {"margin_dropped", shrunk}, {"allowed_uncertified", allowed}, {"max_margin_drop", o.max_margin_drop}};
   }
-  const Config config = LoadConfig(config_path);
-  nlohmann::json j = Envelope("check", config);
+
+  // Results: the file's designs, then missing points.
+  std::vector<const Checked*> all;
+  for (const Checked& c : checked) all.push_back(&c);
+  for (const Checked& c : absent) all.push_back(&c);
+  int passed = 0, failed = 0;
   nlohmann::json results = nlohmann::json::array();
-  int passed = 0;
-  bool hash_mismatch = false;
-  for (size_t i = 0; i < designs.size(); ++i) {
-    const std::string where = o.design_path + (lines[i] ? ":" + std::to_string(lines[i]) : "");
-    if (designs[i].contains("config_hash") && designs[i]["config_hash"].is_string() &&
-        designs[i]["config_hash"].get<std::string>() != "sha256:" + config.sha256)
-      hash_mismatch = true;
-    CheckedDesign c = CheckOne(config, designs[i], o, where);
-    c.result["where"] = where;
-    if (designs[i].contains("index")) c.result["index"] = designs[i]["index"];
-    passed += c.passed;
-    results.push_back(c.result);
+  std::vector<JunitCase> cases;
+  const std::string stem = [&]() {
+    std::string s = o.design_path.substr(o.design_path.find_last_of('/') + 1);
+    return s.substr(0, s.find('.'));
+  }();
+  for (const Checked* c : all) {
+    nlohmann::json r = c->result;
+    r["passed"] = !c->failed;
+    r["status"] = c->failed ? "failed" : (c->allowed ? "allowed" : "passed");
+    r["reason"] = c->failed || c->allowed ? nlohmann::json(c->reason) : nlohmann::json(nullptr);
+    if (c->failed) r["failure"] = c->type;
+    results.push_back(r);
+    (c->failed ? failed : passed)++;
+    JunitCase jc;
+    jc.name = c->name;
+    jc.classname = "tausynth.check." + stem;
+    jc.status = c->failed ? JunitCase::Status::kFailed : c->allowed ? JunitCase::Status::kSkipped : JunitCase::Status::kPassed;
+    jc.type = c->type;
+    jc.message = c->reason;
+    jc.details = r.dump(1);
+    cases.push_back(jc);
   }
+
+  nlohmann::json j = config ? Envelope("check", *config) : Envelope("check", DefaultConfig());
+  if (!config) j["config"] = nullptr;
+  j["file"] = o.design_path;
+  j["kind"] = file.sweep ? "sweep" : "design";
   j["designs"] = results;
   j["passed"] = passed;
-  j["failed"] = static_cast<int>(designs.size()) - passed;
-  j["config_hash_mismatch"] = hash_mismatch;
-  EmitJson(j, o.common.output_path, o.common.json);
-  if (hash_mismatch && !o.common.quiet)
-    std::fprintf(stderr, "check: warning: the config's hash differs from the one the design was made with\n");
-  if (!o.common.json) {
-    for (const auto& r : results)
-      std::printf("%s: %s %s gamma=%g tau_bar=%s: certificate margin %s (min %g)%s\n", r["where"].get<std::string>().c_str(),
-                  r["passed"].get<bool>() ? "PASS" : "FAIL", r["method"].get<std::string>().c_str(),
-                  r["gamma"].get<double>(), Ms(r["tau_bar_s"].get<double>(), 3).c_str(), r["certificate_margin"].dump().c_str(),
-                  o.min_margin, r.contains("validation") ? (r["validation"]["passed"].get<bool>() ? ", validated" : ", VALIDATION FAILED") : "");
-    std::printf("%d passed, %d failed\n", passed, static_cast<int>(designs.size()) - passed);
+  j["failed"] = failed;
+  j["allowed"] = allowed;
+  j["complete"] = file.sweep && grid ? nlohmann::json(missing.empty() && duplicated.empty() && foreign.empty()) : nlohmann::json(nullptr);
+  if (grid) {
+    j["grid_hash"] = grid->grid_hash();
+    j["grid_points"] = grid->size();
   }
-  return passed == static_cast<int>(designs.size()) ? kExitOk : kExitNotCertified;
+  j["missing"] = missing;
+  j["duplicated"] = duplicated;
+  j["foreign"] = foreign;
+  j["baseline"] = baseline_json;
+  j["dropped_partial_line"] = file.dropped_partial_line ? nlohmann::json(file.partial_line) : nlohmann::json(nullptr);
+  if (!o.junit_path.empty()) {
+    std::vector<std::pair<std::string, std::string>> props = {{"file", o.design_path}};
+    if (config) props.emplace_back("config", o.common.config_path);
+    if (grid) props.emplace_back("grid_hash", grid->grid_hash());
+    if (!o.baseline_path.empty()) props.emplace_back("baseline", o.baseline_path);
+    WriteFileAtomic(o.junit_path, JunitXml("tausynth check " + o.design_path, cases, props));
+  }
+  EmitJson(j, o.common.output_path, o.common.json);
+  if (!o.common.json) {
+    for (const nlohmann::json& r : results) {
+      const std::string where = r["where"].is_string() ? r["where"].get<std::string>() : o.design_path;
+      const nlohmann::json m = r.value("certificate_margin", nlohmann::json());
+      std::printf("%s: %s %s%s%s%s\n", where.c_str(),
+                  r["status"] == "failed" ? "FAIL" : r["status"] == "allowed" ? "ALLOWED" : "PASS",
+                  r["name"].get<std::string>().c_str(), m.is_number() ? (": certificate margin " + m.dump()).c_str() : "",
+                  r["reason"].is_string() ? (": " + r["reason"].get<std::string>()).c_str() : "",
+                  r.contains("validation") ? (r["validation"]["passed"].get<bool>() ? ", validated" : ", VALIDATION FAILED") : "");
+    }
+    if (file.dropped_partial_line)
+      std::printf("note: %s:%d, a partial last line (a killed sweep), was left out\n", o.design_path.c_str(), file.partial_line);
+    if (file.sweep && !config) std::printf("note: completeness not checked (give -c CONFIG to check the grid)\n");
+    std::printf("%d passed, %d failed", passed - allowed, failed);
+    if (allowed) std::printf(", %d allowed (uncertified in the baseline too)", allowed);
+    if (file.sweep && grid)
+      std::printf("; %zu missing, %zu duplicated, %zu foreign of %ld grid points", missing.size(), duplicated.size(),
+                  foreign.size(), grid->size());
+    std::printf("\n");
+  }
+  return failed == 0 ? kExitOk : kExitNotCertified;
 }
 
 }  // namespace
@@ -157,17 +477,28 @@ int RunCheck(const CheckOptions& o) {
 void AddCheckCommand(CLI::App& app, CommandRunner* run) {
   auto o = std::make_shared<CheckOptions>();
   CLI::App* sub = app.add_subcommand("check",
-      "Re-verify stored designs from their matrices (a CI gate)\n"
-      "Re-verify designs from their stored matrices (no solver): recompute the largest eigenvalue of\n"
-      "every LMI of the condition and require the worst certificate margin (-lambda_max after\n"
-      "Jacobi scaling) to be >= --min-margin. Takes a design.json or a sweep's JSON Lines. Exit 0\n"
-      "when every design passes, 1 otherwise: use it as a CI gate.\n"
-      "Example: tausynth check design.json --min-margin 1e-6 --validate");
+      "Re-verify stored designs from their matrices; gate CI on sweeps and baselines\n"
+      "Re-verify designs from their stored matrices (no solver), on the plant the file embeds:\n"
+      "recompute the largest eigenvalue of every LMI of the condition and require the worst\n"
+      "certificate margin (-lambda_max after Jacobi scaling) to be >= --min-margin. Takes a\n"
+      "design.json or a sweep's JSON Lines, in any folder, without a config. With -c CONFIG the\n"
+      "file must belong to it: a design's plant must be the config's; a sweep must hold every\n"
+      "point of the config's grid once, each of this sweep (missing, duplicated and foreign points\n"
+      "fail, listed). --baseline OLD.jsonl fails a point certified in OLD that is now uncertified\n"
+      "or missing, or whose margin fell by more than --max-margin-drop (for max_tau_bar/min_gamma\n"
+      "sweeps: the searched tau_bar fell, or gamma rose, by more); a point uncertified in OLD may\n"
+      "stay so. --junit writes a JUnit XML report (one test case per design or point). Exit 0 when\n"
+      "everything passes, 1 otherwise: use it as a CI gate.\n"
+      "Example: tausynth check -c data/examples/sweep.toml sweep.jsonl --baseline old.jsonl --junit report.xml");
   sub->add_option("design", o->design_path, "design.json, or a .jsonl file of a sweep")->required();
   AddCommonOptions(sub, &o->common, false);
   sub->add_option("--min-margin", o->min_margin, "least acceptable certificate margin (default 0: strictly feasible)");
   sub->add_option("--eps", o->eps, "certificate tolerance on the scaled eigenvalues (default 1e-7)");
   sub->add_flag("--validate", o->validate, "also re-validate the gain in the simulator");
+  sub->add_option("--junit", o->junit_path, "write a JUnit XML report here (GitLab, Jenkins, GitHub)");
+  sub->add_option("--baseline", o->baseline_path, "an earlier sweep (or design) to gate regressions against");
+  sub->add_option("--max-margin-drop", o->max_margin_drop,
+                  "with --baseline: the largest relative fall of a margin (default 0.5 = 50 %)");
   sub->callback([run, o]() { *run = [o]() { return RunCheck(*o); }; });
 }
 
