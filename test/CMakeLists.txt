@@ -45,3 +45,11 @@ add_test(NAME consumer_find_package
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 600)
+
+# A real Slurm: a single-node cluster on localhost (munged, slurmctld, slurmd in a temporary
+# folder), a 3-shard sweep through scripts/sweep_slurm.sh, merged, checked and compared with one
+# process; then GNU parallel. Fails (never skips) when Slurm cannot start.
+add_test(NAME cluster_sweep_slurm
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/sweep_slurm_test.sh $<TARGET_FILE:tausynth> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_sweep_slurm PROPERTIES LABELS cluster TIMEOUT 900)
+
