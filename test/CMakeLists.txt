@@ -53,3 +53,14 @@ add_test(NAME cluster_sweep_slurm
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/sweep_slurm_test.sh $<TARGET_FILE:tausynth> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cluster_sweep_slurm PROPERTIES LABELS cluster TIMEOUT 900)
 
+# The CI examples of data/examples/ci/: YAML structure (PyYAML), shell syntax, and their gate run
+# against this build. Debian's python3 has the python3-yaml that scripts/setup installs; an
+# interpreter earlier on PATH may not.
+if(EXISTS /usr/bin/python3)
+  set(_tausynth_python3 /usr/bin/python3)
+else()
+  set(_tausynth_python3 python3)
+endif()
+add_test(NAME ci_examples
+  COMMAND ${_tausynth_python3} ${CMAKE_CURRENT_SOURCE_DIR}/ci/ci_examples_test.py $<TARGET_FILE:tausynth> ${PROJECT_SOURCE_DIR})
+set_tests_properties(ci_examples PROPERTIES TIMEOUT 300)
