@@ -1,0 +1,57 @@
+// Sweep throughput on the paper's quarter car: 16 Theorem 1 designs (gamma x tau_bar), each
+// certified and validated in the simulator, solved by the sweep's own thread pool on 1 and on 2
+// threads. Counter points_per_s; the speed-up of 2 threads is the ratio of the two.
+#include <benchmark/benchmark.h>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "config.h"
+#include "sweep_plan.h"
+
+namespace {
+
+using tausynth::cli::SweepGrid;
+
+const SweepGrid& Grid() {
+  static const SweepGrid grid = [] {
+    const std::string path = (std::filesystem::temp_directory_path() /
+                              ("tausynth_sweep_bench_" + std::to_string(::getpid()) + ".toml")).string();
+    std::ofstream(path) << "[plant]\ntype = \"quarter_car\"\n[design]\nmethod = \"theorem1\"\n"
+                           "[sweep]\ngamma = [9.0, 11.0, 13.0, 15.0]\ntau_bar = [0.005, 0.010, 0.020, 0.026]\n";
+    const tausynth::cli::Config config = tausynth::cli::LoadConfig(path);
+    std::remove(path.c_str());
+    return SweepGrid(config);
+  }();
+  return grid;
+}
+
+void BM_Sweep(benchmark::State& state) {
+  const int jobs = static_cast<int>(state.range(0));
+  tausynth::cli::SweepRunOptions run;
+  const nlohmann::json header = tausynth::cli::SweepLineHeader(Grid(), run);
+  std::vector<long> all;
+  for (long i = 0; i < Grid().size(); ++i) all.push_back(i);
+  long points = 0, certified = 0;
+  double seconds = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    tausynth::cli::SolveSweepPoints(Grid(), all, run, header, jobs, [&](long, const nlohmann::json& line) {
+      ++points;
+      certified += line.value("certified", false);
+    });
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  state.counters["points_per_s"] = points / seconds;
+  state.counters["certified"] = static_cast<double>(certified) / state.iterations();
+}
+
+BENCHMARK(BM_Sweep)->Arg(1)->Arg(2)->ArgName("jobs")->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
