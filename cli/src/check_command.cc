@@ -7,6 +7,7 @@
 // --baseline gates on a regression against an earlier sweep; --junit writes a JUnit report.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -121,6 +122,7 @@ struct Checked {
   std::string name;           // the test case's name
   std::string key;            // matches the same point of a baseline
   const nlohmann::json* doc = nullptr;  // the design's JSON (null for a missing point)
+  double time_s = 0.0;                  // to re-verify it
   void Fail(const std::string& t, const std::string& why) {
     if (!failed) type = t, reason = why;
     failed = true;
@@ -236,7 +238,11 @@ int RunCheck(const CheckOptions& o) {
   PlantSource plants(config.get());
 
   std::vector<Checked> checked;
-  for (const JsonlLine& doc : file.docs) checked.push_back(CheckOne(&plants, doc, o, file.sweep));
+  for (const JsonlLine& doc : file.docs) {
+    const auto t0 = std::chrono::steady_clock::now();
+    checked.push_back(CheckOne(&plants, doc, o, file.sweep));
+    checked.back().time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 
   // Does the file belong to the config, and is the sweep complete?
   nlohmann::json missing = nlohmann::json::array(), duplicated = nlohmann::json::array(), foreign = nlohmann::json::array();
@@ -419,7 +425,15 @@ int RunCheck(const CheckOptions& o) {
     jc.status = c->failed ? JunitCase::Status::kFailed : c->allowed ? JunitCase::Status::kSkipped : JunitCase::Status::kPassed;
     jc.type = c->type;
     jc.message = c->reason;
-    jc.details = r.dump(1);
+    jc.time_s = c->time_s;
+    std::string details = "where: " + (r["where"].is_string() ? r["where"].get<std::string>() : "(no line)") + "\n";
+    if (c->failed || c->allowed) details += "reason: " + c->reason + "\n";
+    details += "certified: " + r.value("certified", nlohmann::json(false)).dump() + "\n";
+    details += "certificate margin: " + r.value("certificate_margin", nlohmann::json()).dump() + " (--min-margin " +
+               nlohmann::json(o.min_margin).dump() + ")\n";
+    if (r.contains("baseline")) details += "baseline: " + r["baseline"].dump() + "\n";
+    if (r.contains("point")) details += "point: " + r["point"].dump() + "\n";
+    jc.details = details;
     cases.push_back(jc);
   }
 
