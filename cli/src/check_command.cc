@@ -55,7 +55,7 @@ DesignFile LoadDesignFile(const std::string& path) {
   try {
     nlohmann::json j = nlohmann::json::parse(text);
     if (!j.is_object()) throw InputError(path, 0, "", "expected a JSON object (a design) or JSON Lines (a sweep)");
-    f.sweep = j.contains("point") || j.value("schema", std::string()).rfind("tausynth.sweep/", 0) == 0;
+    f.sweep = j.contains("point") || StringOr(j, "schema").rfind("tausynth.sweep/", 0) == 0;
     f.docs.push_back({std::move(j), path, f.sweep ? 1 : 0});
     return f;
   } catch (const nlohmann::json::parse_error&) {
@@ -129,17 +129,17 @@ struct Checked {
   }
 };
 
-Checked CheckOne(PlantSource* plants, const JsonlLine& doc, const CheckOptions& o, bool sweep) {
+Checked CheckDesign(PlantSource* plants, const JsonlLine& doc, const CheckOptions& o, bool sweep) {
   Checked out;
   const nlohmann::json& d = doc.value;
   out.doc = &d;
   const std::string where = sweep ? doc.where() : doc.file;
   nlohmann::json& r = out.result;
   r["where"] = where;
-  const std::string method = d.value("method", std::string());
+  const std::string method = StringOr(d, "method");
   if (sweep && d.contains("point") && d["point"].is_object()) {
-    out.name = "point " + d["point"].value("index", nlohmann::json(-1)).dump() + ": " + DescribePoint(d["point"]);
-    out.key = d.value("mode", std::string("design")) + " " + SweepGrid::Key(d["point"]);
+    out.name = "point " + (d["point"].contains("index") ? d["point"]["index"] : nlohmann::json(-1)).dump() + ": " + DescribePoint(d["point"]);
+    out.key = StringOr(d, "mode", "design") + " " + SweepGrid::Key(d["point"]);
     r["point"] = d["point"];
   } else if (sweep && d.contains("index")) {
     out.name = "line " + std::to_string(doc.line) + ": index " + d["index"].dump();
@@ -159,7 +159,7 @@ Checked CheckOne(PlantSource* plants, const JsonlLine& doc, const CheckOptions& 
   if (!has_matrices) {
     // A point without a design (a search that certified nothing, a rejected point): nothing to
     // re-verify. A design that claims a certificate must carry its matrices.
-    if (d.value("certified", false)) throw InputError(where, 0, "certificate", "certified, but K or the certificate is missing");
+    if (BoolOr(d, "certified")) throw InputError(where, 0, "certificate", "certified, but K or the certificate is missing");
     if (method.empty() || !d.contains("certified")) throw InputError(where, 0, "method", "missing in the design");
     r["certified"] = false;
     r["certificate_margin"] = nullptr;
@@ -223,6 +223,15 @@ Checked CheckOne(PlantSource* plants, const JsonlLine& doc, const CheckOptions& 
   return out;
 }
 
+// CheckDesign, with a field of an unexpected JSON type reported as bad input at its line.
+Checked CheckOne(PlantSource* plants, const JsonlLine& doc, const CheckOptions& o, bool sweep) {
+  try {
+    return CheckDesign(plants, doc, o, sweep);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(sweep ? doc.where() : doc.file, 0, "", std::string("malformed design: ") + e.what());
+  }
+}
+
 // The searched value of a search-mode line (tau_bar or gamma), NaN otherwise.
 double SearchedValue(const nlohmann::json& d) {
   if (!d.contains("search") || !d["search"].is_object()) return NAN;
@@ -277,7 +286,7 @@ int RunCheck(const CheckOptions& o) {
     std::string hash;
     for (size_t i = 0; i < file.docs.size(); ++i) {
       const nlohmann::json& d = file.docs[i].value;
-      const std::string h = d.value("grid_hash", std::string());
+      const std::string h = StringOr(d, "grid_hash");
       if (i == 0) hash = h;
       if (h != hash) {
         const std::string why = "from another sweep than line " + std::to_string(file.docs[0].line) + " (grid_hash differs)";
@@ -370,7 +379,7 @@ int RunCheck(const CheckOptions& o) {
         continue;
       }
       const nlohmann::json& cd = *c.doc;
-      const std::string mode = cd.value("mode", std::string("design"));
+      const std::string mode = StringOr(cd, "mode", "design");
       double drop = NAN;
       std::string what;
       if (mode == "max_tau_bar" || mode == "min_gamma") {

@@ -43,7 +43,7 @@ int RunMerge(const MergeOptions& o) {
   long certified = 0;
   for (const auto& [index, line] : audit.points) {
     text += line->value.dump() + "\n";
-    certified += line->value.value("certified", false);
+    certified += BoolOr(line->value, "certified");
   }
   if (!o.common.output_path.empty()) WriteFileAtomic(o.common.output_path, text);
   if (o.common.output_path.empty() || o.common.json) std::cout << text << std::flush;

@@ -94,20 +94,20 @@ int RunSweep(SweepOptions o) {
         throw InputError(out, l.line, "grid_hash",
                          "the file belongs to another sweep (" + j["grid_hash"].dump() + ", this config's grid is " +
                              grid.grid_hash() + ": another grid, plant, method, mode or [gain]); cannot resume it");
-      if (j.value("options_hash", std::string()) != header["options_hash"].get<std::string>())
+      if (StringOr(j, "options_hash") != header["options_hash"].get<std::string>())
         throw InputError(out, l.line, "options_hash",
                          "the file was made with other options (" + (j.contains("options") ? j["options"].dump() : "?") +
                              ", now " + header["options"].dump() + "); resume with the same --solver, --seed, "
                              "--random-starts, --max-iter, --no-paper-seeds, --no-validate");
       const nlohmann::json& p = j["point"];
-      const long index = p.value("index", -1L);
+      const long index = p.is_object() && p.contains("index") && p["index"].is_number_integer() ? p["index"].get<long>() : -1;
       if (index < 0 || index >= grid.size() || p != grid.Point(index))
         throw InputError(out, l.line, "point", "point " + p.dump() + " is not in this grid");
       if (!shard.Contains(index))
         throw InputError(out, l.line, "point", "point " + std::to_string(index) + " is not in shard " + o.shard);
       if (!finished.insert(index).second)
         throw InputError(out, l.line, "point", "point " + std::to_string(index) + " is in the file twice");
-      finished_certified += j.value("certified", false);
+      finished_certified += BoolOr(j, "certified");
     }
   }
   std::vector<long> todo;
@@ -141,7 +141,7 @@ int RunSweep(SweepOptions o) {
         std::fputs(text.c_str(), stdout);
         std::fflush(stdout);
       }
-      progress.Point(line.value("certified", false));
+      progress.Point(BoolOr(line, "certified"));
     });
   } catch (...) {
     progress.Finish();

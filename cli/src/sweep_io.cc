@@ -17,6 +17,14 @@
 
 namespace tausynth::cli {
 
+std::string StringOr(const nlohmann::json& j, const char* key, const std::string& fallback) {
+  return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : fallback;
+}
+
+bool BoolOr(const nlohmann::json& j, const char* key, bool fallback) {
+  return j.is_object() && j.contains(key) && j[key].is_boolean() ? j[key].get<bool>() : fallback;
+}
+
 JsonlFile ReadJsonl(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open the file");
@@ -114,7 +122,7 @@ SweepAudit AuditSweep(const SweepGrid& grid, const std::vector<JsonlLine>& lines
   std::vector<std::string> order;
   for (const JsonlLine& l : lines)
     if (l.value.contains("options_hash") && l.value["options_hash"].is_string() &&
-        l.value.value("grid_hash", std::string()) == grid.grid_hash()) {
+        StringOr(l.value, "grid_hash") == grid.grid_hash()) {
       const std::string h = l.value["options_hash"].get<std::string>();
       if (!votes[h]++) order.push_back(h);
     }
@@ -152,7 +160,7 @@ SweepAudit AuditSweep(const SweepGrid& grid, const std::vector<JsonlLine>& lines
               std::to_string(shard.count));
       continue;
     }
-    if (j.value("options_hash", std::string()) != options) {
+    if (StringOr(j, "options_hash") != options) {
       foreign("made with other command-line options (options " + (j.contains("options") ? j["options"].dump() : "?") +
               "; most lines have options_hash " + options + ")");
       continue;

@@ -16,6 +16,11 @@
 
 namespace tausynth::cli {
 
+/// j[key] if it is a string (or a bool), else the fallback: a malformed line is then foreign or
+/// not certified, never an exception.
+std::string StringOr(const nlohmann::json& j, const char* key, const std::string& fallback = "");
+bool BoolOr(const nlohmann::json& j, const char* key, bool fallback = false);
+
 /// One parsed line and where it came from.
 struct JsonlLine {
   nlohmann::json value;
