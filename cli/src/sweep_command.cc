@@ -82,9 +82,11 @@ int RunSweep(SweepOptions o) {
   std::set<long> finished;
   long finished_certified = 0;
   JsonlFile previous;
+  std::unique_ptr<JsonlAppender> file;
   if (!out.empty() && FileHasBytes(out)) {
     if (!o.resume)
       throw UsageError("-o " + out + ": the file exists; give --resume to continue that sweep, or remove the file");
+    file = std::make_unique<JsonlAppender>(out);  // locked before it is read: nobody appends in between
     previous = ReadJsonl(out);
     for (const JsonlLine& l : previous.lines) {
       const nlohmann::json& j = l.value;
@@ -127,9 +129,9 @@ int RunSweep(SweepOptions o) {
     std::fprintf(stderr, "; %d thread%s\n", jobs, jobs > 1 ? "s" : "");
   }
 
-  std::unique_ptr<JsonlAppender> file;
   if (!out.empty()) {
-    file = std::make_unique<JsonlAppender>(out, previous.complete_bytes);
+    if (!file) file = std::make_unique<JsonlAppender>(out);
+    file->Truncate(previous.complete_bytes);
     if (previous.missing_newline) file->Append("\n");
   }
   SweepProgress progress(static_cast<long>(mine.size()), static_cast<long>(finished.size()), o.common.quiet);

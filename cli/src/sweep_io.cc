@@ -71,7 +71,7 @@ JsonlFile ReadJsonl(const std::string& path) {
   return f;
 }
 
-JsonlAppender::JsonlAppender(const std::string& path, std::uint64_t keep_bytes) : path_(path) {
+JsonlAppender::JsonlAppender(const std::string& path) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) throw InputError(path, 0, "", std::string("cannot open for appending: ") + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
@@ -81,12 +81,6 @@ JsonlAppender::JsonlAppender(const std::string& path, std::uint64_t keep_bytes) 
     throw InputError(path, 0, "",
                      e == EWOULDBLOCK ? "is being written by another sweep (the file is locked)"
                                       : std::string("cannot lock: ") + std::strerror(e));
-  }
-  if (::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0 || ::fsync(fd_) != 0) {
-    const int e = errno;
-    ::close(fd_);
-    fd_ = -1;
-    throw std::runtime_error("cannot truncate " + path + ": " + std::strerror(e));
   }
   // The new file's directory entry, so that the lines survive a crash of the machine too.
   const auto slash = path.find_last_of('/');
@@ -100,6 +94,11 @@ JsonlAppender::JsonlAppender(const std::string& path, std::uint64_t keep_bytes) 
 
 JsonlAppender::~JsonlAppender() {
   if (fd_ >= 0) ::close(fd_);
+}
+
+void JsonlAppender::Truncate(std::uint64_t bytes) {
+  if (::ftruncate(fd_, static_cast<off_t>(bytes)) != 0 || ::fsync(fd_) != 0)
+    throw std::runtime_error("cannot truncate " + path_ + ": " + std::strerror(errno));
 }
 
 void JsonlAppender::Append(const std::string& text) {

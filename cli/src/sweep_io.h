@@ -51,12 +51,15 @@ JsonlFile ReadJsonl(const std::string& path);
 /// refused instead of interleaving.
 class JsonlAppender {
  public:
-  /// Opens (creating if needed) and locks `path`, then cuts it to `keep_bytes` (dropping a
-  /// partial last line). Throws InputError if it cannot be opened or is locked.
-  JsonlAppender(const std::string& path, std::uint64_t keep_bytes);
+  /// Opens (creating if needed) and locks `path`. Throws InputError if it cannot be opened or
+  /// another process holds the lock. Read the file after this, so that no other sweep can add
+  /// to it in between.
+  explicit JsonlAppender(const std::string& path);
   ~JsonlAppender();
   JsonlAppender(const JsonlAppender&) = delete;
   JsonlAppender& operator=(const JsonlAppender&) = delete;
+  /// Cut the file to `bytes` (dropping a partial last line) and fsync.
+  void Truncate(std::uint64_t bytes);
   /// Append `text` (one or more whole lines) and fsync. Throws std::runtime_error on failure.
   void Append(const std::string& text);
 

@@ -146,6 +146,23 @@ TEST_F(SweepCli, KillNineKeepsFinishedPointsAndResumeEqualsAnUninterruptedRun) {
   }
 }
 
+TEST_F(SweepCli, TwoSweepsNeverWriteOneFile) {
+  const std::string cfg = Config("sweep.toml", kTwelvePoints);
+  const std::string out = File("shared.jsonl");
+  const pid_t first = Spawn({"-c", cfg, "-o", out, "--jobs", "1", "-q"});
+  while (CompleteLines(Slurp(out)).empty()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  // The running sweep holds the file's lock: a second one (resuming it) is refused, exit 2.
+  const CliResult r = Run("sweep -c " + cfg + " --resume -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(out + ": is being written by another sweep"), std::string::npos) << r.err;
+  ::kill(first, SIGKILL);
+  int st = 0;
+  ::waitpid(first, &st, 0);
+  // Once it is gone, the lock is too.
+  EXPECT_EQ(Run("sweep -c " + cfg + " --resume -q -o " + out).code, 0);
+  EXPECT_EQ(SweepLines(out).size(), 12u);
+}
+
 TEST_F(SweepCli, ResumeDropsAPartialLastLine) {
   const std::string cfg = Config("sweep.toml", kTwelvePoints);
   const std::string ref = File("reference.jsonl");
