@@ -307,8 +307,11 @@ int RunCheck(const CheckOptions& o) {
       const double dist = PlantDistance(ToSynthPlant(PlantFromJson(d["plant"], o.design_path)), ToSynthPlant(config->plant));
       if (!(dist <= 1e-9)) {
         char b[200];
-        std::snprintf(b, sizeof b, "its plant is not the plant of %s (largest relative difference %.3g)",
-                      o.common.config_path.c_str(), dist);
+        if (std::isinf(dist))
+          std::snprintf(b, sizeof b, "its plant is not the plant of %s (other sizes)", o.common.config_path.c_str());
+        else
+          std::snprintf(b, sizeof b, "its plant is not the plant of %s (largest relative difference %.3g)",
+                        o.common.config_path.c_str(), dist);
         checked[0].Fail("foreign", std::string("foreign design: ") + b);
         foreign.push_back({{"where", o.design_path}, {"reason", b}});
       }

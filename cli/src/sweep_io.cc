@@ -13,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "design_support.h"
 #include "errors.h"
 
 namespace tausynth::cli {
@@ -153,6 +154,18 @@ SweepAudit AuditSweep(const SweepGrid& grid, const std::vector<JsonlLine>& lines
       foreign("point " + std::to_string(index) + " has coordinates " + j["point"].dump() + ", the grid's are " +
               grid.Point(index).dump());
       continue;
+    }
+    // The plant the line was solved for must be the one the config gives at this point.
+    if (j.contains("plant")) {
+      double dist = INFINITY;
+      try {
+        dist = PlantDistance(ToSynthPlant(PlantFromJson(j["plant"], l.where())), ToSynthPlant(grid.PointConfig(index).plant));
+      } catch (const std::exception&) {
+      }
+      if (!(dist <= 1e-9)) {
+        foreign("point " + std::to_string(index) + ": its plant is not the one the config gives at this point");
+        continue;
+      }
     }
     if (!shard.Contains(index)) {
       foreign("point " + std::to_string(index) + " is not in shard " + std::to_string(shard.index) + "/" +

@@ -7,6 +7,7 @@
 
 #include "../common/test_temp_dir.h"
 #include "config.h"
+#include "design_support.h"
 #include "errors.h"
 #include "junit.h"
 #include "sweep_io.h"
@@ -98,15 +99,21 @@ TEST(AuditSweep, MissingDuplicatedForeign) {
   JsonlLine other = line(1, 5);
   other.value["grid_hash"] = "sha256:0";
   lines.push_back(other);
+  JsonlLine tampered = line(2, 6);  // grid_hash and coordinates right, the plant not
+  tampered.value["plant"] = PlantToJson(g.PointConfig(2).plant);
+  tampered.value["plant"]["A"][2][0] = -1.0;
+  lines.push_back(tampered);
   const SweepAudit a = AuditSweep(g, lines);
   EXPECT_EQ(a.missing, std::vector<long>{1});
   ASSERT_EQ(a.duplicated.size(), 1u);
   EXPECT_EQ(a.duplicated[0].index, 0);
   EXPECT_EQ(a.duplicated[0].where, (std::vector<std::string>{"f.jsonl:1", "f.jsonl:3"}));
-  ASSERT_EQ(a.foreign.size(), 2u);
+  ASSERT_EQ(a.foreign.size(), 3u);
   EXPECT_EQ(a.foreign[0].where, "f.jsonl:4");
   EXPECT_NE(a.foreign[0].reason.find("coordinates"), std::string::npos);
   EXPECT_NE(a.foreign[1].reason.find("grid_hash"), std::string::npos);
+  EXPECT_EQ(a.foreign[2].where, "f.jsonl:6");
+  EXPECT_NE(a.foreign[2].reason.find("its plant is not the one the config gives"), std::string::npos);
   EXPECT_FALSE(a.ok());
   // A shard: only its points are expected; another shard's point is foreign to it.
   const SweepAudit s = AuditSweep(g, {line(1, 1), line(0, 2)}, ParseShard("1/3"));
