@@ -183,7 +183,15 @@ void AddSweepCommand(CLI::App& app, CommandRunner* run) {
   AddCommonOptions(sub, &o->common, true);
   sub->add_option("--shard", o->shard, "I/N: run the points with index % N == I (default 0/1)");
   sub->add_option("--jobs", o->jobs, "points solved at once, on as many threads (default: all cores)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            try {
+              if (std::stoi(v) >= 1) return std::string();
+            } catch (const std::exception&) {
+            }
+            return "must be a number of threads >= 1, got '" + v + "'";
+          },
+          "N >= 1"));
   sub->add_flag("--resume", o->resume,
                 "continue the sweep in -o: skip its finished points, drop a partial last line, append the rest");
   sub->add_flag("--no-validate", o->no_validate, "skip the simulator validation of each point");

@@ -46,7 +46,7 @@ local_slurm_start() {
   local host cpus mem ctld_port d_port
   host="$(hostname -s)"
   cpus="$(nproc)"
-  mem=$(( $(free -m | awk '/^Mem:/ {print $2}') / 2 ))
+  mem=$(( $(awk '/^MemTotal:/ {print int($2 / 1024)}' /proc/meminfo) / 2 ))  # RealMemory below the total
   ctld_port="$(_local_slurm_free_port)"
   d_port="$(_local_slurm_free_port)"
   while [ "$d_port" = "$ctld_port" ]; do d_port="$(_local_slurm_free_port)"; done
