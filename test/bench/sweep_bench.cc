@@ -1,8 +1,12 @@
 // Sweep throughput on the paper's quarter car: 16 Theorem 1 designs (gamma x tau_bar), each
 // certified and validated in the simulator, solved by the sweep's own thread pool on 1 and on 2
-// threads. Counter points_per_s; the speed-up of 2 threads is the ratio of the two.
+// threads. Counter points_per_s (wall clock); the speed-up of 2 threads is the ratio of the two,
+// on an otherwise idle machine (with the kernel's autogroup scheduling, a busy neighbour session
+// caps this process's share of the cores however many threads it runs). process_cpu_s_per_point
+// is the CPU time of all threads per point: equal for 1 and 2 threads when nothing is serialised.
 #include <benchmark/benchmark.h>
 
+#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -37,15 +41,23 @@ void BM_Sweep(benchmark::State& state) {
   std::vector<long> all;
   for (long i = 0; i < Grid().size(); ++i) all.push_back(i);
   long points = 0, certified = 0;
-  double seconds = 0;
+  double seconds = 0, cpu = 0;
+  auto process_cpu = [] {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  };
   for (auto _ : state) {
+    const double c0 = process_cpu();
     const auto t0 = std::chrono::steady_clock::now();
     tausynth::cli::SolveSweepPoints(Grid(), all, run, header, jobs, [&](long, const nlohmann::json& line) {
       ++points;
       certified += line.value("certified", false);
     });
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu += process_cpu() - c0;
   }
+  state.counters["process_cpu_s_per_point"] = cpu / points;
   state.counters["points_per_s"] = points / seconds;
   state.counters["certified"] = static_cast<double>(certified) / state.iterations();
 }
