@@ -59,8 +59,9 @@ void AddSolverFlags(CLI::App* sub, SolverFlags* f, bool* no_paper_seeds) {
   sub->add_flag("--no-paper-seeds", *no_paper_seeds, "do not start from the published gains (quarter car)");
   sub->add_option("--ipopt-print-level", f->print_level, "Ipopt's own output, 0-12 (default 0)");
   sub->add_option("--time-limit", f->time_limit_s,
-                  "wall-clock limit in s (0 = none, the default): design ends with termination time_limit and\n"
-                  "the best point so far; search: of the whole search (the bracket so far); sweep: of each point");
+                  "wall-clock limit in s (0 = none, the default; Ipopt's own share is CPU time): design ends with\n"
+                  "termination time_limit and"
+                  " the best point so far; search: of the whole search (the bracket so far); sweep: of each point");
   sub->add_option("--solver", f->solver,
                   "barrier (default: LMI log-barrier Newton, Theorem 1 by alternating convex steps) or ipopt\n"
                   "(the NLP over Cholesky/slack factors of DESIGN.md)");

@@ -238,6 +238,7 @@ DesignResult SolveCondition(const Plant& plant, ConditionSpec spec, const Design
       ob.brl_seed = false;
       ob.random_starts = 0;
       ob.seed_gains.clear();
+      ob.on_start = nullptr;  // its starts are the seed's, not this design's
       ConditionSpec bs;
       bs.method = Method::kBrl;
       bs.gamma = std::isfinite(spec.gamma) ? spec.gamma : spec.gamma_ref;
