@@ -1,4 +1,4 @@
-// Sweep throughput on the paper's quarter car: 16 Theorem 1 designs (gamma x tau_bar), each
+// Sweep throughput on the paper's quarter car: 48 Theorem 1 designs (6 gamma x 8 tau_bar), each
 // certified and validated in the simulator, solved by the sweep's own thread pool on 1 and on 2
 // threads. Counter points_per_s (wall clock); the speed-up of 2 threads is the ratio of the two,
 // on an otherwise idle machine (with the kernel's autogroup scheduling, a busy neighbour session
@@ -26,7 +26,8 @@ const SweepGrid& Grid() {
     const std::string path = (std::filesystem::temp_directory_path() /
                               ("tausynth_sweep_bench_" + std::to_string(::getpid()) + ".toml")).string();
     std::ofstream(path) << "[plant]\ntype = \"quarter_car\"\n[design]\nmethod = \"theorem1\"\n"
-                           "[sweep]\ngamma = [9.0, 11.0, 13.0, 15.0]\ntau_bar = [0.005, 0.010, 0.020, 0.026]\n";
+                           "[sweep]\ngamma = [9.0, 10.0, 11.0, 13.0, 15.0, 20.0]\n"
+                           "tau_bar = [0.002, 0.005, 0.010, 0.015, 0.020, 0.026, 0.030, 0.035]\n";
     const tausynth::cli::Config config = tausynth::cli::LoadConfig(path);
     std::remove(path.c_str());
     return SweepGrid(config);
