@@ -30,10 +30,34 @@ struct Block {
   MatrixXd V;
   Eigen::VectorXd lambda;
   std::vector<int> start;
+  // Each F_i as its nonzero entries in the lower triangle (the packed index of (row, col), the
+  // value, and the value doubled off the diagonal: ⟨F_i, B⟩ = Σ_e weight_e b_e for symmetric B
+  // given by its lower triangle). F(y) is
+  // assembled from them, and when the F_i are sparse the Hessian is taken with one side sparse:
+  // ∂²/∂y_i∂y_j = ⟨F_i, W F_j W⟩ (W = F⁻¹), W F_j W = Σ_l λ_l (W v_l)(W v_l)ᵀ dense and F_i by
+  // its entries, which costs nnz · nv instead of the dense ⟨Â_i, Â_j⟩'s nv² m²/4.
+  struct Entry {
+    int row, col, packed;
+    double value, weight;
+  };
+  std::vector<std::vector<Entry>> entries;
+  bool sparse_left = false;
   // Work space of the Hessian, kept between Newton steps (no allocation per step).
-  MatrixXd Vhat, M, Hk, Linv;
+  MatrixXd Vhat, M, Hk, Linv, W, U;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Y;
+
+  static int Packed(int row, int col, int m) { return col * m - col * (col - 1) / 2 + (row - col); }
 
   void Compress() {
+    entries.assign(Fi.size(), {});
+    double nnz = 0.0;
+    for (size_t i = 0; i < Fi.size(); ++i) {
+      for (int c = 0; c < m; ++c)
+        for (int r = c; r < m; ++r)
+          if (Fi[i](r, c) != 0.0)
+            entries[i].push_back({r, c, Packed(r, c, m), Fi[i](r, c), (r == c ? 1.0 : 2.0) * Fi[i](r, c)});
+      nnz += static_cast<double>(entries[i].size());
+    }
     std::vector<Eigen::VectorXd> cols;
     std::vector<double> lams;
     start.assign(1, 0);
@@ -65,6 +89,13 @@ struct Block {
       V.col(static_cast<int>(l)) = cols[l];
       lambda[static_cast<int>(l)] = lams[l];
     }
+    // Multiply-adds of the two Hessians: both build a packed m×m column per rank-one term; the
+    // sparse one also forms U = W V and then nnz · nv, the dense one M ᵀM.
+    const double nv = static_cast<double>(Fi.size()), r = static_cast<double>(V.cols());
+    sparse_left = r * m * m + nnz * nv < 0.25 * nv * nv * m * (m + 1.0);
+  }
+  void ChooseHessian(BarrierHessian h) {
+    if (h != BarrierHessian::kAutomatic) sparse_left = h == BarrierHessian::kSparse;
   }
 };
 
@@ -264,7 +295,10 @@ BackendSummary BarrierBackend::SolveWith(const LmiProblem& lmi, const VectorXd& 
       obj.push_back({vm.Index(free_var), coef});
     }
   }
-  for (Block& b : blocks) b.Compress();
+  for (Block& b : blocks) {
+    b.Compress();
+    b.ChooseHessian(options.hessian);
+  }
   const int N = static_cast<int>(vm.globals().size());
   VectorXd c = VectorXd::Zero(N);
   for (auto& [i, v] : obj) c[i] += v;
@@ -276,7 +310,13 @@ BackendSummary BarrierBackend::SolveWith(const LmiProblem& lmi, const VectorXd& 
   for (int i = 0; i < N; ++i) y[i] = x0[vm.globals()[i]];
   auto value = [&](const Block& b, const VectorXd& yy) {
     MatrixXd F = b.F0;
-    for (size_t i = 0; i < b.vars.size(); ++i) F += yy[b.vars[i]] * b.Fi[i];
+    for (size_t i = 0; i < b.vars.size(); ++i) {
+      const double yi = yy[b.vars[i]];
+      for (const Block::Entry& e : b.entries[i]) {
+        F(e.row, e.col) += yi * e.value;
+        if (e.row != e.col) F(e.col, e.row) += yi * e.value;
+      }
+    }
     return F;
   };
   if (maxm) {
@@ -340,6 +380,36 @@ BackendSummary BarrierBackend::SolveWith(const LmiProblem& lmi, const VectorXd& 
       Block& b = blocks[k];
       const int m = b.m, nv = static_cast<int>(b.vars.size());
       if (nv == 0) continue;
+      if (b.sparse_left) {
+        // ∂(−log det F)/∂y_i = −⟨F_i, W⟩, ∂² = ⟨F_i, W F_j W⟩, W = F⁻¹; column j of Y is W F_j W
+        // packed.
+        b.W.setIdentity(m, m);
+        llt[k].solveInPlace(b.W);
+        b.U.noalias() = b.W * b.V;
+        b.Y.setZero(m * (m + 1) / 2, nv);
+        for (int j = 0; j < nv; ++j)
+          for (int l = b.start[j]; l < b.start[j + 1]; ++l) {
+            const double lam = b.lambda[l];
+            const double* u = b.U.col(l).data();
+            int row = 0;
+            for (int col = 0; col < m; ++col) {
+              const double lu = lam * u[col];
+              for (int rr = col; rr < m; ++rr) b.Y(row++, j) += lu * u[rr];
+            }
+          }
+        b.Hk.setZero(nv, nv);
+        for (int i = 0; i < nv; ++i) {
+          double tr = 0.0;
+          for (const Block::Entry& e : b.entries[i]) {
+            tr += e.weight * b.W(e.row, e.col);
+            b.Hk.row(i) += e.weight * b.Y.row(e.packed);
+          }
+          g[b.vars[i]] -= tr;
+        }
+        for (int j = 0; j < nv; ++j)
+          for (int i = 0; i < nv; ++i) H(b.vars[i], b.vars[j]) += 0.5 * (b.Hk(i, j) + b.Hk(j, i));
+        continue;
+      }
       // A_i = L⁻¹ F_i L⁻ᵀ = Σ_l λ_l v̂_l v̂_lᵀ with v̂ = L⁻¹ v: ∂(−log det F)/∂y_i = −tr A_i,
       // ∂² = tr(A_i A_j) = ⟨A_i, A_j⟩; the inner products use the lower triangles,
       // off-diagonals × √2, one column of M per variable.

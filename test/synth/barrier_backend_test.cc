@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+
+#include <Eigen/Eigenvalues>
 
 #include "tausynth/synth/barrier_backend.h"
 #include "tausynth/synth/ipopt_backend.h"
@@ -118,6 +121,69 @@ TEST(BarrierBackend, LyapunovMarginOfARotationAndWarmRestart) {
   ASSERT_TRUE(r.IsUsable()) << r.BriefReport();
   EXPECT_NEAR(lmi.Margin(warm), 2.0 * a, 1e-6);
   EXPECT_LT(r.iterations, c.iterations) << "warm " << r.BriefReport() << " cold " << c.BriefReport();
+}
+
+// The two ways of forming the Hessian (dense ⟨Â_i, Â_j⟩, or ⟨F_i, W F_j W⟩ with F_i sparse) are
+// the same matrix, so they take the same Newton path: on random Lyapunov margin problems
+// (AᵀP + PA ≺ −t I, −P ≺ −t I, tr P ≤ n, A random, n = 2…7) the two must end at the same
+// margin and P in the same number of steps, and the rotation's known optimum 2a must come out
+// of both.
+TEST(BarrierBackend, DenseAndSparseHessiansTakeTheSameNewtonPath) {
+  std::mt19937 rng(20261215);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int n = 2; n <= 7; ++n) {
+    Eigen::MatrixXd A(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) A(i, j) = normal(rng);
+    // Shift to a stable matrix with some margin (the LMI is then feasible).
+    A -= (Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues().real().maxCoeff() + 0.5) * Eigen::MatrixXd::Identity(n, n);
+    LmiProblem lmi;
+    const MatrixVariable P = lmi.variables().AddSymmetric("P", n);
+    const PolyMatrix Pe = lmi.variables().Expression(P);
+    lmi.AddInequality("lyap", A.transpose() * Pe + Pe * A);
+    lmi.AddInequality("-P", -Pe);
+    Polynomial tr;
+    for (int i = 0; i < n; ++i) tr += Pe(i, i);
+    lmi.AddScalarConstraint("trace", tr, -INFINITY, static_cast<double>(n));
+    lmi.MaximizeMargin();
+    lmi.Finalize();
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
+    lmi.variables().SetValue(P, 0.5 * Eigen::MatrixXd::Identity(n, n), &x0);
+    BarrierOptions dense, sparse;
+    dense.hessian = BarrierHessian::kDense;
+    sparse.hessian = BarrierHessian::kSparse;
+    Eigen::VectorXd xd, xs;
+    const BackendSummary sd = BarrierBackend(dense).Solve(lmi, x0, &xd);
+    const BackendSummary ss = BarrierBackend(sparse).Solve(lmi, x0, &xs);
+    ASSERT_TRUE(sd.IsUsable()) << "n=" << n << " " << sd.BriefReport();
+    ASSERT_TRUE(ss.IsUsable()) << "n=" << n << " " << ss.BriefReport();
+    EXPECT_GT(lmi.Margin(xd), 0.0) << "n=" << n;
+    EXPECT_NEAR(lmi.Margin(xs), lmi.Margin(xd), 1e-7 * (1.0 + std::abs(lmi.Margin(xd)))) << "n=" << n;
+    EXPECT_LT((lmi.variables().Value(P, xs) - lmi.variables().Value(P, xd)).norm(), 1e-5) << "n=" << n;
+    EXPECT_LE(std::abs(ss.iterations - sd.iterations), 1) << "n=" << n;
+  }
+  const double a = 0.3, w = 2.0;
+  Eigen::MatrixXd A = -a * Eigen::MatrixXd::Identity(4, 4);
+  A(0, 1) = w; A(1, 0) = -w; A(2, 3) = 0.5 * w; A(3, 2) = -0.5 * w;
+  LmiProblem lmi;
+  const MatrixVariable P = lmi.variables().AddSymmetric("P", 4);
+  const PolyMatrix Pe = lmi.variables().Expression(P);
+  lmi.AddInequality("lyap", A.transpose() * Pe + Pe * A);
+  lmi.AddInequality("-P", -Pe);
+  Polynomial tr;
+  for (int i = 0; i < 4; ++i) tr += Pe(i, i);
+  lmi.AddScalarConstraint("trace", tr, -INFINITY, 4.0);
+  lmi.MaximizeMargin();
+  lmi.Finalize();
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
+  lmi.variables().SetValue(P, 0.8 * Eigen::MatrixXd::Identity(4, 4), &x0);
+  for (BarrierHessian h : {BarrierHessian::kDense, BarrierHessian::kSparse}) {
+    BarrierOptions o;
+    o.hessian = h;
+    Eigen::VectorXd x;
+    ASSERT_TRUE(BarrierBackend(o).Solve(lmi, x0, &x).IsUsable());
+    EXPECT_NEAR(lmi.Margin(x), 2.0 * a, 1e-6);
+  }
 }
 
 TEST(BarrierBackend, InvalidOptionsAndNonAffineBlocksThrow) {

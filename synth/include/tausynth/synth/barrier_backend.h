@@ -29,6 +29,13 @@
 
 namespace tausynth::synth {
 
+/// How the Hessian of a block's −log det F(y) is formed (both are exact; they differ in cost).
+enum class BarrierHessian {
+  kAutomatic,  ///< per block, the cheaper of the two by a count of multiply-adds
+  kDense,      ///< ⟨Â_i, Â_j⟩ with Â_i = L⁻¹ F_i L⁻ᵀ dense: nv² m²/4
+  kSparse,     ///< ⟨F_i, W F_j W⟩ with F_i by its nonzero entries: nnz · nv + m² · rank
+};
+
 /// Options of the barrier backend.
 struct BarrierOptions {
   /// Cap on Newton steps over all centring phases. ≥ 1.
@@ -60,6 +67,8 @@ struct BarrierOptions {
   /// proves the largest margin negative: at a centred point the optimum is at most
   /// t + 2ν/s (ν = Σ block sizes + 1, the factor 2 for inexact centring).
   bool stop_when_infeasible = false;
+  /// The Hessian's formation; kAutomatic except to compare the two.
+  BarrierHessian hessian = BarrierHessian::kAutomatic;
 
   bool IsValid(std::string* why) const;
 };
