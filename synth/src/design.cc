@@ -149,6 +149,82 @@ DesignResult Design(const Plant& plant, Method method, double gamma, double tau_
   return SolveCondition(plant, spec, options, warm_start, t0, &total);
 }
 
+namespace {
+
+// Theorem 1 min γ at τ̄ by the bilinear search (min_gamma.cc) from warm (may be null), then from
+// the delay-free optimum's gains (theorem1_min_gamma.cc), with which the answer tends to the
+// BRL optimum as τ̄ → 0; the best rung warm-starts the bilinear search once more.
+DesignResult Theorem1MinGammaAt(const Plant& plant, const ConditionSpec& spec, double tau_bar_s,
+                                const DesignOptions& options, const DesignResult* warm) {
+  const auto t0 = DesignClock::now();
+  DesignResult r = MinGamma(plant, spec, options, warm);
+  DesignSummary spent;
+  DesignOptions left = options;
+  if (options.time_limit_s > 0.0) left.time_limit_s = std::max(RemainingTime(options, t0), 1e-3);
+  if (!(options.time_limit_s > 0.0) || RemainingTime(options, t0) > 0.0) {
+    DesignResult ladder = Theorem1MinGammaFromBrlGains(plant, tau_bar_s, left, r.certified ? r.gamma : INFINITY, &spent);
+    if (ladder.certified && (!r.certified || ladder.gamma < r.gamma)) {
+      if (options.time_limit_s > 0.0) left.time_limit_s = std::max(RemainingTime(options, t0), 1e-3);
+      DesignResult w = MinGamma(plant, spec, left, &ladder);
+      spent.Accumulate(w.summary);
+      const DesignSummary kept = r.summary;
+      r = w.certified && w.gamma <= ladder.gamma ? std::move(w) : std::move(ladder);
+      r.summary.solves = kept.solves;
+      r.summary.newton_steps = kept.newton_steps;
+      r.summary.ipopt_iterations = kept.ipopt_iterations;
+    }
+  }
+  r.summary.solves += spent.solves;
+  r.summary.newton_steps += spent.newton_steps;
+  r.summary.ipopt_iterations += spent.ipopt_iterations;
+  r.summary.wall_time_s = std::chrono::duration<double>(DesignClock::now() - t0).count();
+  return r;
+}
+
+// Theorem1MinGammaAt, continued from 10 τ̄ at small τ̄.
+DesignResult Theorem1MinGammaByContinuation(const Plant& plant, const ConditionSpec& spec, double tau_bar_s,
+                                            const DesignOptions& options) {
+  // Small τ̄ (against the plant's fastest time scale 1/ρ(A)): the Lyapunov–Krasovskii matrices
+  // X, Z grow like 1/τ̄ and the min-γ NLP started cold stalls (the quarter car at τ̄ = 10 µs stayed
+  // at the first phase's γ = 10). But a Theorem 1 point at τ̄₁ > τ̄ is strictly feasible at τ̄ with
+  // the same matrices: (27) is (1,1)-terms + τ̄ (X + Fᵀ Z F) by a Schur complement, with X ⪰ 0 by
+  // (19) and Z ≻ 0, so it only improves as τ̄ decreases. Hence a continuation: the min-γ design at
+  // 10 τ̄ (recursively, up to τ̄ ρ(A) ≥ 0.01) is the warm start, and the answer at τ̄ is never
+  // worse than at 10 τ̄.
+  double omega = plant.A.eigenvalues().cwiseAbs().maxCoeff();
+  if (!(omega > 0.0)) omega = plant.A.norm();
+  if (!(omega > 0.0 && tau_bar_s * omega < 0.01)) return Theorem1MinGammaAt(plant, spec, tau_bar_s, options, nullptr);
+  ConditionSpec coarse_spec = spec;
+  coarse_spec.tau = 10.0 * tau_bar_s;
+  const DesignResult coarse = Theorem1MinGammaByContinuation(plant, coarse_spec, 10.0 * tau_bar_s, options);
+  DesignResult r = Theorem1MinGammaAt(plant, spec, tau_bar_s, options, coarse.certified ? &coarse : nullptr);
+  if (coarse.certified) {
+    // The coarse design's matrices, re-certified at τ̄ (they are feasible there, see above).
+    const CertificateReport rep =
+        CheckTheorem1(plant, coarse.K, coarse.gamma, tau_bar_s, coarse.certificate, options.certificate);
+    if (rep.certified && (!r.certified || coarse.gamma < r.gamma)) {
+      DesignResult c = coarse;
+      c.tau_bar_s = tau_bar_s;
+      c.checks = rep.checks;
+      c.gain_consistency = rep.gain_consistency;
+      c.certificate_message = rep.message;
+      c.summary.start = "continuation from tau_bar = " + std::to_string(10.0 * tau_bar_s) + " s";
+      c.summary.solves = r.summary.solves;
+      c.summary.newton_steps = r.summary.newton_steps;
+      c.summary.ipopt_iterations = r.summary.ipopt_iterations;
+      c.summary.wall_time_s = r.summary.wall_time_s;
+      r = std::move(c);
+    }
+  }
+  r.summary.solves += coarse.summary.solves;
+  r.summary.newton_steps += coarse.summary.newton_steps;
+  r.summary.ipopt_iterations += coarse.summary.ipopt_iterations;
+  r.summary.wall_time_s += coarse.summary.wall_time_s;
+  return r;
+}
+
+}  // namespace
+
 DesignResult DesignMinGamma(const Plant& plant, Method method, double tau_bar_s, const DesignOptions& options,
                             const DesignResult* warm_start) {
   CheckCommon(plant, options);
@@ -158,45 +234,8 @@ DesignResult DesignMinGamma(const Plant& plant, Method method, double tau_bar_s,
   ConditionSpec spec;
   spec.method = method;
   spec.tau = method == Method::kTheorem1 ? tau_bar_s : 0.0;
-  // Small τ̄ (against the plant's fastest time scale 1/ρ(A)): the Lyapunov–Krasovskii matrices
-  // X, Z grow like 1/τ̄ and the min-γ NLP started cold stalls (the quarter car at τ̄ = 10 µs stayed
-  // at the first phase's γ = 10). But a Theorem 1 point at τ̄₁ > τ̄ is strictly feasible at τ̄ with
-  // the same matrices: (27) is (1,1)-terms + τ̄ (X + Fᵀ Z F) by a Schur complement, with X ⪰ 0 by
-  // (19) and Z ≻ 0, so it only improves as τ̄ decreases. Hence a continuation: the min-γ design at
-  // 10 τ̄ (recursively, up to τ̄ ρ(A) ≥ 0.01) is the warm start, and the answer at τ̄ is never
-  // worse than at 10 τ̄.
-  if (method == Method::kTheorem1 && !warm_start) {
-    double omega = plant.A.eigenvalues().cwiseAbs().maxCoeff();
-    if (!(omega > 0.0)) omega = plant.A.norm();
-    if (omega > 0.0 && tau_bar_s * omega < 0.01) {
-      const DesignResult coarse = DesignMinGamma(plant, method, 10.0 * tau_bar_s, options, nullptr);
-      DesignResult r = MinGamma(plant, spec, options, coarse.certified ? &coarse : nullptr);
-      if (coarse.certified) {
-        // The coarse design's matrices, re-certified at τ̄ (they are feasible there, see above).
-        const CertificateReport rep =
-            CheckTheorem1(plant, coarse.K, coarse.gamma, tau_bar_s, coarse.certificate, options.certificate);
-        if (rep.certified && (!r.certified || coarse.gamma < r.gamma)) {
-          DesignResult c = coarse;
-          c.tau_bar_s = tau_bar_s;
-          c.checks = rep.checks;
-          c.gain_consistency = rep.gain_consistency;
-          c.certificate_message = rep.message;
-          c.summary.start = "continuation from tau_bar = " + std::to_string(10.0 * tau_bar_s) + " s";
-          c.summary.solves = r.summary.solves;
-          c.summary.newton_steps = r.summary.newton_steps;
-          c.summary.ipopt_iterations = r.summary.ipopt_iterations;
-          c.summary.wall_time_s = r.summary.wall_time_s;
-          r = std::move(c);
-        }
-      }
-      r.summary.solves += coarse.summary.solves;
-      r.summary.newton_steps += coarse.summary.newton_steps;
-      r.summary.ipopt_iterations += coarse.summary.ipopt_iterations;
-      r.summary.wall_time_s += coarse.summary.wall_time_s;
-      return r;
-    }
-  }
-  return MinGamma(plant, spec, options, warm_start);
+  if (method != Method::kTheorem1 || warm_start) return MinGamma(plant, spec, options, warm_start);
+  return Theorem1MinGammaByContinuation(plant, spec, tau_bar_s, options);
 }
 
 DesignResult AnalyzeFixedGain(const Plant& plant, const Eigen::MatrixXd& K, double gamma, double tau_bar_s,
