@@ -292,6 +292,34 @@ DesignResult AnalyzeBesselLegendre(const Plant& plant, const MatrixXd& K, double
     if (!pieces.empty()) pieces.front().summary.Accumulate(spent);
   }
   DesignResult r = solver.Assemble(pieces, gamma);
+  if (!r.certified && o.pieces == 0) {
+    // A short [0, τ̄] is thin (R grows like 1/τ̄, see bessel_legendre_search.cc) and may fail
+    // where a longer piece certifies; the longer piece's matrices also certify [0, τ̄] (Φ is
+    // convex in τ: affine plus τ² FᵀRF, R ≻ 0). So one piece [0, f τ̄], f = 3, 9, 27, … up to
+    // 2/ρ (ρ the largest mode magnitude of A + B2K: the thinness is in τ̄ ρ), and its matrices
+    // re-checked on [0, τ̄].
+    DesignSummary tried;
+    for (const auto& p : pieces) tried.Accumulate(p.summary);
+    const double rho = (plant.A + plant.B2 * K).eigenvalues().cwiseAbs().maxCoeff();
+    const double top = std::max(27.0 * tau_bar_s, rho > 0.0 && std::isfinite(rho) ? 2.0 / rho : 0.0);
+    for (double f = 3.0; f * tau_bar_s <= top * (1.0 + 1e-12); f *= 3.0) {
+      BesselLegendrePiece longer = solver.MaxMargin(0.0, f * tau_bar_s, gamma);
+      tried.Accumulate(longer.summary);
+      if (!longer.certified) continue;
+      longer.hi = tau_bar_s;
+      DesignResult again = solver.Assemble({longer}, gamma);
+      if (!again.certified) continue;
+      again.summary.solves = again.summary.newton_steps = again.summary.ipopt_iterations = 0;
+      again.summary.Accumulate(tried);
+      again.summary.message += "; the matrices of one piece [0, " + std::to_string(f * tau_bar_s) + " s]";
+      r = std::move(again);
+      break;
+    }
+    if (!r.certified) {
+      r.summary.solves = r.summary.newton_steps = r.summary.ipopt_iterations = 0;
+      r.summary.Accumulate(tried);
+    }
+  }
   r.summary.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!r.certified && !r.certificate_message.empty()) r.summary.message += "; not certified: " + r.certificate_message;
   return r;

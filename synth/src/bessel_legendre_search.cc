@@ -102,6 +102,7 @@ Cover GreedyCover(const BesselLegendreSolver& solver, double gamma, const Search
       bo.bad = std::min(o.tau_bar_limit_s, a + std::max(prev_len, 4.0 * o.tau_tolerance_s));
       if (!(bo.bad > bo.good) || bo.good >= o.tau_bar_limit_s) break;
     }
+    const double first_good = bo.good;
     BracketSearchSummary s = BracketSearch(oracle, BracketGoal::kLargest, bo);
     // If the first probe did not certify, try ten times shorter (twice for the first piece, once
     // for the others).
@@ -109,6 +110,19 @@ Cover GreedyCover(const BesselLegendreSolver& solver, double gamma, const Search
          ++k) {
       bo.bad = bo.good;
       bo.good = a + 0.1 * (bo.good - a);
+      s = BracketSearch(oracle, BracketGoal::kLargest, bo);
+    }
+    // The first piece [0, b] may also fail because b is too short (thin, above), not too long:
+    // an unstable random plant failed at 17.6, 1.76 and 0.176 ms and certified at 50 ms. Its
+    // matrices certify every [0, b'] with b' < b as well (Φ is convex in τ: affine plus τ² FᵀRF
+    // with R ≻ 0, so Φ(b') ≺ 0 between Φ(0) and Φ(b)), so a longer piece that certifies is the
+    // answer for the shorter ones too. Probe 3, 9 and 27 times the first value.
+    for (double f : {3.0, 9.0, 27.0}) {
+      if (best || !c.pieces.empty() || s.termination != BracketTermination::kNoCertifiedPoint) break;
+      if (!(f * first_good < o.tau_bar_limit_s)) break;
+      bo.good = f * first_good;
+      bo.bad = std::min(o.tau_bar_limit_s, 4.0 * bo.good);
+      if (!(bo.bad > bo.good)) break;
       s = BracketSearch(oracle, BracketGoal::kLargest, bo);
     }
     c.termination = s.termination;

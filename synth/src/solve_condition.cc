@@ -227,11 +227,25 @@ DesignResult SolveCondition(const Plant& plant, ConditionSpec spec, const Design
   const Condition cond(sp, spec);
   std::vector<Start> starts = spec.method == Method::kBrl ? BrlStarts(cond, sc, o, warm)
                                                            : EarlyTheorem1Starts(cond, sc, o, warm);
-  // A convex problem has one optimum: the first start is enough (every start is feasible in
-  // max-margin mode, and in min mode the first one is the feasible warm start).
+  // A convex problem has one optimal value: the first start is enough when its point certifies
+  // (every start is feasible in max-margin mode, and in min mode the first one is the feasible
+  // warm start). But the optimal point need not be unique, and the certificate is of the point:
+  // with cheap control (D12 = 0) the margin saturates while the gain grows, and a warm start
+  // from a larger γ ended at points whose Jacobi-scaled BRL block failed where the cold start
+  // certified (a campaign plant's min γ stayed at the first phase's 10 instead of 4.6). So in
+  // max-margin mode the other starts run when the first does not certify (a min-mode point is
+  // on the margin floor, certified later, and the other starts are not feasible there).
   const bool convex = spec.method != Method::kTheorem1 && o.backend == Backend::kBarrier;
-  if (convex && starts.size() > 1) starts.resize(1);
+  std::vector<Start> rest;
+  if (convex && starts.size() > 1) {
+    if (!spec.min_gamma) rest.assign(starts.begin() + 1, starts.end());
+    starts.resize(1);
+  }
   Attempt best = RunStarts(cond, starts, plant, sc, o, t0, total);
+  if (!rest.empty() && !(best.valid && best.result.certified) && RemainingTime(o, t0) > 0.0) {
+    Attempt other = RunStarts(cond, rest, plant, sc, o, t0, total);
+    if (Better(other, best, spec.min_gamma)) best = std::move(other);
+  }
   if (spec.method == Method::kTheorem1 && !(best.valid && best.result.certified && o.stop_at_first_certified) &&
       RemainingTime(o, t0) > 0.0) {
     // The BRL gain at the same γ seeds the late starts: solved here, only when the cheap starts

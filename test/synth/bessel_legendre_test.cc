@@ -7,6 +7,7 @@
 #include <random>
 
 #include "../../synth/src/bessel_legendre_condition.h"
+#include "plant_families.h"
 #include "quarter_car_plant.h"
 #include "tausynth/sim/delay_margin.h"
 #include "tausynth/sim/hinf_norm.h"
@@ -210,4 +211,51 @@ TEST(BesselLegendre, QuarterCarCertifiedGammaAboveTheTrueNorm) {
 }
 
 }  // namespace
+
+// A short first piece is thin (the scaled margins fall like (τ̄ ρ)²): on a seeded unstable
+// random plant (plant_families.h) with the BRL gain at twice the optimum, γ 1.3 times its
+// delay-free norm, the hierarchy certified [0, 50 ms] but nothing at 10, 1 or 0.1 ms, and the
+// max-τ̄ search gave no certified point after failing at 17.6, 1.76 and 0.176 ms. A longer
+// piece's matrices certify every shorter [0, τ̄] (Φ is convex in τ), so both must now certify:
+// every τ̄ re-checked from the stored matrices, true by sim (delay margin beyond τ̄, worst norm on
+// [0, τ̄] at most γ), and the search at least Theorem 1's with K fixed, below the exact margin.
+TEST(BesselLegendre, ShortIntervalsAndTheSearchCertifyOnAnUnstableRandomPlant) {
+  const testing::FamilyPlant fp = testing::DrawPlant(testing::Family::kUnstable, 1);
+  const Plant& p = fp.plant;
+  DesignOptions o;
+  o.random_starts = 0;
+  o.order = 2;
+  const DesignResult opt = DesignMinGamma(p, Method::kBrl, 0.0, o);
+  ASSERT_TRUE(opt.certified);
+  const DesignResult stab = Design(p, Method::kBrl, 2.0 * opt.gamma, 0.0, o);
+  ASSERT_TRUE(stab.certified);
+  const TrueNormFigures at0 = EvaluateTrueNorm(p, stab.K, 0.0, 0.0, 2);
+  const double gamma = 1.3 * at0.max_norm;
+  for (double tau : {1e-4, 1e-3, 1e-2}) {
+    const DesignResult r = AnalyzeBesselLegendre(p, stab.K, gamma, tau, o);
+    ASSERT_TRUE(r.certified) << "tau " << tau << ": " << r.certificate_message;
+    EXPECT_DOUBLE_EQ(r.tau_bar_s, tau);
+    EXPECT_TRUE(CheckBesselLegendre(p, stab.K, gamma, r.order, r.breakpoints_s, r.certificate, o.certificate).certified);
+    const TrueNormFigures t = EvaluateTrueNorm(p, stab.K, gamma, tau, 11);
+    EXPECT_GT(t.delay_margin_s, tau);
+    EXPECT_LE(t.max_norm, gamma * (1.0 + 1e-6));
+  }
+  SearchOptions so;
+  so.fixed_gain = stab.K;
+  so.design = o;
+  so.tau_bar_good_s = 1e-3;
+  so.tau_bar_bad_s = at0.delay_margin_s;
+  so.tau_bar_limit_s = 2.0 * at0.delay_margin_s;
+  so.tau_tolerance_s = 0.01 * at0.delay_margin_s;
+  const SearchSummary t1 = SearchMaxTauBar(p, gamma, so);
+  so.method = Method::kBesselLegendre;
+  const SearchSummary bl = SearchMaxTauBar(p, gamma, so);
+  ASSERT_TRUE(t1.has_certified);
+  ASSERT_TRUE(bl.has_certified) << bl.BriefReport();
+  EXPECT_GE(bl.best_certified, t1.best_certified);
+  EXPECT_LT(bl.best_certified, at0.delay_margin_s);
+  const TrueNormFigures t = EvaluateTrueNorm(p, stab.K, gamma, bl.best_certified, 21);
+  EXPECT_LE(t.max_norm, gamma * (1.0 + 1e-6));
+}
+
 }  // namespace tausynth::synth

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include "plant_families.h"
 #include "quarter_car_plant.h"
 #include "riccati_reference.h"
+#include "tausynth/sim/hinf_norm.h"
 #include "tausynth/synth/design.h"
 
 namespace tausynth::synth {
@@ -116,6 +118,42 @@ TEST(Brl, IterationLimitGivesACleanStatus) {
   const DesignResult rb = Design(p, Method::kBrl, 11.0, 0.0, b);
   EXPECT_EQ(rb.summary.termination, NlpTermination::kIterationLimit);
   EXPECT_EQ(rb.summary.iterations, 3);
+}
+
+// Cheap control (D12 = 0, plant_families.h): the margin of the BRL saturates while the gain
+// grows, so the max-margin optimum is not unique, and the warm start from the first phase's
+// γ = 10 ended at points whose Jacobi-scaled block failed the certificate: min γ came back as
+// exactly 10 on four of six plants. Each answer must now be certified, below that fallback, and
+// not below the true norm of its own gain (sim's delay-free H∞ norm, an independent method);
+// where the regularised Riccati reference (D12 extended by √ε I, an upper bound of the
+// infimum) is finite, min γ is within 2 % of it on the plant where it is attained (seed 1).
+TEST(Brl, MinGammaOnCheapControlPlantsIsNotTheFirstPhaseFallback) {
+  for (int i = 0; i < 6; ++i) {
+    const testing::FamilyPlant fp = testing::DrawPlant(testing::Family::kCheapControl, i);
+    const Plant& p = fp.plant;
+    DesignOptions o;
+    o.random_starts = 0;
+    const DesignResult r = DesignMinGamma(p, Method::kBrl, 0.0, o);
+    ASSERT_TRUE(r.certified) << fp.name() << ": " << r.certificate_message;
+    EXPECT_LT(r.gamma, 9.99) << fp.name();
+    sim::DelayedPlant g;
+    g.A = p.A;
+    g.B1 = p.B1;
+    g.B2 = p.B2;
+    sim::PlantOutputs z;
+    z.C = p.C1;
+    z.D = p.D12;
+    z.E = Eigen::MatrixXd::Zero(p.C1.rows(), p.B1.cols());
+    for (int k = 0; k < p.C1.rows(); ++k) z.names.push_back("z" + std::to_string(k)), z.units.push_back("1");
+    const sim::HinfNormResult h = sim::DelayedHinfNorm(g, z, r.K, 0.0);
+    EXPECT_TRUE(h.stable) << fp.name();
+    EXPECT_LE(h.norm, r.gamma * (1.0 + 1e-6)) << fp.name();
+  }
+  const testing::FamilyPlant fp = testing::DrawPlant(testing::Family::kCheapControl, 1);
+  DesignOptions o;
+  o.random_starts = 0;
+  const DesignResult r = DesignMinGamma(fp.plant, Method::kBrl, 0.0, o);
+  EXPECT_LE(r.gamma, 1.02 * testing::RiccatiOptimalGamma(fp.plant));
 }
 
 TEST(Brl, InvalidCallsThrow) {

@@ -7,7 +7,9 @@
 //  2. Theorem 1 at a random (γ, τ̄) (γ between 1.5 and 3 times the delay-free optimum, τ̄ up to a
 //     fifth of the open loop's time scale);
 //  3. the fixed-gain max-τ̄ search of a stabilising gain (the BRL design at twice the optimum) at
-//     1.3 times its delay-free norm.
+//     1.3 times its delay-free norm, by Theorem 1 with K fixed;
+//  4. the same search by the Bessel–Legendre hierarchy (bessel_legendre.h, order 2, automatic
+//     pieces), which must certify at least what Theorem 1 does.
 // Every certified result is checked against the truth from sim: the exact delay margin beyond τ̄
 // and the true H∞ norm of the delayed loop on a τ grid of [0, τ̄] at most γ. A certified result
 // that fails this is a false certificate. The ctest runs a quick subset, the campaign_bench
@@ -32,16 +34,18 @@ struct CampaignCounts {
   int brl_certified = 0, brl_within_1pc = 0, brl_attainable = 0;  // attainable: D12 of full column rank
   int theorem1_tried = 0, theorem1_certified = 0;
   int fixed_gain_tried = 0, fixed_gain_certified = 0;
+  int bessel_legendre_tried = 0, bessel_legendre_certified = 0;
   int false_certificates = 0;
   int errors = 0;  // exceptions: each a defect to look at
   std::string Report() const {
-    char b[512];
+    char b[640];
     std::snprintf(b, sizeof b,
                   "%d plants; BRL min-gamma: %d certified, %d of %d attainable within 1 %% of the Riccati optimum; "
-                  "Theorem 1: %d of %d certified; fixed-gain max tau_bar: %d of %d certified; %d false certificates; "
-                  "%d errors",
+                  "Theorem 1: %d of %d certified; fixed-gain max tau_bar: %d of %d certified, by Bessel-Legendre %d of "
+                  "%d; %d false certificates; %d errors",
                   plants, brl_certified, brl_within_1pc, brl_attainable, theorem1_certified, theorem1_tried,
-                  fixed_gain_certified, fixed_gain_tried, false_certificates, errors);
+                  fixed_gain_certified, fixed_gain_tried, bessel_legendre_certified, bessel_legendre_tried,
+                  false_certificates, errors);
     return b;
   }
 };
@@ -145,6 +149,20 @@ inline CampaignCounts RunCampaign(int first, int count, bool verbose) {
                     std::to_string(at0.delay_margin_s) + ")";
           } else {
             line += " fixed-gain none";
+          }
+          // 4. The same search by the hierarchy.
+          SearchOptions bo = so;
+          bo.method = Method::kBesselLegendre;
+          bo.design.order = 2;
+          ++c.bessel_legendre_tried;
+          const SearchSummary b = SearchMaxTauBar(p, g, bo);
+          if (b.has_certified && b.design && b.design->certified) {
+            ++c.bessel_legendre_certified;
+            std::string why;
+            if (!TrueOnTheGrid(p, stab.K, g, b.best_certified, &why)) fail("bessel-legendre", why);
+            line += " bl tau_bar " + std::to_string(b.best_certified);
+          } else {
+            line += " bl none";
           }
         }
       }

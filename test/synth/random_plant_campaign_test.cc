@@ -20,6 +20,9 @@ TEST(RandomPlantCampaign, QuickSubsetHasNoFalseCertificateAndMeetsTheOptimum) {
   EXPECT_GE(c.brl_within_1pc, c.brl_attainable * 85 / 100);
   EXPECT_GE(c.theorem1_certified, c.theorem1_tried / 2);
   EXPECT_GE(c.fixed_gain_certified, c.fixed_gain_tried * 3 / 4);
+  // The hierarchy on the same gains: no false certificate (above) and not vacuous.
+  EXPECT_EQ(c.bessel_legendre_tried, c.fixed_gain_tried);
+  EXPECT_GE(c.bessel_legendre_certified, c.bessel_legendre_tried * 3 / 4);
 }
 
 }  // namespace
