@@ -53,7 +53,13 @@ FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars
         r = AnalyzeBesselLegendreMinGamma(plant, *K, tau, d, EvaluateTrueNorm(plant, *K, 0.0, tau, 5).max_norm);
       } else {
         r = DesignTrueNormMinGamma(plant, tau, d, warm.empty() ? nullptr : &warm);
-        if (r.K.size()) warm = {{"warm", r.K}};
+        if (!r.certified && !warm.empty()) {
+          // The last point's gain alone did not certify here: the full set of starts.
+          DesignResult full = DesignTrueNormMinGamma(plant, tau, d, nullptr);
+          full.summary.solves += r.summary.solves;
+          r = std::move(full);
+        }
+        if (r.K.size() && r.certified) warm = {{"warm", r.K}};
       }
       out.solves += r.summary.solves;
       out.certified_points += r.certified;

@@ -97,5 +97,28 @@ TEST(TrueNorm, QuarterCarMaxTauBarAtGamma11) {
   EXPECT_LE(s.best_certified, truth.tau_limit_s);
 }
 
+// The bessel_legendre frontier of reproduce (quarter car, 0 … 44.1 ms): each point starts from
+// the last point's gain alone, and where that did not certify the point was left empty (3 of 6
+// certified), although the cold design certifies 5.46 at 26.5 ms. Every point must now certify,
+// γ must not fall as τ̄ grows, and each must be at least the gain's true worst-case norm.
+TEST(TrueNorm, QuarterCarFrontierCertifiesEveryPoint) {
+  const Plant p = testing::QuarterCarPlant();
+  SearchOptions so;
+  so.design = QuarterCarOptions();
+  so.method = Method::kBesselLegendre;
+  const FrontierSummary f = Frontier(p, {0.0, 0.0088237, 0.0176474, 0.0264711}, so);
+  ASSERT_EQ(f.points.size(), 4u);
+  EXPECT_EQ(f.certified_points, 4);
+  double last = 0.0;
+  for (const FrontierPoint& pt : f.points) {
+    ASSERT_TRUE(pt.design.certified) << pt.tau_bar_s;
+    EXPECT_GE(pt.design.gamma, last * (1.0 - 1e-9)) << pt.tau_bar_s;
+    last = pt.design.gamma;
+    const TrueNormFigures t = EvaluateTrueNorm(p, pt.design.K, pt.design.gamma, pt.tau_bar_s, 21);
+    EXPECT_LE(t.max_norm, pt.design.gamma * (1.0 + 1e-6)) << pt.tau_bar_s;
+  }
+  EXPECT_LE(f.points.back().design.gamma, 5.6);
+}
+
 }  // namespace
 }  // namespace tausynth::synth
