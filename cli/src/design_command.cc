@@ -40,7 +40,9 @@ int RunDesign(DesignCommandOptions o) {
   const double gamma = given("--gamma") ? CheckPositive(o.gamma, "--gamma") : config.design.gamma;
   double tau_bar = config.design.tau_bar_s;
   if (given("--tau-bar")) {
-    tau_bar = CheckDelay(o.tau_bar_s, "--tau-bar", method == "brl");
+    // Zero passes the range check so that a delay-free request gets the message that says what to
+    // use instead (below), not only "must be > 0".
+    tau_bar = CheckDelay(o.tau_bar_s, "--tau-bar", method == "brl" || o.tau_bar_s == 0.0);
     if (method == "brl" && tau_bar > 0)
       throw UsageError("--tau-bar: method brl is delay-free (it certifies tau_bar = 0 only); for a delay bound use "
                        "--method theorem1 or bessel_legendre");
@@ -119,7 +121,8 @@ void AddDesignCommand(CLI::App& app, CommandRunner* run) {
   AddCommonOptions(sub, &o->common, false);
   sub->add_option("--method", o->method, "theorem1, brl or bessel_legendre (default: [design] method)");
   sub->add_option("--gamma", o->gamma, "H-inf level (default: [design] gamma)");
-  sub->add_option("--tau-bar", o->tau_bar_s, "delay bound, s (default: [design] tau_bar)");
+  sub->add_option("--tau-bar", o->tau_bar_s,
+                  "delay bound, s, in [0, 10]: > 0 for theorem1 and bessel_legendre, 0 for brl (default: [design] tau_bar)");
   sub->add_flag("--min-gamma", o->min_gamma, "minimise gamma at tau_bar instead of maximising the margin at gamma");
   sub->add_flag("--no-validate", o->no_validate, "skip the simulator validation (faster)");
   AddSolverFlags(sub, &o->solver, &o->no_paper_seeds);

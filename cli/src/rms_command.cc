@@ -141,7 +141,13 @@ int RunRms(const RmsOptions& o) {
   if (monte_carlo) j["runs"] = mc.runs;
   nlohmann::json results = nlohmann::json::array();
   nlohmann::json open;
-  if (exact) {
+  // The open loop of an unstable plant has no RMS either: null values and "open_loop_stable":
+  // false (the plant's property, not a failure of the gain: the exit code is the closed loop's).
+  const sim::LoopStability open_st = sim::DelayedLoopStability(g, K0, 0.0);
+  j["open_loop_stable"] = open_st.stable;
+  if (!open_st.stable) {
+    open = PerOutput(out.names, Eigen::VectorXd::Constant(out.q(), NAN));
+  } else if (exact) {
     const auto ol = sim::ExactSteadyStateRmsOpenLoop(g, out, road);
     open = PerOutput(out.names, ol.rms);
   } else {
@@ -182,8 +188,12 @@ int RunRms(const RmsOptions& o) {
     std::printf("%-10s", "tau");
     for (const auto& n : out.names) std::printf(" %14s", n.c_str());
     std::printf("\n%-10s", "open loop");
-    for (const auto& n : out.names) std::printf(" %14.6g", open[n].is_null() ? NAN : open[n].get<double>());
-    std::printf("\n");
+    if (!open_st.stable) {
+      std::printf(" unstable (rightmost root %s 1/s): no RMS\n", Fmt("%+.4g", open_st.spectral_abscissa).c_str());
+    } else {
+      for (const auto& n : out.names) std::printf(" %14.6g", open[n].is_null() ? NAN : open[n].get<double>());
+      std::printf("\n");
+    }
     for (const auto& row : results) {
       std::printf("%-10s", Ms(row["tau_s"].get<double>(), 1).c_str());
       if (!row["stable"].get<bool>()) {

@@ -1,9 +1,12 @@
 #include "toml_reader.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "errors.h"
 #include "flag_checks.h"
@@ -54,11 +57,52 @@ double TomlReader::NumberOf(const toml::node& node, const std::string& key) cons
   return v;
 }
 
+namespace {
+
+std::string Folded(const std::string& s) {
+  std::string f;
+  for (char c : s)
+    if (c != '_' && c != '-') f += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return f;
+}
+
+// Levenshtein distance, capped work for the short keys of a config.
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> d(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) d[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t prev = d[0];
+    d[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t cur = d[j];
+      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      prev = cur;
+    }
+  }
+  return d[b.size()];
+}
+
+}  // namespace
+
+void TomlReader::Missing(const std::string& key) const {
+  std::string hint;
+  if (table_)
+    for (auto&& [k, v] : *table_) {
+      const std::string other(k.str());
+      if (other == key) continue;
+      if (Folded(other) == Folded(key) || (key.size() > 2 && EditDistance(other, key) <= 1)) {
+        hint = "; line " + std::to_string(k.source().begin.line) + " has '" + other + "': a misspelling of '" + key + "'?";
+        break;
+      }
+    }
+  throw InputError(file_, section_line_, FullKey(key), "missing required key" + hint);
+}
+
 double TomlReader::Double(const std::string& key) const {
   const toml::node* n = Node(key);
   if (!n) {
     if (!table_) Fail("", "missing section [" + section_ + "] (needed for key '" + key + "')");
-    throw InputError(file_, section_line_, FullKey(key), "missing required key");
+    Missing(key);
   }
   return NumberOf(*n, key);
 }
@@ -82,7 +126,7 @@ std::string TomlReader::String(const std::string& key) const {
   const toml::node* n = Node(key);
   if (!n) {
     if (!table_) Fail("", "missing section [" + section_ + "] (needed for key '" + key + "')");
-    throw InputError(file_, section_line_, FullKey(key), "missing required key");
+    Missing(key);
   }
   if (auto s = n->as_string()) return s->get();
   Fail(key, "expected a string");
@@ -101,7 +145,7 @@ bool TomlReader::Bool(const std::string& key, bool fallback) const {
 
 std::vector<double> TomlReader::DoubleList(const std::string& key) const {
   const toml::node* n = Node(key);
-  if (!n) throw InputError(file_, section_line_, FullKey(key), "missing required key");
+  if (!n) Missing(key);
   std::vector<double> out;
   if (auto a = n->as_array()) {
     for (const toml::node& e : *a) out.push_back(NumberOf(e, key));
@@ -115,7 +159,7 @@ Eigen::MatrixXd TomlReader::Matrix(const std::string& key) const {
   const toml::node* n = Node(key);
   if (!n) {
     if (!table_) Fail("", "missing section [" + section_ + "] (needed for key '" + key + "')");
-    throw InputError(file_, section_line_, FullKey(key), "missing required key");
+    Missing(key);
   }
   const toml::array* rows = n->as_array();
   if (!rows) Fail(key, "expected a matrix as an array of rows, e.g. [[1.0, 2.0], [3.0, 4.0]]");

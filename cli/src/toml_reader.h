@@ -42,6 +42,9 @@ class TomlReader {
 
  private:
   const toml::node* Node(const std::string& key) const;
+  // The error for a required key that is absent: the section's line, and the key of this
+  // section that looks like a misspelling of it (case, '_' or '-' aside, or one edit), if any.
+  [[noreturn]] void Missing(const std::string& key) const;
   double NumberOf(const toml::node& node, const std::string& key) const;
 
   std::string file_;

@@ -3,6 +3,7 @@
 #include "bounded_matrix.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -242,6 +243,22 @@ CertificateReport Finish(std::vector<CertificateCheck> checks, double consistenc
         diagnostics += (diagnostics.empty() ? "" : ", ") + c.name;
       }
     }
+  // A required check that failed only for the margin asked for: G is proven negative definite
+  // (floating-point proof) but λ_max(D G D) is not below −eps. Said, with the thinnest margin.
+  double thin = -1.0;
+  bool only_thin = !r.certified;
+  for (const auto& c : r.checks)
+    if (c.required && !c.passed) {
+      const bool is_thin = c.proven && c.max_eig_scaled < 0.0;
+      only_thin = only_thin && is_thin;
+      if (is_thin && (thin < 0.0 || -c.max_eig_scaled < thin)) thin = -c.max_eig_scaled;
+    }
+  if (only_thin && thin > 0.0) {
+    char b[200];
+    std::snprintf(b, sizeof b, " (proven negative definite, but the Jacobi-scaled margin %.3g is below eps %.3g)", thin,
+                  o.eps_scaled);
+    r.message += b;
+  }
   if (std::isfinite(consistency) && !(consistency <= o.gain_consistency_tol)) {
     if (consistency_required) {
       r.certified = false;

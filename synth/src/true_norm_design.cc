@@ -549,6 +549,7 @@ DesignResult DesignTrueNormMinGamma(const Plant& plant, double tau_bar, const De
   DesignResult r;
   DesignSummary total;
   bool done = false;
+  double failed_f = 0.0;  // the largest factor tried that did not certify
   for (double f : {1.0, 2.0, 4.0, 8.0, 16.0, 32.0}) {
     const double g = true_norm * (1.0 + f * tol);
     const int top = f == 1.0 ? std::max(o.order, o.true_norm.max_order) : o.order;
@@ -560,7 +561,24 @@ DesignResult DesignTrueNormMinGamma(const Plant& plant, double tau_bar, const De
       if (c.certified || r.K.size() == 0) r = std::move(c);
       done = r.certified;
     }
-    if (done) break;
+    if (done) {
+      // Certified at J (1 + f tol) after J (1 + f tol / 2) failed: two bisection steps between
+      // them (at the base order), so the answer is within a quarter of that step of the boundary.
+      double lo = failed_f, hi = f;
+      for (int k = 0; k < 2 && lo > 0.0; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        DesignResult c = AnalyzeBesselLegendre(plant, gain.K, true_norm * (1.0 + mid * tol), tau_bar, o);
+        total.Accumulate(c.summary);
+        if (c.certified) {
+          r = std::move(c);
+          hi = mid;
+        } else {
+          lo = mid;
+        }
+      }
+      break;
+    }
+    failed_f = f;
   }
   r.summary.solves = total.solves;
   r.summary.newton_steps = total.newton_steps;

@@ -46,6 +46,30 @@ TEST(UnstableLoopCli, RmsBeyondTheMarginIsUnstableWithNullValuesAndExit1) {
   EXPECT_EQ(RunCli(dir, "rms -c " + kData + "quarter_car.toml --tau 0,0.1 -q").code, 0);
 }
 
+// An unstable plant's open loop has no RMS: x' = x + u (data/examples/scalar_unstable.toml)
+// gives null open-loop values and "open_loop_stable": false, and the text says "unstable"
+// instead of printing nan; the stabilised closed loop (K = −2, margin 0.605 s) is reported and
+// the exit code is its own (0).
+TEST(UnstableLoopCli, RmsOfAnUnstablePlantHasNoOpenLoopValue) {
+  const TestTempDir dir;
+  const std::string out = dir.File("rms.json");
+  const CliResult r = RunCli(dir, "rms -c " + kData + "examples/scalar_unstable.toml --method exact --tau 0.01 -q -o " + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(Slurp(out));
+  EXPECT_FALSE(j["open_loop_stable"].get<bool>());
+  for (const auto& [k, v] : j["open_loop"].items()) EXPECT_TRUE(v.is_null()) << k;
+  EXPECT_TRUE(j["results"][0]["stable"].get<bool>());
+  const CliResult t = RunCli(dir, "rms -c " + kData + "examples/scalar_unstable.toml --method exact --tau 0.01");
+  EXPECT_NE(t.out.find("open loop  unstable (rightmost root +1 1/s)"), std::string::npos) << t.out;
+  EXPECT_EQ(t.out.find("nan"), std::string::npos) << t.out;
+  // The quarter car's open loop is stable and has values.
+  const std::string q = dir.File("q.json");
+  ASSERT_EQ(RunCli(dir, "rms -c " + kData + "quarter_car.toml --tau 0 -q -o " + q).code, 0);
+  const nlohmann::json jq = nlohmann::json::parse(Slurp(q));
+  EXPECT_TRUE(jq["open_loop_stable"].get<bool>());
+  EXPECT_GT(jq["open_loop"]["accel"].get<double>(), 0.0);
+}
+
 TEST(UnstableLoopCli, MonteCarloRmsBeyondTheMarginIsUnstableToo) {
   const TestTempDir dir;
   const std::string out = dir.File("mc.json");

@@ -156,6 +156,24 @@ TEST(Brl, MinGammaOnCheapControlPlantsIsNotTheFirstPhaseFallback) {
   EXPECT_LE(r.gamma, 1.02 * testing::RiccatiOptimalGamma(fp.plant));
 }
 
+// A nearly uncontrollable plant (plant_families.h, seed 2: a mode that B2 reaches only by
+// 1e-3, not aligned with the state axes): at γ = 9000, 2.7 times the Riccati optimum 3378, the
+// LMIs are proven negative definite, but the Jacobi-scaled margins are about 2e-9, below the
+// certificate's eps 1e-7 (diagonal scaling cannot balance that direction). Not certified, and
+// the message must say that it failed for the margin, not for definiteness.
+TEST(Brl, ThinCertificateOfANearlyUncontrollablePlantSaysWhy) {
+  const testing::FamilyPlant fp = testing::DrawPlant(testing::Family::kNearlyUncontrollable, 2);
+  DesignOptions o;
+  o.random_starts = 0;
+  const DesignResult r = Design(fp.plant, Method::kBrl, 9000.0, 0.0, o);
+  EXPECT_FALSE(r.certified);
+  EXPECT_NE(r.certificate_message.find("proven negative definite"), std::string::npos) << r.certificate_message;
+  for (const CertificateCheck& c : r.checks) {
+    EXPECT_TRUE(c.proven) << c.name;
+    EXPECT_LT(c.max_eig_scaled, 0.0) << c.name;
+  }
+}
+
 TEST(Brl, InvalidCallsThrow) {
   const Plant p = testing::QuarterCarPlant();
   EXPECT_THROW(Design(p, Method::kBrl, -1.0, 0.0, DesignOptions()), std::invalid_argument);
