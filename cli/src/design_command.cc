@@ -57,11 +57,18 @@ int RunDesign(DesignCommandOptions o) {
   const synth::Plant plant = ToSynthPlant(config.plant);
   synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
   if (!o.common.quiet) {
-    // Progress of long solves: one line per start.
-    opts.on_start = [](const std::string& start, const synth::DesignResult& r) {
-      std::fprintf(stderr, "  start %s: %s (solver margin %.3g, %s, %.2f s)\n", start.c_str(),
-                   r.certified ? "certified" : "not certified", r.margin.relative,
-                   synth::ToString(r.summary.termination).c_str(), r.summary.wall_time_s);
+    // Progress of long solves: one line per start for the first 12, then a count every 25th (a
+    // min-γ or bessel_legendre design runs hundreds of solves).
+    auto count = std::make_shared<int>(0);
+    opts.on_start = [count](const std::string& start, const synth::DesignResult& r) {
+      const int k = ++*count;
+      if (k <= 12) {
+        std::fprintf(stderr, "  start %s: %s (solver margin %.3g, %s, %.2f s)\n", start.c_str(),
+                     r.certified ? "certified" : "not certified", r.margin.relative,
+                     synth::ToString(r.summary.termination).c_str(), r.summary.wall_time_s);
+      } else if (k % 25 == 0) {
+        std::fprintf(stderr, "  ... %d solves so far (the last: %s)\n", k, r.certified ? "certified" : "not certified");
+      }
     };
   }
   const synth::Method m = synth::MethodFromString(method);
