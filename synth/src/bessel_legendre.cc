@@ -264,15 +264,45 @@ DesignResult AnalyzeBesselLegendre(const Plant& plant, const MatrixXd& K, double
   if (!plant.IsPureStability() && (!(gamma > 0.0) || !std::isfinite(gamma)))
     throw std::invalid_argument("gamma must be > 0 and finite");
   const BesselLegendreSolver solver(plant, K, o);
+  // A short [0, τ̄] is thin (R grows like 1/τ̄, see bessel_legendre_search.cc) and may fail where
+  // a longer piece certifies; the longer piece's matrices also certify [0, τ̄] (Φ is convex in τ:
+  // affine plus τ² FᵀRF, R ≻ 0). So one piece [0, f τ̄], f = 3, 9, 27, … up to 2/ρ (ρ the
+  // largest mode magnitude of A + B2K: the thinness is in τ̄ ρ), its matrices re-checked on
+  // [0, τ̄]. Tried before halving when τ̄ ρ < 0.05, after it otherwise.
+  const double rho = (plant.A + plant.B2 * K).eigenvalues().cwiseAbs().maxCoeff();
+  const bool thin = rho > 0.0 && std::isfinite(rho) && tau_bar_s * rho < 0.05;
+  DesignSummary extra;  // the solves of the longer pieces
+  auto longer_piece = [&](DesignResult* out) {
+    const double top = std::max(27.0 * tau_bar_s, rho > 0.0 && std::isfinite(rho) ? 2.0 / rho : 0.0);
+    for (double f = 3.0; f * tau_bar_s <= top * (1.0 + 1e-12); f *= 3.0) {
+      BesselLegendrePiece longer = solver.MaxMargin(0.0, f * tau_bar_s, gamma);
+      extra.Accumulate(longer.summary);
+      if (!longer.certified) continue;
+      longer.hi = tau_bar_s;
+      DesignResult again = solver.Assemble({longer}, gamma);
+      if (!again.certified) continue;
+      again.summary.solves = again.summary.newton_steps = again.summary.ipopt_iterations = 0;
+      again.summary.message += "; the matrices of one piece [0, " + std::to_string(f * tau_bar_s) + " s]";
+      *out = std::move(again);
+      return true;
+    }
+    return false;
+  };
   std::vector<BesselLegendrePiece> pieces;
+  DesignResult r;
+  bool done = false;
   if (o.pieces > 0) {
     const std::vector<double> b = Uniform(tau_bar_s, o.pieces);
     for (int i = 0; i < o.pieces; ++i) pieces.push_back(solver.MaxMargin(b[i], b[i + 1], gamma));
   } else {
     // Automatic: halve every piece that does not certify, up to max_pieces.
     pieces.push_back(solver.MaxMargin(0.0, tau_bar_s, gamma));
+    if (!pieces.front().certified && thin && longer_piece(&r)) {
+      done = true;
+      r.summary.Accumulate(pieces.front().summary);
+    }
     DesignSummary spent;
-    for (;;) {
+    for (; !done;) {
       int failing = 0;
       for (const auto& p : pieces) failing += !p.certified;
       if (failing == 0 || static_cast<int>(pieces.size()) + failing > o.max_pieces) break;
@@ -291,35 +321,22 @@ DesignResult AnalyzeBesselLegendre(const Plant& plant, const MatrixXd& K, double
     }
     if (!pieces.empty()) pieces.front().summary.Accumulate(spent);
   }
-  DesignResult r = solver.Assemble(pieces, gamma);
-  if (!r.certified && o.pieces == 0) {
-    // A short [0, τ̄] is thin (R grows like 1/τ̄, see bessel_legendre_search.cc) and may fail
-    // where a longer piece certifies; the longer piece's matrices also certify [0, τ̄] (Φ is
-    // convex in τ: affine plus τ² FᵀRF, R ≻ 0). So one piece [0, f τ̄], f = 3, 9, 27, … up to
-    // 2/ρ (ρ the largest mode magnitude of A + B2K: the thinness is in τ̄ ρ), and its matrices
-    // re-checked on [0, τ̄].
-    DesignSummary tried;
-    for (const auto& p : pieces) tried.Accumulate(p.summary);
-    const double rho = (plant.A + plant.B2 * K).eigenvalues().cwiseAbs().maxCoeff();
-    const double top = std::max(27.0 * tau_bar_s, rho > 0.0 && std::isfinite(rho) ? 2.0 / rho : 0.0);
-    for (double f = 3.0; f * tau_bar_s <= top * (1.0 + 1e-12); f *= 3.0) {
-      BesselLegendrePiece longer = solver.MaxMargin(0.0, f * tau_bar_s, gamma);
-      tried.Accumulate(longer.summary);
-      if (!longer.certified) continue;
-      longer.hi = tau_bar_s;
-      DesignResult again = solver.Assemble({longer}, gamma);
-      if (!again.certified) continue;
-      again.summary.solves = again.summary.newton_steps = again.summary.ipopt_iterations = 0;
-      again.summary.Accumulate(tried);
-      again.summary.message += "; the matrices of one piece [0, " + std::to_string(f * tau_bar_s) + " s]";
-      r = std::move(again);
-      break;
-    }
-    if (!r.certified) {
-      r.summary.solves = r.summary.newton_steps = r.summary.ipopt_iterations = 0;
-      r.summary.Accumulate(tried);
+  if (!done) {
+    r = solver.Assemble(pieces, gamma);  // its summary counts every piece's solves
+    if (!r.certified && o.pieces == 0 && !thin) {
+      DesignSummary pieces_spent = r.summary;
+      DesignResult again;
+      if (longer_piece(&again)) {
+        r = std::move(again);
+        r.summary.solves = pieces_spent.solves;
+        r.summary.newton_steps = pieces_spent.newton_steps;
+        r.summary.ipopt_iterations = pieces_spent.ipopt_iterations;
+      }
     }
   }
+  r.summary.solves += extra.solves;
+  r.summary.newton_steps += extra.newton_steps;
+  r.summary.ipopt_iterations += extra.ipopt_iterations;
   r.summary.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!r.certified && !r.certificate_message.empty()) r.summary.message += "; not certified: " + r.certificate_message;
   return r;
