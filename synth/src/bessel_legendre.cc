@@ -324,19 +324,15 @@ DesignResult AnalyzeBesselLegendre(const Plant& plant, const MatrixXd& K, double
   if (!done) {
     r = solver.Assemble(pieces, gamma);  // its summary counts every piece's solves
     if (!r.certified && o.pieces == 0 && !thin) {
-      DesignSummary pieces_spent = r.summary;
+      const DesignSummary pieces_spent = r.summary;
       DesignResult again;
       if (longer_piece(&again)) {
         r = std::move(again);
-        r.summary.solves = pieces_spent.solves;
-        r.summary.newton_steps = pieces_spent.newton_steps;
-        r.summary.ipopt_iterations = pieces_spent.ipopt_iterations;
+        r.summary.SetCounts(pieces_spent);
       }
     }
   }
-  r.summary.solves += extra.solves;
-  r.summary.newton_steps += extra.newton_steps;
-  r.summary.ipopt_iterations += extra.ipopt_iterations;
+  r.summary.Accumulate(extra);
   r.summary.wall_time_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (!r.certified && !r.certificate_message.empty()) r.summary.message += "; not certified: " + r.certificate_message;
   return r;

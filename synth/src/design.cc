@@ -102,6 +102,12 @@ void DesignSummary::Accumulate(const DesignSummary& other) {
   ipopt_iterations += other.ipopt_iterations;
 }
 
+void DesignSummary::SetCounts(const DesignSummary& other) {
+  solves = other.solves;
+  newton_steps = other.newton_steps;
+  ipopt_iterations = other.ipopt_iterations;
+}
+
 std::string DesignSummary::BriefReport() const {
   char buf[320];
   std::snprintf(buf, sizeof buf, "%s (%s%s%s), start %s, %d iterations; %d solves, %d Newton steps, %d Ipopt iterations, %.1f ms",
@@ -155,35 +161,33 @@ namespace {
 // the delay-free optimum's gains (theorem1_min_gamma.cc), with which the answer tends to the
 // BRL optimum as τ̄ → 0; the best rung warm-starts the bilinear search once more.
 DesignResult Theorem1MinGammaAt(const Plant& plant, const ConditionSpec& spec, double tau_bar_s,
-                                const DesignOptions& options, const DesignResult* warm) {
+                                const DesignOptions& options, const std::vector<BrlRung>& rungs,
+                                const DesignResult* warm) {
   const auto t0 = DesignClock::now();
   DesignResult r = MinGamma(plant, spec, options, warm);
   DesignSummary spent;
   DesignOptions left = options;
   if (options.time_limit_s > 0.0) left.time_limit_s = std::max(RemainingTime(options, t0), 1e-3);
   if (!(options.time_limit_s > 0.0) || RemainingTime(options, t0) > 0.0) {
-    DesignResult ladder = Theorem1MinGammaFromBrlGains(plant, tau_bar_s, left, r.certified ? r.gamma : INFINITY, &spent);
+    DesignResult ladder =
+        Theorem1MinGammaFromBrlGains(plant, tau_bar_s, left, rungs, r.certified ? r.gamma : INFINITY, &spent);
     if (ladder.certified && (!r.certified || ladder.gamma < r.gamma)) {
       if (options.time_limit_s > 0.0) left.time_limit_s = std::max(RemainingTime(options, t0), 1e-3);
       DesignResult w = MinGamma(plant, spec, left, &ladder);
       spent.Accumulate(w.summary);
       const DesignSummary kept = r.summary;
       r = w.certified && w.gamma <= ladder.gamma ? std::move(w) : std::move(ladder);
-      r.summary.solves = kept.solves;
-      r.summary.newton_steps = kept.newton_steps;
-      r.summary.ipopt_iterations = kept.ipopt_iterations;
+      r.summary.SetCounts(kept);
     }
   }
-  r.summary.solves += spent.solves;
-  r.summary.newton_steps += spent.newton_steps;
-  r.summary.ipopt_iterations += spent.ipopt_iterations;
+  r.summary.Accumulate(spent);
   r.summary.wall_time_s = std::chrono::duration<double>(DesignClock::now() - t0).count();
   return r;
 }
 
 // Theorem1MinGammaAt, continued from 10 τ̄ at small τ̄.
 DesignResult Theorem1MinGammaByContinuation(const Plant& plant, const ConditionSpec& spec, double tau_bar_s,
-                                            const DesignOptions& options) {
+                                            const DesignOptions& options, const std::vector<BrlRung>& rungs) {
   // Small τ̄ (against the plant's fastest time scale 1/ρ(A)): the Lyapunov–Krasovskii matrices
   // X, Z grow like 1/τ̄ and the min-γ NLP started cold stalls (the quarter car at τ̄ = 10 µs stayed
   // at the first phase's γ = 10). But a Theorem 1 point at τ̄₁ > τ̄ is strictly feasible at τ̄ with
@@ -193,11 +197,11 @@ DesignResult Theorem1MinGammaByContinuation(const Plant& plant, const ConditionS
   // worse than at 10 τ̄.
   double omega = plant.A.eigenvalues().cwiseAbs().maxCoeff();
   if (!(omega > 0.0)) omega = plant.A.norm();
-  if (!(omega > 0.0 && tau_bar_s * omega < 0.01)) return Theorem1MinGammaAt(plant, spec, tau_bar_s, options, nullptr);
+  if (!(omega > 0.0 && tau_bar_s * omega < 0.01)) return Theorem1MinGammaAt(plant, spec, tau_bar_s, options, rungs, nullptr);
   ConditionSpec coarse_spec = spec;
   coarse_spec.tau = 10.0 * tau_bar_s;
-  const DesignResult coarse = Theorem1MinGammaByContinuation(plant, coarse_spec, 10.0 * tau_bar_s, options);
-  DesignResult r = Theorem1MinGammaAt(plant, spec, tau_bar_s, options, coarse.certified ? &coarse : nullptr);
+  const DesignResult coarse = Theorem1MinGammaByContinuation(plant, coarse_spec, 10.0 * tau_bar_s, options, rungs);
+  DesignResult r = Theorem1MinGammaAt(plant, spec, tau_bar_s, options, rungs, coarse.certified ? &coarse : nullptr);
   if (coarse.certified) {
     // The coarse design's matrices, re-certified at τ̄ (they are feasible there, see above).
     const CertificateReport rep =
@@ -235,7 +239,12 @@ DesignResult DesignMinGamma(const Plant& plant, Method method, double tau_bar_s,
   spec.method = method;
   spec.tau = method == Method::kTheorem1 ? tau_bar_s : 0.0;
   if (method != Method::kTheorem1 || warm_start) return MinGamma(plant, spec, options, warm_start);
-  return Theorem1MinGammaByContinuation(plant, spec, tau_bar_s, options);
+  // The BRL gains are the same at every level of the continuation: designed once.
+  DesignSummary brl;
+  const std::vector<BrlRung> rungs = BrlGainLadder(plant, options, &brl);
+  DesignResult r = Theorem1MinGammaByContinuation(plant, spec, tau_bar_s, options, rungs);
+  r.summary.Accumulate(brl);
+  return r;
 }
 
 DesignResult AnalyzeFixedGain(const Plant& plant, const Eigen::MatrixXd& K, double gamma, double tau_bar_s,

@@ -23,12 +23,20 @@ DesignResult SolveCondition(const Plant& plant, ConditionSpec spec, const Design
 // re-centre by max-margin solves at slightly larger γ (min_gamma.cc).
 DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOptions& o, const DesignResult* warm);
 
-// Theorem 1 min γ at τ̄ by fixed-gain min-γ solves of BRL gains designed just above the
-// delay-free optimum (theorem1_min_gamma.cc): the best certified one, re-checked as a
-// Theorem 1 certificate, or an uncertified result. Rungs at or above gamma_above are skipped;
-// the solves are added to *spent.
+// The BRL gains designed just above the delay-free optimum γ₀, at γ₀ (1 + u), u = 1e-3 … 1
+// (theorem1_min_gamma.cc): the certified ones, their solves added to *spent.
+struct BrlRung {
+  double gamma;
+  Eigen::MatrixXd K;
+};
+std::vector<BrlRung> BrlGainLadder(const Plant& plant, const DesignOptions& o, DesignSummary* spent);
+
+// Theorem 1 min γ at τ̄ by fixed-gain min-γ solves of those gains (theorem1_min_gamma.cc): the
+// best certified one, re-checked as a Theorem 1 certificate, or an uncertified result. Rungs at
+// or above gamma_above are skipped; the solves are added to *spent.
 DesignResult Theorem1MinGammaFromBrlGains(const Plant& plant, double tau_bar_s, const DesignOptions& o,
-                                          double gamma_above, DesignSummary* spent);
+                                          const std::vector<BrlRung>& rungs, double gamma_above,
+                                          DesignSummary* spent);
 
 // Seconds left of the call's time limit (+∞ without one).
 double RemainingTime(const DesignOptions& o, DesignClock::time_point t0);

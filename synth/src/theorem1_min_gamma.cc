@@ -10,34 +10,41 @@
 // own starts stops.
 
 #include <cmath>
-#include <limits>
+#include <vector>
 
 #include "solve_condition.h"
 
 namespace tausynth::synth {
 
-DesignResult Theorem1MinGammaFromBrlGains(const Plant& plant, double tau_bar_s, const DesignOptions& o,
-                                          double gamma_above, DesignSummary* spent) {
-  const auto t0 = DesignClock::now();
-  DesignResult best;
+std::vector<BrlRung> BrlGainLadder(const Plant& plant, const DesignOptions& o, DesignSummary* spent) {
+  std::vector<BrlRung> rungs;
   DesignOptions ob = o;
   ob.time_limit_s = 0.0;
-  auto remaining = [&] { return RemainingTime(o, t0); };
   const DesignResult opt = DesignMinGamma(plant, Method::kBrl, 0.0, ob);
   spent->Accumulate(opt.summary);
-  if (!opt.certified || !(opt.gamma > 0.0)) return best;
-  // The rungs: u = 1e-3 … 1 (geometric), below the answer already in hand.
+  if (!opt.certified || !(opt.gamma > 0.0)) return rungs;
   for (double u : {1e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0}) {
     const double gb = opt.gamma * (1.0 + u);
-    if (std::isfinite(gamma_above) && gb >= gamma_above) break;
-    if (best.certified && gb >= best.gamma) break;  // a rung cannot certify below its own γ_b
-    if (remaining() <= 0.0) break;
     const DesignResult k = Design(plant, Method::kBrl, gb, 0.0, ob);
     spent->Accumulate(k.summary);
-    if (!k.certified) continue;
+    if (k.certified) rungs.push_back({gb, k.K});
+  }
+  return rungs;
+}
+
+DesignResult Theorem1MinGammaFromBrlGains(const Plant& plant, double tau_bar_s, const DesignOptions& o,
+                                          const std::vector<BrlRung>& rungs, double gamma_above,
+                                          DesignSummary* spent) {
+  const auto t0 = DesignClock::now();
+  DesignResult best;
+  for (const BrlRung& rung : rungs) {
+    if (std::isfinite(gamma_above) && rung.gamma >= gamma_above) break;
+    if (best.certified && rung.gamma >= best.gamma) break;  // a rung cannot certify below its own γ_b
+    const double remaining = RemainingTime(o, t0);
+    if (remaining <= 0.0) break;
     DesignOptions of = o;
-    if (std::isfinite(remaining())) of.time_limit_s = remaining();
-    DesignResult c = AnalyzeFixedGainMinGamma(plant, k.K, tau_bar_s, of);
+    if (std::isfinite(remaining)) of.time_limit_s = remaining;
+    DesignResult c = AnalyzeFixedGainMinGamma(plant, rung.K, tau_bar_s, of);
     spent->Accumulate(c.summary);
     if (!c.certified) continue;
     // The same inequalities with K fixed: re-checked as Theorem 1 from the matrices.
@@ -47,7 +54,7 @@ DesignResult Theorem1MinGammaFromBrlGains(const Plant& plant, double tau_bar_s, 
     c.checks = rep.checks;
     c.gain_consistency = rep.gain_consistency;
     c.certificate_message = rep.message;
-    c.summary.start = "brl gain at gamma " + std::to_string(gb);
+    c.summary.start = "brl gain at gamma " + std::to_string(rung.gamma);
     if (!best.certified || c.gamma < best.gamma) best = std::move(c);
   }
   return best;

@@ -12,6 +12,21 @@
 namespace tausynth::synth {
 namespace {
 
+// max t s.t. AᵀP + PA ≺ −t I, −P ≺ −t I, tr P ≤ n (n = rows of A): P's variable in *lmi.
+MatrixVariable LyapunovMarginProblem(const Eigen::MatrixXd& A, LmiProblem* lmi) {
+  const int n = static_cast<int>(A.rows());
+  const MatrixVariable P = lmi->variables().AddSymmetric("P", n);
+  const PolyMatrix Pe = lmi->variables().Expression(P);
+  lmi->AddInequality("lyap", A.transpose() * Pe + Pe * A);
+  lmi->AddInequality("-P", -Pe);
+  Polynomial tr;
+  for (int i = 0; i < n; ++i) tr += Pe(i, i);
+  lmi->AddScalarConstraint("trace", tr, -INFINITY, static_cast<double>(n));
+  lmi->MaximizeMargin();
+  lmi->Finalize();
+  return P;
+}
+
 // max t s.t. x − 1 ≺ −t, −x ≺ −t: t* = 1/2 at x = 1/2.
 TEST(BarrierBackend, ScalarIntervalMidpoint) {
   LmiProblem lmi;
@@ -97,15 +112,7 @@ TEST(BarrierBackend, LyapunovMarginOfARotationAndWarmRestart) {
   Eigen::MatrixXd A = -a * Eigen::MatrixXd::Identity(4, 4);
   A(0, 1) = w; A(1, 0) = -w; A(2, 3) = 0.5 * w; A(3, 2) = -0.5 * w;
   LmiProblem lmi;
-  const MatrixVariable P = lmi.variables().AddSymmetric("P", 4);
-  const PolyMatrix Pe = lmi.variables().Expression(P);
-  lmi.AddInequality("lyap", A.transpose() * Pe + Pe * A);
-  lmi.AddInequality("-P", -Pe);
-  Polynomial tr;
-  for (int i = 0; i < 4; ++i) tr += Pe(i, i);
-  lmi.AddScalarConstraint("trace", tr, -INFINITY, 4.0);
-  lmi.MaximizeMargin();
-  lmi.Finalize();
+  const MatrixVariable P = LyapunovMarginProblem(A, &lmi);
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
   // Any start with tr P < 4 (the scalar constraint must hold strictly; the LMIs need not).
   lmi.variables().SetValue(P, 0.8 * (Eigen::MatrixXd::Identity(4, 4) + 0.2 * Eigen::MatrixXd::Ones(4, 4)), &x0);
@@ -138,15 +145,7 @@ TEST(BarrierBackend, DenseAndSparseHessiansTakeTheSameNewtonPath) {
     // Shift to a stable matrix with some margin (the LMI is then feasible).
     A -= (Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues().real().maxCoeff() + 0.5) * Eigen::MatrixXd::Identity(n, n);
     LmiProblem lmi;
-    const MatrixVariable P = lmi.variables().AddSymmetric("P", n);
-    const PolyMatrix Pe = lmi.variables().Expression(P);
-    lmi.AddInequality("lyap", A.transpose() * Pe + Pe * A);
-    lmi.AddInequality("-P", -Pe);
-    Polynomial tr;
-    for (int i = 0; i < n; ++i) tr += Pe(i, i);
-    lmi.AddScalarConstraint("trace", tr, -INFINITY, static_cast<double>(n));
-    lmi.MaximizeMargin();
-    lmi.Finalize();
+    const MatrixVariable P = LyapunovMarginProblem(A, &lmi);
     Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
     lmi.variables().SetValue(P, 0.5 * Eigen::MatrixXd::Identity(n, n), &x0);
     BarrierOptions dense, sparse;
@@ -166,15 +165,7 @@ TEST(BarrierBackend, DenseAndSparseHessiansTakeTheSameNewtonPath) {
   Eigen::MatrixXd A = -a * Eigen::MatrixXd::Identity(4, 4);
   A(0, 1) = w; A(1, 0) = -w; A(2, 3) = 0.5 * w; A(3, 2) = -0.5 * w;
   LmiProblem lmi;
-  const MatrixVariable P = lmi.variables().AddSymmetric("P", 4);
-  const PolyMatrix Pe = lmi.variables().Expression(P);
-  lmi.AddInequality("lyap", A.transpose() * Pe + Pe * A);
-  lmi.AddInequality("-P", -Pe);
-  Polynomial tr;
-  for (int i = 0; i < 4; ++i) tr += Pe(i, i);
-  lmi.AddScalarConstraint("trace", tr, -INFINITY, 4.0);
-  lmi.MaximizeMargin();
-  lmi.Finalize();
+  const MatrixVariable P = LyapunovMarginProblem(A, &lmi);
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(lmi.variables().size());
   lmi.variables().SetValue(P, 0.8 * Eigen::MatrixXd::Identity(4, 4), &x0);
   for (BarrierHessian h : {BarrierHessian::kDense, BarrierHessian::kSparse}) {

@@ -9,7 +9,7 @@
 #include "plant_families.h"
 #include "quarter_car_plant.h"
 #include "riccati_reference.h"
-#include "tausynth/sim/hinf_norm.h"
+#include "sim_norm.h"
 #include "tausynth/synth/design.h"
 
 namespace tausynth::synth {
@@ -136,16 +136,7 @@ TEST(Brl, MinGammaOnCheapControlPlantsIsNotTheFirstPhaseFallback) {
     const DesignResult r = DesignMinGamma(p, Method::kBrl, 0.0, o);
     ASSERT_TRUE(r.certified) << fp.name() << ": " << r.certificate_message;
     EXPECT_LT(r.gamma, 9.99) << fp.name();
-    sim::DelayedPlant g;
-    g.A = p.A;
-    g.B1 = p.B1;
-    g.B2 = p.B2;
-    sim::PlantOutputs z;
-    z.C = p.C1;
-    z.D = p.D12;
-    z.E = Eigen::MatrixXd::Zero(p.C1.rows(), p.B1.cols());
-    for (int k = 0; k < p.C1.rows(); ++k) z.names.push_back("z" + std::to_string(k)), z.units.push_back("1");
-    const sim::HinfNormResult h = sim::DelayedHinfNorm(g, z, r.K, 0.0);
+    const sim::HinfNormResult h = testing::SimHinfNorm(p, r.K, 0.0);
     EXPECT_TRUE(h.stable) << fp.name();
     EXPECT_LE(h.norm, r.gamma * (1.0 + 1e-6)) << fp.name();
   }

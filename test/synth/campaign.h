@@ -22,6 +22,7 @@
 
 #include "plant_families.h"
 #include "riccati_reference.h"
+#include "sim_norm.h"
 #include "tausynth/sim/hinf_norm.h"
 #include "tausynth/synth/design.h"
 #include "tausynth/synth/search.h"
@@ -92,16 +93,7 @@ inline CampaignCounts RunCampaign(int first, int count, bool verbose) {
         // The delay-free norm by sim (stability from the roots of A + B2K, the sup on its frequency
         // grid), not through the delay-margin scan, which high-gain loops (K ~ 1e7) overwhelm
         // with crossings.
-        sim::DelayedPlant g;
-        g.A = p.A;
-        g.B1 = p.B1;
-        g.B2 = p.B2;
-        sim::PlantOutputs z;
-        z.C = p.C1;
-        z.D = p.D12;
-        z.E = Eigen::MatrixXd::Zero(p.C1.rows(), p.B1.cols());
-        for (int i = 0; i < p.C1.rows(); ++i) z.names.push_back("z" + std::to_string(i)), z.units.push_back("1");
-        const sim::HinfNormResult h = sim::DelayedHinfNorm(g, z, brl.K, 0.0);
+        const sim::HinfNormResult h = SimHinfNorm(p, brl.K, 0.0);
         if (!(h.stable && h.norm <= brl.gamma * (1.0 + 1e-6)))
           fail("brl", "gamma " + std::to_string(brl.gamma) + " but the delay-free loop's norm " + std::to_string(h.norm));
         if (attainable && brl.gamma < opt * (1.0 - 1e-4))

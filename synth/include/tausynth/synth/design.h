@@ -188,6 +188,8 @@ struct DesignSummary {
   bool IsUsable() const;
   /// Adds the counts of another call (solves, Newton steps, Ipopt iterations).
   void Accumulate(const DesignSummary& other);
+  /// Replaces the counts by another call's (solves, Newton steps, Ipopt iterations).
+  void SetCounts(const DesignSummary& other);
   /// One line: termination, backend, start, iterations, solves, time.
   std::string BriefReport() const;
   /// Several lines: every field.
