@@ -278,7 +278,7 @@ Checked CheckDesign(PlantSource* plants, const JsonlLine& doc, const CheckOption
     checks.push_back({{"name", c.name}, {"max_eig_scaled", NumberOrNull(c.max_eig_scaled)},
                       {"max_eig_relative", NumberOrNull(c.max_eig_relative)},
                       {"rounding_bound", NumberOrNull(c.rounding_bound)}, {"proven", c.proven},
-                      {"required", c.required}, {"passed", c.passed}});
+                      {"required", c.required}, {"coordinates", c.coordinates}, {"passed", c.passed}});
   }
   out.certified = rep.certified;
   out.margin = worst;

@@ -226,7 +226,7 @@ nlohmann::json DesignToJson(const synth::DesignResult& r) {
                       {"max_eig_relative", NumberOrNull(c.max_eig_relative)},
                       {"max_eig_scaled", NumberOrNull(c.max_eig_scaled)},
                       {"rounding_bound", NumberOrNull(c.rounding_bound)}, {"proven", c.proven}, {"required", c.required},
-                      {"passed", c.passed}});
+                      {"coordinates", c.coordinates}, {"passed", c.passed}});
     if (!c.required) continue;  // the margin is the proof's
     worst_scaled = std::max(worst_scaled, c.max_eig_scaled);
     worst_rel = std::max(worst_rel, c.max_eig_relative);

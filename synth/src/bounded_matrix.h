@@ -109,7 +109,11 @@ bool ProveNegativeDefinite(const BoundedMatrix& G, double* bound);
 /// CheckNegativeDefinite (certificate.h) of a matrix assembled with its rounding bound: the
 /// eigenvalue figures of its value, and the proof above. Passes when λ_max(D G D) < −eps_scaled
 /// (the margin asked for) and the proof succeeds (G_exact ≺ 0 despite the round-off).
+/// congruence (may be null or empty; ignored unless options.lyapunov_coordinates): a square S
+/// of G's size; Sᵀ G S (with its bound) is tested the same way, and the check passes if either
+/// test does (certificate.h, "Lyapunov coordinates").
 CertificateCheck CheckNegativeDefiniteBounded(const std::string& name, const BoundedMatrix& G,
-                                              const CertificateOptions& options);
+                                              const CertificateOptions& options,
+                                              const Eigen::MatrixXd* congruence = nullptr);
 
 }  // namespace tausynth::synth

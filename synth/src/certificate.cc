@@ -70,8 +70,22 @@ CertificateCheck CheckNegativeDefinite(const std::string& name, const MatrixXd& 
   return CheckNegativeDefiniteBounded(name, BoundedMatrix(G), options);
 }
 
+namespace {
+// The two tests of one coordinate system: λ_max(D G D) and the floating-point proof.
+void ScaledTests(const BoundedMatrix& G_in, const CertificateOptions& options, CertificateCheck* c) {
+  const MatrixXd G = Sym(G_in.value());
+  Eigen::VectorXd d(G.rows());
+  for (int i = 0; i < G.rows(); ++i) d[i] = std::abs(G(i, i)) > 0.0 ? 1.0 / std::sqrt(std::abs(G(i, i))) : 1.0;
+  const MatrixXd DGD = d.asDiagonal() * G * d.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es2(Sym(DGD), Eigen::EigenvaluesOnly);
+  c->max_eig_scaled = es2.eigenvalues().maxCoeff();
+  c->proven = ProveNegativeDefinite(G_in, &c->rounding_bound);
+  c->passed = c->max_eig_scaled < -options.eps_scaled && c->proven;
+}
+}  // namespace
+
 CertificateCheck CheckNegativeDefiniteBounded(const std::string& name, const BoundedMatrix& G_in,
-                                              const CertificateOptions& options) {
+                                              const CertificateOptions& options, const MatrixXd* congruence) {
   CertificateCheck c;
   c.name = name;
   c.size = static_cast<int>(G_in.rows());
@@ -85,15 +99,51 @@ CertificateCheck CheckNegativeDefiniteBounded(const std::string& name, const Bou
   c.max_eig_raw = es.eigenvalues().maxCoeff();
   const double amax = G.cwiseAbs().maxCoeff();
   c.max_eig_relative = amax > 0.0 ? c.max_eig_raw / amax : c.max_eig_raw;
-  Eigen::VectorXd d(G.rows());
-  for (int i = 0; i < G.rows(); ++i) d[i] = std::abs(G(i, i)) > 0.0 ? 1.0 / std::sqrt(std::abs(G(i, i))) : 1.0;
-  const MatrixXd DGD = d.asDiagonal() * G * d.asDiagonal();
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es2(Sym(DGD), Eigen::EigenvaluesOnly);
-  c.max_eig_scaled = es2.eigenvalues().maxCoeff();
-  c.proven = ProveNegativeDefinite(G_in, &c.rounding_bound);
-  c.passed = c.max_eig_scaled < -options.eps_scaled && c.proven;
+  ScaledTests(G_in, options, &c);
+  if (options.lyapunov_coordinates && congruence && congruence->size() > 0 && congruence->rows() == G.rows() &&
+      congruence->cols() == G.cols() && congruence->allFinite()) {
+    // Sᵀ G S with the bound of the product (S exact: it is whatever matrix was computed).
+    const BoundedMatrix S(*congruence);
+    CertificateCheck l = c;
+    ScaledTests(Sym(S.transpose() * G_in * S), options, &l);
+    if ((l.passed && !c.passed) || (l.passed == c.passed && l.max_eig_scaled < c.max_eig_scaled)) {
+      c.max_eig_scaled = l.max_eig_scaled;
+      c.proven = l.proven;
+      c.rounding_bound = l.rounding_bound;
+      c.passed = l.passed;
+      c.coordinates = "lyapunov";
+    }
+  }
   return c;
 }
+
+namespace {
+// T⁻ᵀ of a Cholesky factor, M = T Tᵀ: for an inverse form L (x = T x̃, T⁻¹ L T⁻ᵀ = I) it is the
+// congruence of the L-form blocks; for a form P = C Cᵀ, C⁻ᵀ is the T with Tᵀ P T = I. Empty
+// when M is not numerically positive definite (the state test alone then decides).
+MatrixXd CholeskyInverseTranspose(const MatrixXd& M) {
+  Eigen::LLT<MatrixXd> llt(Sym(M));
+  if (llt.info() != Eigen::Success) return MatrixXd();
+  const MatrixXd C = llt.matrixL();
+  if (!(C.diagonal().minCoeff() > 0.0)) return MatrixXd();
+  const MatrixXd Ci = C.triangularView<Eigen::Lower>().solve(MatrixXd::Identity(M.rows(), M.cols()));
+  return Ci.allFinite() ? MatrixXd(Ci.transpose()) : MatrixXd();
+}
+
+// blkdiag over blocks of the given sizes: T on the state blocks, I on the others (empty T: empty).
+MatrixXd BlockCongruence(const std::vector<int>& sizes, const std::vector<bool>& state, const MatrixXd& T) {
+  if (T.size() == 0) return MatrixXd();
+  int total = 0;
+  for (int s : sizes) total += s;
+  MatrixXd S = MatrixXd::Identity(total, total);
+  int off = 0;
+  for (size_t b = 0; b < sizes.size(); ++b) {
+    if (state[b] && sizes[b] > 0) S.block(off, off, sizes[b], sizes[b]) = T;
+    off += sizes[b];
+  }
+  return S;
+}
+}  // namespace
 
 bool HasDisturbanceBlock(const Plant& plant) { return plant.B1.size() > 0 && !plant.B1.isZero(0.0); }
 bool HasOutputBlock(const Plant& plant) {
@@ -268,13 +318,26 @@ CertificateReport Finish(std::vector<CertificateCheck> checks, double consistenc
     }
   }
   if (!diagnostics.empty())
-    r.message += (r.message.empty() ? "" : "; ") + ("derived (7), (8) form not verified (diagnostic): " + diagnostics);
+    r.message += (r.message.empty() ? "" : "; ") + ("diagnostics not verified (not part of the proof): " + diagnostics);
   return r;
 }
 
+// ‖K − V L⁻¹‖ / max(1, ‖K‖), measured in the Lyapunov coordinates of L (x = C x̃, L = C Cᵀ):
+// ‖K C − V C⁻ᵀ‖ / max(1, ‖K C‖), the error of the gain K̃ = K C of the coordinates in which L̃ = I
+// (certificate.h). Both sides are computed without L⁻¹, so the figure does not lose cond(L)
+// digits when L spans many decades (a weakly controllable mode). In the state coordinates
+// when L is not numerically positive definite.
 double Consistency(const MatrixXd& K, const MatrixMap& m) {
   const MatrixXd& L = m.at("L");
   const MatrixXd& V = m.at("V");
+  Eigen::LLT<MatrixXd> llt(Sym(L));
+  if (llt.info() == Eigen::Success && K.cols() == L.rows() && V.rows() == K.rows()) {
+    const MatrixXd C = llt.matrixL();
+    const MatrixXd KC = K * C;
+    // V C⁻ᵀ = (C⁻¹ Vᵀ)ᵀ by a triangular solve.
+    const MatrixXd VCt = C.triangularView<Eigen::Lower>().solve(MatrixXd(V.transpose())).transpose();
+    if (KC.allFinite() && VCt.allFinite()) return (KC - VCt).norm() / std::max(1.0, KC.norm());
+  }
   const MatrixXd KL = V * SpdInverse(L);
   return (K - KL).norm() / std::max(1.0, K.norm());
 }
@@ -288,12 +351,22 @@ CertificateReport CheckTheorem1(const Plant& plant, const MatrixXd& K, double ga
   if (!(tau > 0.0)) throw std::invalid_argument("CheckTheorem1: tau_bar_s must be > 0");
   const int n = plant.n();
   std::vector<CertificateCheck> c;
+  // The Lyapunov coordinates of P (Tᵀ P T = I): S = T on the state blocks of (27) (x, x(t − τ)
+  // and the Z row) and of (19), I on w and z.
+  const MatrixXd T = o.lyapunov_coordinates ? CholeskyInverseTranspose(Get(m, "P", n, n)) : MatrixXd();
+  const int p = HasDisturbanceBlock(plant) ? plant.p() : 0, q = HasOutputBlock(plant) ? plant.q() : 0;
+  const MatrixXd S27 = BlockCongruence({n, n, p, n, q}, {true, true, false, true, false}, T);
+  const MatrixXd S19 = BlockCongruence({n, n}, {true, true}, T);
   c.push_back(CheckNegativeDefiniteBounded("(7)", Lmi7Bounded(plant, gamma, tau, m), o));
   c.push_back(CheckNegativeDefiniteBounded("-(8)", -Lmi8Bounded(m), o));
-  c.push_back(CheckNegativeDefiniteBounded("(27)", Lmi27Bounded(plant, K, gamma, tau, m), o));
-  c.push_back(CheckNegativeDefiniteBounded("-(19)", -Lmi19Bounded(m), o));
-  for (const char* name : {"P", "L", "R", "W", "Z", "Q"})
-    c.push_back(CheckNegativeDefinite(std::string("-") + name, -Get(m, name, n, n), o));
+  c.push_back(CheckNegativeDefiniteBounded("(27)", Lmi27Bounded(plant, K, gamma, tau, m), o, &S27));
+  c.push_back(CheckNegativeDefiniteBounded("-(19)", -Lmi19Bounded(m), o, &S19));
+  for (const char* name : {"P", "L", "R", "W", "Z", "Q"}) {
+    const std::string nm(name);
+    const bool proof = nm == "P" || nm == "Z" || nm == "Q";
+    c.push_back(CheckNegativeDefiniteBounded("-" + nm, BoundedMatrix(MatrixXd(-Get(m, name, n, n))), o,
+                                             proof ? &T : nullptr));
+  }
   // The proof is (27), −(19), −P, −Z, −Q with K itself; the L-form is derived (see the header).
   for (auto& k : c)
     k.required = !(k.name == "(7)" || k.name == "-(8)" || k.name == "-L" || k.name == "-R" || k.name == "-W");
@@ -306,8 +379,14 @@ CertificateReport CheckBrl(const Plant& plant, const MatrixXd& K, double gamma, 
   if (!o.IsValid(&why)) throw std::invalid_argument(why);
   ThrowIfInvalid(plant);
   std::vector<CertificateCheck> c;
-  c.push_back(CheckNegativeDefiniteBounded("BRL", BrlLmiBounded(plant, gamma, m), o));
-  c.push_back(CheckNegativeDefinite("-L", -Get(m, "L", plant.n(), plant.n()), o));
+  // The Lyapunov coordinates of L (x = T x̃, T⁻¹ L T⁻ᵀ = I): S = T⁻ᵀ on the state block.
+  const int n = plant.n();
+  const int p = HasDisturbanceBlock(plant) ? plant.p() : 0, q = HasOutputBlock(plant) ? plant.q() : 0;
+  const MatrixXd& L = Get(m, "L", n, n);
+  const MatrixXd Ti = o.lyapunov_coordinates ? CholeskyInverseTranspose(L) : MatrixXd();
+  const MatrixXd S = BlockCongruence({n, p, q}, {true, false, false}, Ti);
+  c.push_back(CheckNegativeDefiniteBounded("BRL", BrlLmiBounded(plant, gamma, m), o, &S));
+  c.push_back(CheckNegativeDefiniteBounded("-L", BoundedMatrix(MatrixXd(-L)), o, &Ti));
   return Finish(std::move(c), Consistency(K, m), o, true);
 }
 

@@ -239,11 +239,22 @@ DesignResult DesignMinGamma(const Plant& plant, Method method, double tau_bar_s,
   spec.method = method;
   spec.tau = method == Method::kTheorem1 ? tau_bar_s : 0.0;
   if (method != Method::kTheorem1 || warm_start) return MinGamma(plant, spec, options, warm_start);
-  // The BRL gains are the same at every level of the continuation: designed once.
+  // The BRL gains are the same at every level of the continuation: designed once, in at most
+  // half of the call's time limit; the continuation gets what is left.
+  const auto t0 = DesignClock::now();
   DesignSummary brl;
-  const std::vector<BrlRung> rungs = BrlGainLadder(plant, options, &brl);
-  DesignResult r = Theorem1MinGammaByContinuation(plant, spec, tau_bar_s, options, rungs);
+  DesignOptions ladder = options, rest = options;
+  if (options.time_limit_s > 0.0) ladder.time_limit_s = 0.5 * options.time_limit_s;
+  const std::vector<BrlRung> rungs = BrlGainLadder(plant, ladder, &brl);
+  if (options.time_limit_s > 0.0) rest.time_limit_s = std::max(RemainingTime(options, t0), 1e-3);
+  DesignResult r = Theorem1MinGammaByContinuation(plant, spec, tau_bar_s, rest, rungs);
   r.summary.Accumulate(brl);
+  r.summary.wall_time_s = std::chrono::duration<double>(DesignClock::now() - t0).count();
+  if (options.time_limit_s > 0.0 && RemainingTime(options, t0) <= 0.0 &&
+      r.summary.termination != NlpTermination::kTimeLimit) {
+    r.summary.termination = NlpTermination::kTimeLimit;
+    r.summary.message = "time limit reached (the best point so far); " + r.summary.message;
+  }
   return r;
 }
 

@@ -7,10 +7,48 @@
 #include <stdexcept>
 
 #include "solve_condition.h"
+#include "tausynth/synth/plant_scaling.h"
 
 namespace tausynth::synth {
 
-DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOptions& o, const DesignResult* warm) {
+namespace {
+
+// The min-γ point of a convex condition in the coordinates of its Lyapunov matrix
+// (PlantScaling::LyapunovCoordinates), when that matrix is ill-conditioned (λ_min < 1e-6 λ_max):
+// there the min-γ solve itself stalls above the optimum (its margin is capped by λ_min(L)), and
+// the probes that bisect towards it are thin. A second MinGamma on the transformed plant, from
+// the point mapped there, is mapped back and re-certified in the original coordinates. Returns
+// false when there is nothing to do.
+bool MinGammaInLyapunovCoordinates(const Plant& plant, const ConditionSpec& spec, const DesignOptions& o,
+                                   const DesignResult& r, DesignResult* out) {
+  const auto it = r.certificate.find("L");
+  if (it == r.certificate.end() || !it->second.allFinite() || it->second.rows() != plant.n()) return false;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (it->second + it->second.transpose()),
+                                                    Eigen::EigenvaluesOnly);
+  const double top = es.eigenvalues().cwiseAbs().maxCoeff();
+  if (!(top > 0.0) || es.eigenvalues().minCoeff() > 1e-6 * top) return false;
+  PlantScaling lc;
+  if (!PlantScaling::LyapunovCoordinates(it->second, Eigen::VectorXd::Ones(plant.m()), &lc)) return false;
+  const Plant pz = lc.ToScaled(plant);
+  ConditionSpec sz = spec;
+  if (spec.K_fixed.size()) sz.K_fixed = lc.GainToScaled(spec.K_fixed);
+  DesignResult wz = r;
+  wz.K = lc.GainToScaled(r.K);
+  wz.certificate = MapCertificate(r.certificate, lc, true);
+  DesignResult z = MinGamma(pz, sz, o, &wz, false);
+  if (!std::isfinite(z.gamma) || z.K.size() == 0 || !z.K.allFinite()) return false;
+  DesignResult back = std::move(z);
+  back.K = lc.GainToOriginal(back.K);
+  back.certificate = MapCertificate(back.certificate, lc, false);
+  Certify(plant, spec, o.certificate, &back);
+  *out = std::move(back);
+  return true;
+}
+
+}  // namespace
+
+DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOptions& o, const DesignResult* warm,
+                      bool lyapunov_pass) {
   const auto t0 = DesignClock::now();
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   DesignSummary total;
@@ -97,6 +135,15 @@ DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOption
     for (int k = 0; k < 40 && std::isfinite(hi) && hi - lo > tol * hi && !out_of_time(); ++k) step(0.5 * (lo + hi));
   }
   if (!r.certified && phase1.certified) r = phase1;
+  const bool convex = spec.method != Method::kTheorem1 && o.backend == Backend::kBarrier;
+  if (lyapunov_pass && convex && !out_of_time()) {
+    const DesignResult& from = r.certified ? r : last;
+    DesignResult z;
+    if (MinGammaInLyapunovCoordinates(plant, spec, o, from, &z)) {
+      total.Accumulate(z.summary);
+      if (z.certified && (!r.certified || z.gamma < r.gamma)) r = std::move(z);
+    }
+  }
   double reached = kNaN;  // the smallest γ of a min-γ pass whose point kept a positive margin
   for (const DesignResult* c : {&last, &r})
     if (std::isfinite(c->gamma) && c->gamma > 0.0 && std::isfinite(c->margin.raw) && c->margin.raw > 0.0 &&

@@ -108,27 +108,18 @@ Attempt SolveStart(const Condition& cond, const Start& start, const Plant& plant
   r.margin.raw = cond.lmi().Margin(a.x);
   const double scale = cond.lmi().BlockScale(a.x);
   r.margin.relative = scale > 0.0 ? r.margin.raw / scale : r.margin.raw;
-  CertificateReport rep;
   if (spec.method == Method::kBrl) {
-    r.certificate["L"] = Sym(sc.InverseFormToOriginal(p.L));
-    r.certificate["V"] = sc.VToOriginal(p.V);
-    r.certificate["P"] = Sym(r.certificate["L"].inverse());
-    rep = CheckBrl(plant, r.K, r.gamma, r.certificate, o.certificate);
+    r.certificate["L"] = p.L;
+    r.certificate["V"] = p.V;
   } else {
-    r.certificate["P"] = Sym(sc.FormToOriginal(p.P));
-    r.certificate["X"] = Sym(sc.FormToOriginal(p.X));
-    r.certificate["Y"] = sc.FormToOriginal(p.Y);
-    r.certificate["Z"] = Sym(sc.FormToOriginal(p.Z));
-    r.certificate["Q"] = Sym(sc.FormToOriginal(p.Q));
-    AddTheorem1LForm(r.K, &r.certificate);
-    rep = CheckTheorem1(plant, r.K, r.gamma, spec.tau, r.certificate, o.certificate);
+    r.certificate["P"] = p.P;
+    r.certificate["X"] = p.X;
+    r.certificate["Y"] = p.Y;
+    r.certificate["Z"] = p.Z;
+    r.certificate["Q"] = p.Q;
   }
-  r.checks = rep.checks;
-  r.gain_consistency = rep.gain_consistency;
-  r.certified = rep.certified;
-  r.certificate_message = rep.message;
-  if (!r.certified && std::isfinite(r.margin.raw) && r.margin.raw <= 0.0)
-    r.certificate_message = "margin " + std::to_string(r.margin.raw) + " <= 0 (infeasible at this point); " + rep.message;
+  r.certificate = MapCertificate(r.certificate, sc, false);
+  Certify(plant, spec, o.certificate, &r);
   return a;
 }
 
@@ -142,6 +133,13 @@ bool Better(const Attempt& a, const Attempt& b, bool min_gamma) {
   const double mb = std::isfinite(b.result.margin.relative) ? b.result.margin.relative : -kInf;
   return ma > mb;
 }
+
+// A certified point at which the solver's own margin t is not positive: it sits on the boundary
+// of the solver's feasible set, typically with L nearly singular and K = V L⁻¹ enormous (10¹⁴
+// on the quarter car at γ = 11 from one Ipopt start, where another start reaches the margin
+// 0.004 with K ~ 10⁴). It can be certified (−L ≺ 0 is proven in its own Lyapunov coordinates),
+// but a max-margin solve should not stop there while other starts remain.
+bool OnTheSolversBoundary(const DesignResult& r) { return r.certified && !(r.margin.raw > 0.0); }
 
 // The loop over starts: the best attempt; counts added to *total. Starts are skipped once the
 // call's time is up (total->termination is then kTimeLimit).
@@ -162,7 +160,9 @@ Attempt RunStarts(const Condition& cond, const std::vector<Start>& starts, const
     if (o.on_start) o.on_start(s.label, a.result);
     // An invalid attempt is kept only while nothing better exists, for its message.
     if (Better(a, best, cond.spec().min_gamma) || (!best.valid && !a.valid)) best = std::move(a);
-    if (best.valid && best.result.certified && o.stop_at_first_certified) break;
+    if (best.valid && best.result.certified && o.stop_at_first_certified &&
+        (cond.spec().min_gamma || !OnTheSolversBoundary(best.result)))
+      break;
   }
   return best;
 }
@@ -188,7 +188,74 @@ DesignResult Finalize(Attempt best, const DesignSummary& total, DesignClock::tim
   return r;
 }
 
+// A convex condition (the BRL, a fixed gain) whose best point does not certify and whose
+// Lyapunov matrix is ill-conditioned (λ_min < 1e-6 λ_max) is solved again in that matrix's own
+// coordinates (PlantScaling::LyapunovCoordinates), from that point, up to twice while it gets
+// better. A mode that B2 barely reaches makes L span 10¹⁰ along a direction no diagonal
+// balancing aligns: there the solver's margin (shared by −L ≺ 0) is capped by λ_min(L) and the
+// point is thin in every diagonal scaling, while in the Lyapunov coordinates the same γ has a
+// margin of 10⁻⁴ (certificate.h, "Lyapunov coordinates"). original_K_fixed: the fixed gain in
+// the original coordinates.
+Attempt LyapunovRetry(const Plant& plant, const ConditionSpec& spec, const MatrixXd& original_K_fixed,
+                      const PlantScaling& sc, const DesignOptions& o, DesignClock::time_point t0,
+                      DesignSummary* total, Attempt best) {
+  for (int round = 0; round < 2 && best.valid && !best.result.certified && RemainingTime(o, t0) > 0.0; ++round) {
+    const MatrixMap& c = best.result.certificate;
+    MatrixXd L;
+    if (c.count("L")) L = c.at("L");
+    if (L.size() == 0 || !L.allFinite()) break;
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(Sym(L), Eigen::EigenvaluesOnly);
+    const double top = es.eigenvalues().cwiseAbs().maxCoeff();
+    if (!(top > 0.0) || es.eigenvalues().minCoeff() > 1e-6 * top) break;  // well-conditioned
+    PlantScaling lc;
+    if (!PlantScaling::LyapunovCoordinates(L, sc.input, &lc)) break;
+    ConditionSpec s2 = spec;
+    if (original_K_fixed.size()) s2.K_fixed = lc.GainToScaled(original_K_fixed);
+    const Condition cond(lc.ToScaled(plant), s2);
+    Start w;
+    if (!StartFromResult(best.result, lc, cond, &w)) break;
+    w.label = "lyapunov coordinates";
+    Attempt a = RunStarts(cond, {w}, plant, lc, o, t0, total);
+    if (!Better(a, best, spec.min_gamma)) break;
+    best = std::move(a);
+  }
+  return best;
+}
+
 }  // namespace
+
+MatrixMap MapCertificate(const MatrixMap& c, const PlantScaling& sc, bool to_scaled) {
+  MatrixMap out;
+  auto form = [&](const char* k, bool sym) {
+    if (!c.count(k)) return;
+    const MatrixXd M = to_scaled ? sc.FormToScaled(c.at(k)) : sc.FormToOriginal(c.at(k));
+    out[k] = sym ? Sym(M) : M;
+  };
+  for (const char* k : {"P", "X", "Z", "Q"}) form(k, true);
+  form("Y", false);
+  if (c.count("L")) {
+    out["L"] = Sym(to_scaled ? sc.InverseFormToScaled(c.at("L")) : sc.InverseFormToOriginal(c.at("L")));
+    if (c.count("V")) out["V"] = to_scaled ? sc.VToScaled(c.at("V")) : sc.VToOriginal(c.at("V"));
+  }
+  return out;
+}
+
+void Certify(const Plant& plant, const ConditionSpec& spec, const CertificateOptions& o, DesignResult* r) {
+  CertificateReport rep;
+  if (spec.method == Method::kBrl) {
+    r->certificate["P"] = Sym(r->certificate.at("L").inverse());
+    rep = CheckBrl(plant, r->K, r->gamma, r->certificate, o);
+  } else {
+    AddTheorem1LForm(r->K, &r->certificate);
+    rep = CheckTheorem1(plant, r->K, r->gamma, spec.tau, r->certificate, o);
+  }
+  r->checks = rep.checks;
+  r->gain_consistency = rep.gain_consistency;
+  r->certified = rep.certified;
+  r->certificate_message = rep.message;
+  if (!r->certified && std::isfinite(r->margin.raw) && r->margin.raw <= 0.0)
+    r->certificate_message = "margin " + std::to_string(r->margin.raw) + " <= 0 (infeasible at this point); " + rep.message;
+}
 
 double RemainingTime(const DesignOptions& o, DesignClock::time_point t0) {
   if (!(o.time_limit_s > 0.0)) return std::numeric_limits<double>::infinity();
@@ -223,6 +290,7 @@ DesignResult SolveCondition(const Plant& plant, ConditionSpec spec, const Design
   ApplyOptions(o, &spec);
   const PlantScaling sc = o.balance ? PlantScaling::Balance(plant) : PlantScaling::Identity(plant.n(), plant.m());
   const Plant sp = sc.ToScaled(plant);
+  const MatrixXd original_K_fixed = spec.K_fixed;
   if (spec.K_fixed.size()) spec.K_fixed = sc.GainToScaled(spec.K_fixed);
   const Condition cond(sp, spec);
   std::vector<Start> starts = spec.method == Method::kBrl ? BrlStarts(cond, sc, o, warm)
@@ -242,10 +310,13 @@ DesignResult SolveCondition(const Plant& plant, ConditionSpec spec, const Design
     starts.resize(1);
   }
   Attempt best = RunStarts(cond, starts, plant, sc, o, t0, total);
-  if (!rest.empty() && !(best.valid && best.result.certified) && RemainingTime(o, t0) > 0.0) {
+  if (!rest.empty() && !(best.valid && best.result.certified && !OnTheSolversBoundary(best.result)) &&
+      RemainingTime(o, t0) > 0.0) {
     Attempt other = RunStarts(cond, rest, plant, sc, o, t0, total);
     if (Better(other, best, spec.min_gamma)) best = std::move(other);
   }
+  if (convex && !spec.min_gamma && !(best.valid && best.result.certified) && RemainingTime(o, t0) > 0.0)
+    best = LyapunovRetry(plant, spec, original_K_fixed, sc, o, t0, total, std::move(best));
   if (spec.method == Method::kTheorem1 && !(best.valid && best.result.certified && o.stop_at_first_certified) &&
       RemainingTime(o, t0) > 0.0) {
     // The BRL gain at the same γ seeds the late starts: solved here, only when the cheap starts

@@ -9,6 +9,7 @@
 #include "condition.h"
 #include "tausynth/synth/barrier_backend.h"
 #include "tausynth/synth/design.h"
+#include "tausynth/synth/plant_scaling.h"
 
 namespace tausynth::synth {
 
@@ -21,7 +22,10 @@ DesignResult SolveCondition(const Plant& plant, ConditionSpec spec, const Design
 
 // Min γ: a max-margin phase at a γ with a positive margin, then minimise γ² from there, then
 // re-centre by max-margin solves at slightly larger γ (min_gamma.cc).
-DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOptions& o, const DesignResult* warm);
+// A convex condition whose certified point has an ill-conditioned Lyapunov matrix is then
+// minimised again in that matrix's coordinates (lyapunov_pass; min_gamma.cc).
+DesignResult MinGamma(const Plant& plant, ConditionSpec spec, const DesignOptions& o, const DesignResult* warm,
+                      bool lyapunov_pass = true);
 
 // The BRL gains designed just above the delay-free optimum γ₀, at γ₀ (1 + u), u = 1e-3 … 1
 // (theorem1_min_gamma.cc): the certified ones, their solves added to *spent.
@@ -37,6 +41,14 @@ std::vector<BrlRung> BrlGainLadder(const Plant& plant, const DesignOptions& o, D
 DesignResult Theorem1MinGammaFromBrlGains(const Plant& plant, double tau_bar_s, const DesignOptions& o,
                                           const std::vector<BrlRung>& rungs, double gamma_above,
                                           DesignSummary* spent);
+
+// The matrices of a result (P, X, Y, Z, Q; L, V) mapped into the coordinates of sc (to_scaled)
+// or back into the original ones; the derived L-form is left out (Certify adds it).
+MatrixMap MapCertificate(const MatrixMap& c, const PlantScaling& sc, bool to_scaled);
+// Certifies r (K, γ and the matrices of its certificate, original coordinates) for spec's
+// condition: adds P = L⁻¹ (BRL) or the L-form (Theorem 1, fixed gain), and sets checks,
+// gain_consistency, certified and certificate_message.
+void Certify(const Plant& plant, const ConditionSpec& spec, const CertificateOptions& o, DesignResult* r);
 
 // Seconds left of the call's time limit (+∞ without one).
 double RemainingTime(const DesignOptions& o, DesignClock::time_point t0);

@@ -17,13 +17,18 @@
 namespace tausynth::synth {
 
 std::vector<BrlRung> BrlGainLadder(const Plant& plant, const DesignOptions& o, DesignSummary* spent) {
+  const auto t0 = DesignClock::now();
   std::vector<BrlRung> rungs;
   DesignOptions ob = o;
-  ob.time_limit_s = 0.0;
   const DesignResult opt = DesignMinGamma(plant, Method::kBrl, 0.0, ob);
   spent->Accumulate(opt.summary);
   if (!opt.certified || !(opt.gamma > 0.0)) return rungs;
   for (double u : {1e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0}) {
+    // Within the caller's time limit (o.time_limit_s, the whole ladder; 0 = none).
+    if (o.time_limit_s > 0.0) {
+      ob.time_limit_s = RemainingTime(o, t0);
+      if (ob.time_limit_s <= 0.0) break;
+    }
     const double gb = opt.gamma * (1.0 + u);
     const DesignResult k = Design(plant, Method::kBrl, gb, 0.0, ob);
     spent->Accumulate(k.summary);

@@ -147,21 +147,53 @@ TEST(Brl, MinGammaOnCheapControlPlantsIsNotTheFirstPhaseFallback) {
   EXPECT_LE(r.gamma, 1.02 * testing::RiccatiOptimalGamma(fp.plant));
 }
 
-// A nearly uncontrollable plant (plant_families.h, seed 2: a mode that B2 reaches only by
-// 1e-3, not aligned with the state axes): at γ = 9000, 2.7 times the Riccati optimum 3378, the
-// LMIs are proven negative definite, but the Jacobi-scaled margins are about 2e-9, below the
-// certificate's eps 1e-7 (diagonal scaling cannot balance that direction). Not certified, and
-// the message must say that it failed for the margin, not for definiteness.
-TEST(Brl, ThinCertificateOfANearlyUncontrollablePlantSaysWhy) {
+// Nearly uncontrollable plants (plant_families.h: a mode that B2 reaches only by 1e-3, not
+// aligned with the state axes). At γ = 9000, 2.7 times the Riccati optimum 3378 of seed 2, the
+// LMIs are proven negative definite, but their Jacobi-scaled margins in the state coordinates
+// are about 2e-9, below eps 1e-7 (L spans 10¹⁰ along the weak mode and no diagonal scaling
+// aligns it). In the Lyapunov coordinates of L the same point has a margin of 1e-4 or more.
+// With those coordinates switched off the message must say that the check failed for the margin,
+// not for definiteness; with them the point certifies, its gain's norm is below γ, and min γ is
+// within 1 % of the Riccati optimum (it was 10000, uncertified, on seed 2 and 1000 on seed 5).
+TEST(Brl, NearlyUncontrollablePlantsCertifyInLyapunovCoordinates) {
   const testing::FamilyPlant fp = testing::DrawPlant(testing::Family::kNearlyUncontrollable, 2);
   DesignOptions o;
   o.random_starts = 0;
-  const DesignResult r = Design(fp.plant, Method::kBrl, 9000.0, 0.0, o);
-  EXPECT_FALSE(r.certified);
-  EXPECT_NE(r.certificate_message.find("proven negative definite"), std::string::npos) << r.certificate_message;
-  for (const CertificateCheck& c : r.checks) {
+  DesignOptions state_only = o;
+  state_only.certificate.lyapunov_coordinates = false;
+  const DesignResult thin = Design(fp.plant, Method::kBrl, 9000.0, 0.0, state_only);
+  EXPECT_FALSE(thin.certified);
+  EXPECT_NE(thin.certificate_message.find("proven negative definite"), std::string::npos) << thin.certificate_message;
+  for (const CertificateCheck& c : thin.checks) {
     EXPECT_TRUE(c.proven) << c.name;
     EXPECT_LT(c.max_eig_scaled, 0.0) << c.name;
+    EXPECT_GT(c.max_eig_scaled, -1e-7) << c.name;
+    EXPECT_EQ(c.coordinates, "state") << c.name;
+  }
+  const DesignResult r = Design(fp.plant, Method::kBrl, 9000.0, 0.0, o);
+  ASSERT_TRUE(r.certified) << r.certificate_message;
+  ASSERT_FALSE(r.checks.empty());
+  EXPECT_EQ(r.checks[0].name, "BRL");
+  EXPECT_EQ(r.checks[0].coordinates, "lyapunov");
+  EXPECT_LT(r.checks[0].max_eig_scaled, -1e-5);
+  const sim::HinfNormResult h = testing::SimHinfNorm(fp.plant, r.K, 0.0);
+  EXPECT_TRUE(h.stable);
+  EXPECT_LE(h.norm, 9000.0 * (1.0 + 1e-6));
+  // The same check from the stored matrices alone gives the same verdict and margin.
+  const CertificateReport again = CheckBrl(fp.plant, r.K, 9000.0, r.certificate, CertificateOptions());
+  EXPECT_TRUE(again.certified) << again.message;
+  EXPECT_DOUBLE_EQ(again.checks[0].max_eig_scaled, r.checks[0].max_eig_scaled);
+
+  for (int seed : {0, 2, 5, 10, 28}) {
+    const testing::FamilyPlant f = testing::DrawPlant(testing::Family::kNearlyUncontrollable, seed);
+    const double ref = testing::RiccatiOptimalGamma(f.plant);
+    const DesignResult m = DesignMinGamma(f.plant, Method::kBrl, 0.0, o);
+    ASSERT_TRUE(m.certified) << f.name() << ": " << m.certificate_message;
+    const sim::HinfNormResult hm = testing::SimHinfNorm(f.plant, m.K, 0.0);
+    EXPECT_TRUE(hm.stable) << f.name();
+    EXPECT_LE(hm.norm, m.gamma * (1.0 + 1e-6)) << f.name();
+    EXPECT_LE(m.gamma, 1.01 * ref) << f.name() << " riccati " << ref;
+    EXPECT_GE(m.gamma, hm.norm) << f.name();
   }
 }
 

@@ -121,6 +121,69 @@ TEST(RoundingBound, ProvesBadlyScaledDefiniteMatricesTheRelativeFloorRejected) {
   }
 }
 
+// The congruence of the Lyapunov coordinates (certificate.h): Sᵀ G S ≺ 0 proves G ≺ 0 for any
+// square S, so no S may make a singular or indefinite G pass, a singular S proves nothing, and
+// a well-chosen S recovers a definite G that is thin along a direction no diagonal scaling
+// reaches.
+TEST(RoundingBound, CongruenceNeverProvesASingularOrIndefiniteMatrix) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> entry(-40, 40);
+  const CertificateOptions o;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + trial % 10, r = 1 + (trial % (n - 1));
+    MatrixXd V(r, n);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < n; ++j) V(i, j) = entry(rng);
+    const MatrixXd singular = -(V.transpose() * V);  // exact, λ_max = 0
+    MatrixXd indefinite = -MatrixXd::Identity(n, n);
+    indefinite(n - 1, n - 1) = 1e-3;                   // one positive eigenvalue
+    // S: random, the inverse Cholesky factor of a random SPD matrix (what the certificate
+    // uses), and one that aligns with G's own eigenvectors.
+    const MatrixXd R = Random(rng, n, n, 3);
+    const MatrixXd spd = R * R.transpose() + 1e-3 * MatrixXd::Identity(n, n);
+    const MatrixXd C = Eigen::LLT<MatrixXd>(spd).matrixL();
+    const MatrixXd Ci = C.inverse().transpose();
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(singular);
+    for (const MatrixXd& S : {R, Ci, MatrixXd(es.eigenvectors())}) {
+      const auto a = tausynth::synth::CheckNegativeDefiniteBounded("singular", BoundedMatrix(singular), o, &S);
+      const auto b = tausynth::synth::CheckNegativeDefiniteBounded("indefinite", BoundedMatrix(indefinite), o, &S);
+      EXPECT_FALSE(a.passed) << "trial " << trial << " " << a.coordinates;
+      EXPECT_FALSE(a.proven) << "trial " << trial;
+      EXPECT_FALSE(b.passed) << "trial " << trial << " " << b.coordinates;
+      EXPECT_FALSE(b.proven) << "trial " << trial;
+    }
+    // A singular S: Sᵀ G S is singular, so even a definite G is not proven through it.
+    MatrixXd Ssing = R;
+    Ssing.col(0) = Ssing.col(1);
+    CertificateOptions only;
+    const MatrixXd Gneg = -MatrixXd::Identity(n, n) - 0.1 * (R * R.transpose()) / (R * R.transpose()).norm();
+    const auto c = tausynth::synth::CheckNegativeDefiniteBounded("G", BoundedMatrix(Gneg), only, &Ssing);
+    EXPECT_TRUE(c.passed) << "trial " << trial;                 // by the state test
+    EXPECT_EQ(c.coordinates, "state") << "trial " << trial;     // not through the singular S
+  }
+  // Thin along a rotated direction: G = −Q diag(1, …, 1, 1e-12) Qᵀ with Q a random rotation.
+  // Its Jacobi-scaled margin is ~1e-12; with S = Q diag(1, …, 1e6) the margin is ~1.
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 3 + trial % 6;
+    const MatrixXd Q = Eigen::HouseholderQR<MatrixXd>(Random(rng, n, n, 0)).householderQ();
+    Eigen::VectorXd lam = Eigen::VectorXd::Ones(n);
+    lam[n - 1] = 1e-12;
+    const MatrixXd G = -(Q * lam.asDiagonal() * Q.transpose());
+    Eigen::VectorXd s = Eigen::VectorXd::Ones(n);
+    s[n - 1] = 1e6;
+    const MatrixXd S = Q * s.asDiagonal();
+    CertificateOptions state_only;
+    state_only.lyapunov_coordinates = false;
+    const auto a = tausynth::synth::CheckNegativeDefiniteBounded("G", BoundedMatrix(G), state_only, &S);
+    const auto b = tausynth::synth::CheckNegativeDefiniteBounded("G", BoundedMatrix(G), o, &S);
+    EXPECT_FALSE(a.passed) << "trial " << trial;
+    EXPECT_GT(a.max_eig_scaled, -1e-9) << "trial " << trial;
+    EXPECT_TRUE(b.passed) << "trial " << trial;
+    EXPECT_EQ(b.coordinates, "lyapunov");
+    EXPECT_LT(b.max_eig_scaled, -0.5) << "trial " << trial;
+  }
+}
+
 TEST(RoundingBound, ResolutionIsNearTheUnitRoundoff) {
   // A definite matrix with λ_max = −1e-12 in unit scale is proven; one with λ_max = +1e-12 is not.
   std::mt19937 rng(9);

@@ -11,7 +11,8 @@
 /// checked as well, as diagnostics (CertificateCheck::required = false): a failure there measures
 /// the error of the derived inverses (R = Z⁻¹ and L R⁻¹ L when Z spans many decades), not of the
 /// proof. The gain consistency K = V L⁻¹ is reported the same way. The bounded real lemma: its
-/// LMI ≺ 0 and −L ≺ 0.
+/// LMI ≺ 0 in (L, K L), the closed loop of K itself, and −L ≺ 0; the stored V (the synthesis
+/// variable) enters only the diagnostic K = V L⁻¹.
 ///
 /// Strictness. Every inequality is certified strictly, (19) included. The paper states (19) as
 /// ≥ 0, and non-strict (19) with strict (27) suffices for the proof; but if (27) holds strictly
@@ -33,6 +34,20 @@
 /// reported as rounding_bound, in the units of max_eig_scaled. This replaces a relative floor
 /// on λ_max(G) / max|G_ij|, which rejected well-conditioned certificates whose blocks differ in
 /// scale by many decades (small τ̄, cheap control) and proved nothing in the other direction.
+///
+/// Lyapunov coordinates. Definiteness is invariant under any congruence G ↦ Sᵀ G S with S
+/// nonsingular, and a proof that Sᵀ G S ≺ 0 needs no separate proof that S is nonsingular (a
+/// singular S would make Sᵀ G S singular). So each inequality of the proof (BRL, −L; (27), −(19),
+/// −P, −Z, −Q) is also tested, by the same two tests, after the congruence of the state
+/// coordinates x = T x̃ in which the Lyapunov matrix is the identity (T⁻¹ L T⁻ᵀ = I for the
+/// BRL, Tᵀ P T = I for Theorem 1; S = T on every state-sized block, T⁻ᵀ in the L-form, I on w
+/// and z), assembled with its rounding bound from G's. The check passes if either test passes,
+/// and reports the margin of the one that passed (the larger margin when both do): the
+/// margin of the closed loop in the coordinates of its own Lyapunov function, which no
+/// diagonal scaling reaches when a mode is weakly controllable and not aligned with the state
+/// axes (L then spans 10¹⁰ along it; the state margin is 10⁻⁹, the Lyapunov one 10⁻⁴).
+/// CertificateCheck::coordinates says which. S comes from the stored matrices themselves (a
+/// Cholesky factor), so check recomputes it.
 
 #include <map>
 #include <string>
@@ -53,6 +68,8 @@ struct CertificateOptions {
   double eps_scaled = 1e-7;
   /// Theorem 1: the returned K must equal V L⁻¹ to this relative accuracy. > 0.
   double gain_consistency_tol = 1e-6;
+  /// Also test each inequality of the proof in its Lyapunov coordinates (above).
+  bool lyapunov_coordinates = true;
 
   bool IsValid(std::string* why) const;
 };
@@ -73,6 +90,9 @@ struct CertificateCheck {
   /// (AddTheorem1LForm: L = P⁻¹, R = Z⁻¹, …), reported as a diagnostic of that derivation.
   bool required = true;
   bool passed = false;
+  /// Where max_eig_scaled, rounding_bound and proven come from: "state" (D G D) or "lyapunov"
+  /// (D Sᵀ G S D, S the congruence of the Lyapunov coordinates above).
+  std::string coordinates = "state";
 };
 
 /// All checks of one condition.
@@ -118,7 +138,8 @@ void AddTheorem1LForm(const Eigen::MatrixXd& K, MatrixMap* m);
 CertificateReport CheckTheorem1(const Plant& plant, const Eigen::MatrixXd& K, double gamma,
                                 double tau_bar_s, const MatrixMap& m,
                                 const CertificateOptions& options);
-/// The bounded real lemma: "BRL" and "-L", and K = V L⁻¹. m must hold L and V.
+/// The bounded real lemma: "BRL" (with V = K L) and "-L"; K = V L⁻¹ as a diagnostic. m must
+/// hold L and V.
 CertificateReport CheckBrl(const Plant& plant, const Eigen::MatrixXd& K, double gamma,
                            const MatrixMap& m, const CertificateOptions& options);
 
