@@ -13,11 +13,12 @@ TEST(RandomPlantCampaign, QuickSubsetHasNoFalseCertificateAndMeetsTheOptimum) {
   EXPECT_EQ(c.plants, 42);
   EXPECT_EQ(c.false_certificates, 0);
   EXPECT_EQ(c.errors, 0);
-  // Not vacuous: most results are certified and the BRL meets the independent optimum.
-  EXPECT_GE(c.brl_certified, 38);
-  // Within 1 % of the Riccati optimum where it is attained (D12 of full column rank); the
-  // nearly-uncontrollable plants are the known shortfall (up to 20 % above).
-  EXPECT_GE(c.brl_within_1pc, c.brl_attainable * 85 / 100);
+  // Not vacuous: every BRL min γ is certified and meets the independent optimum within 1 % where
+  // it is attained (D12 of full column rank), the nearly uncontrollable plants included (their
+  // certificates pass in the Lyapunov coordinates; certificate.h).
+  EXPECT_EQ(c.brl_certified, c.plants);
+  EXPECT_EQ(c.brl_within_1pc, c.brl_attainable);
+  EXPECT_GT(c.brl_attainable, 30);
   EXPECT_GE(c.theorem1_certified, c.theorem1_tried / 2);
   EXPECT_GE(c.fixed_gain_certified, c.fixed_gain_tried * 3 / 4);
   // The hierarchy on the same gains: no false certificate (above) and not vacuous.
