@@ -94,12 +94,12 @@ std::string CaseName(const ::testing::TestParamInfo<Case>& info) {
 }
 
 // Known limits, measured: the certified minimal γ relative to γ* where it is not within 1 %
-// (0 = not certified at all is allowed). The barrier: plant 13 (γ* ≈ 280; an unstable mode that
-// B2 nearly cannot reach: near γ* every feasible L is nearly singular, the Jacobi-scaled margin
-// of −L falls below the certificate's 1e-7 resolution). Ipopt: plants 2, 13 and 14 stop early.
+// (0 = not certified at all is allowed). Ipopt: plants 2, 13 and 14 stop early. The barrier has
+// none: its plant 13 (γ* ≈ 280, an unstable mode that B2 nearly cannot reach, every feasible L
+// near γ* nearly singular) was 1.7 γ* until the certificate and the solves used the Lyapunov
+// coordinates (certificate.h).
 const std::map<std::pair<Backend, int>, double>& KnownLimits() {
   static const std::map<std::pair<Backend, int>, double> m = {
-      {{Backend::kBarrier, 13}, 1.7},
       {{Backend::kIpopt, 2}, 1.2},
       {{Backend::kIpopt, 13}, 0.0},
       {{Backend::kIpopt, 14}, 2.0},
