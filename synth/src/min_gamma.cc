@@ -21,14 +21,9 @@ namespace {
 // false when there is nothing to do.
 bool MinGammaInLyapunovCoordinates(const Plant& plant, const ConditionSpec& spec, const DesignOptions& o,
                                    const DesignResult& r, DesignResult* out) {
-  const auto it = r.certificate.find("L");
-  if (it == r.certificate.end() || !it->second.allFinite() || it->second.rows() != plant.n()) return false;
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (it->second + it->second.transpose()),
-                                                    Eigen::EigenvaluesOnly);
-  const double top = es.eigenvalues().cwiseAbs().maxCoeff();
-  if (!(top > 0.0) || es.eigenvalues().minCoeff() > 1e-6 * top) return false;
+  if (!r.certificate.count("L") || r.certificate.at("L").rows() != plant.n()) return false;
   PlantScaling lc;
-  if (!PlantScaling::LyapunovCoordinates(it->second, Eigen::VectorXd::Ones(plant.m()), &lc)) return false;
+  if (!IllConditionedLyapunovCoordinates(r, Eigen::VectorXd::Ones(plant.m()), &lc)) return false;
   const Plant pz = lc.ToScaled(plant);
   ConditionSpec sz = spec;
   if (spec.K_fixed.size()) sz.K_fixed = lc.GainToScaled(spec.K_fixed);

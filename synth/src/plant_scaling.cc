@@ -8,7 +8,10 @@ double Pow2(double v) { return std::exp2(std::round(std::log2(v))); }
 }  // namespace
 
 PlantScaling PlantScaling::Identity(int n, int m) {
-  return PlantScaling{Eigen::VectorXd::Ones(n), Eigen::VectorXd::Ones(m)};
+  PlantScaling s;
+  s.state = Eigen::VectorXd::Ones(n);
+  s.input = Eigen::VectorXd::Ones(m);
+  return s;
 }
 
 PlantScaling PlantScaling::Balance(const Plant& plant, int iterations) {
@@ -62,8 +65,8 @@ bool PlantScaling::LyapunovCoordinates(const Eigen::MatrixXd& L, const Eigen::Ve
   s.state = Eigen::VectorXd::Ones(n);
   s.input = inputs;
   Eigen::LLT<Eigen::MatrixXd> llt(Ls);
-  if (llt.info() == Eigen::Success && llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 0.0) {
-    s.transform = llt.matrixL();
+  if (llt.info() == Eigen::Success) s.transform = llt.matrixL();
+  if (s.transform.size() && s.transform.diagonal().minCoeff() > 0.0) {
     s.transform_inverse = s.transform.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(n, n));
   } else {
     // Not numerically definite (a point near the boundary, λ_min of −10⁻¹⁰ λ_max): its

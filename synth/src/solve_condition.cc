@@ -200,15 +200,8 @@ Attempt LyapunovRetry(const Plant& plant, const ConditionSpec& spec, const Matri
                       const PlantScaling& sc, const DesignOptions& o, DesignClock::time_point t0,
                       DesignSummary* total, Attempt best) {
   for (int round = 0; round < 2 && best.valid && !best.result.certified && RemainingTime(o, t0) > 0.0; ++round) {
-    const MatrixMap& c = best.result.certificate;
-    MatrixXd L;
-    if (c.count("L")) L = c.at("L");
-    if (L.size() == 0 || !L.allFinite()) break;
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(Sym(L), Eigen::EigenvaluesOnly);
-    const double top = es.eigenvalues().cwiseAbs().maxCoeff();
-    if (!(top > 0.0) || es.eigenvalues().minCoeff() > 1e-6 * top) break;  // well-conditioned
     PlantScaling lc;
-    if (!PlantScaling::LyapunovCoordinates(L, sc.input, &lc)) break;
+    if (!IllConditionedLyapunovCoordinates(best.result, sc.input, &lc)) break;
     ConditionSpec s2 = spec;
     if (original_K_fixed.size()) s2.K_fixed = lc.GainToScaled(original_K_fixed);
     const Condition cond(lc.ToScaled(plant), s2);
@@ -255,6 +248,15 @@ void Certify(const Plant& plant, const ConditionSpec& spec, const CertificateOpt
   r->certificate_message = rep.message;
   if (!r->certified && std::isfinite(r->margin.raw) && r->margin.raw <= 0.0)
     r->certificate_message = "margin " + std::to_string(r->margin.raw) + " <= 0 (infeasible at this point); " + rep.message;
+}
+
+bool IllConditionedLyapunovCoordinates(const DesignResult& r, const Eigen::VectorXd& inputs, PlantScaling* lc) {
+  const auto it = r.certificate.find("L");
+  if (it == r.certificate.end() || it->second.size() == 0 || !it->second.allFinite()) return false;
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(Sym(it->second), Eigen::EigenvaluesOnly);
+  const double top = es.eigenvalues().cwiseAbs().maxCoeff();
+  if (!(top > 0.0) || es.eigenvalues().minCoeff() > 1e-6 * top) return false;  // well-conditioned
+  return PlantScaling::LyapunovCoordinates(it->second, inputs, lc);
 }
 
 double RemainingTime(const DesignOptions& o, DesignClock::time_point t0) {

@@ -50,6 +50,11 @@ MatrixMap MapCertificate(const MatrixMap& c, const PlantScaling& sc, bool to_sca
 // gain_consistency, certified and certificate_message.
 void Certify(const Plant& plant, const ConditionSpec& spec, const CertificateOptions& o, DesignResult* r);
 
+// The Lyapunov coordinates (PlantScaling::LyapunovCoordinates, inputs scaled by `inputs`) of the
+// L of r's certificate, when that L is finite and ill-conditioned enough for them to pay
+// (λ_min < 1e-6 λ_max). False otherwise.
+bool IllConditionedLyapunovCoordinates(const DesignResult& r, const Eigen::VectorXd& inputs, PlantScaling* lc);
+
 // Seconds left of the call's time limit (+∞ without one).
 double RemainingTime(const DesignOptions& o, DesignClock::time_point t0);
 

@@ -155,9 +155,8 @@ TEST(RoundingBound, CongruenceNeverProvesASingularOrIndefiniteMatrix) {
     // A singular S: Sᵀ G S is singular, so even a definite G is not proven through it.
     MatrixXd Ssing = R;
     Ssing.col(0) = Ssing.col(1);
-    CertificateOptions only;
     const MatrixXd Gneg = -MatrixXd::Identity(n, n) - 0.1 * (R * R.transpose()) / (R * R.transpose()).norm();
-    const auto c = tausynth::synth::CheckNegativeDefiniteBounded("G", BoundedMatrix(Gneg), only, &Ssing);
+    const auto c = tausynth::synth::CheckNegativeDefiniteBounded("G", BoundedMatrix(Gneg), o, &Ssing);
     EXPECT_TRUE(c.passed) << "trial " << trial;                 // by the state test
     EXPECT_EQ(c.coordinates, "state") << "trial " << trial;     // not through the singular S
   }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "quarter_car_plant.h"
+#include "sim_norm.h"
 #include "tausynth/sim/closed_loop_response.h"
 #include "tausynth/sim/hinf_norm.h"
 #include "tausynth/synth/bessel_legendre_certificate.h"
@@ -31,15 +32,8 @@ DesignOptions QuarterCarOptions() {
 TEST(TrueNorm, PeakGradientMatchesFiniteDifferences) {
   const Plant p = testing::QuarterCarPlant();
   const MatrixXd K = testing::ControllerI();
-  sim::DelayedPlant g;
-  g.A = p.A;
-  g.B1 = p.B1;
-  g.B2 = p.B2;
-  sim::PlantOutputs z;
-  z.C = p.C1;
-  z.D = p.D12;
-  z.E = MatrixXd::Zero(p.q(), p.p());
-  z.names = {"z0", "z1", "z2"};
+  const sim::DelayedPlant g = testing::SimPlant(p);
+  const sim::PlantOutputs z = testing::SimOutputs(p);
   for (double tau : {0.0, 0.03, 0.08}) {
     MatrixXd G;
     const double j0 = TrueNormAndGradient(p, K, tau, &G);
