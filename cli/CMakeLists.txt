@@ -1,12 +1,13 @@
-# The tausynth executable: config parsing, subcommands, JSON/CSV output.
-file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
-list(FILTER _cli_src EXCLUDE REGEX ".*/main\\.cc$")
-# Everything but main() is a library so that the CLI tests can call it in-process.
-add_library(tausynth_cli_core STATIC ${_cli_src})
-target_include_directories(tausynth_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(tausynth_cli_core PUBLIC tausynth::synth tausynth::sim tausynth::roads
-  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json CLI11::CLI11 Threads::Threads)
-target_compile_definitions(tausynth_cli_core PUBLIC
+# The front ends: the file-contract library (tausynth::contract: config, design files, sweep
+# lines, claim rules and check, validation policy, conservatism figures, the sweep engine), used by
+# the `tausynth` executable and the Python module alike; and the executable itself.
+file(GLOB _contract_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/contract/src/*.cc)
+add_library(tausynth_contract STATIC ${_contract_src})
+add_library(tausynth::contract ALIAS tausynth_contract)
+target_include_directories(tausynth_contract PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/contract/include)
+target_link_libraries(tausynth_contract PUBLIC tausynth::synth tausynth::sim tausynth::roads
+  tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(tausynth_contract PUBLIC
   TAUSYNTH_VERSION="${PROJECT_VERSION}"
   TAUSYNTH_IPOPT_VERSION="${TAUSYNTH_IPOPT_VERSION}"
   TAUSYNTH_NLOPT_VERSION="${TAUSYNTH_NLOPT_VERSION}"
@@ -14,6 +15,14 @@ target_compile_definitions(tausynth_cli_core PUBLIC
   TAUSYNTH_EIGEN_VERSION="${TAUSYNTH_EIGEN_VERSION}"
   TAUSYNTH_FFTW_VERSION="${TAUSYNTH_FFTW_VERSION}"
   TAUSYNTH_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_options(tausynth_contract PRIVATE -Wall -Wextra)
+
+# The command line: everything but main() is a library so that the CLI tests can call it in-process.
+file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+list(FILTER _cli_src EXCLUDE REGEX ".*/main\\.cc$")
+add_library(tausynth_cli_core STATIC ${_cli_src})
+target_include_directories(tausynth_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(tausynth_cli_core PUBLIC tausynth::contract CLI11::CLI11)
 target_compile_options(tausynth_cli_core PRIVATE -Wall -Wextra)
 add_executable(tausynth ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cc)
 target_link_libraries(tausynth PRIVATE tausynth_cli_core)

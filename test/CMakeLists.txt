@@ -9,6 +9,8 @@ function(tausynth_add_tests folder)
     set(_exe ${folder}_${_name})
     add_executable(${_exe} ${_t})
     target_link_libraries(${_exe} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    # White-box tests of synth's private parts (backends, modelling) include them from synth/src.
+    target_include_directories(${_exe} PRIVATE ${PROJECT_SOURCE_DIR}/synth/src)
     target_compile_definitions(${_exe} PRIVATE
       TAUSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       TAUSYNTH_BINARY="$<TARGET_FILE:tausynth>")
@@ -30,6 +32,7 @@ if(TAUSYNTH_BUILD_BENCHMARKS)
     get_filename_component(_name ${_b} NAME_WE)
     add_executable(${_name} ${_b})
     target_link_libraries(${_name} PRIVATE tausynth_cli_core benchmark::benchmark)
+    target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/synth/src)
     target_compile_definitions(${_name} PRIVATE TAUSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   endforeach()
 endif()

@@ -8,11 +8,14 @@
 #include <iostream>
 
 #include "app.h"
-#include "design_support.h"
+#include "design_flags.h"
+#include "tausynth/contract/design_file.h"
+#include "tausynth/contract/method_rules.h"
+#include "tausynth/contract/validation_policy.h"
 #include "command_support.h"
-#include "errors.h"
-#include "gain_source.h"
-#include "output.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/gain_source.h"
+#include "tausynth/contract/output.h"
 #include "output_paths.h"
 #include "tausynth/sim/characteristic_roots.h"
 #include "tausynth/sim/delay_margin.h"
@@ -31,7 +34,7 @@ struct AnalyzeOptions {
   double tau_bar_s = 0;
   double gamma = 0;
   std::string method;  ///< empty: [design] method if bessel_legendre, else theorem1
-  SolverFlags solver;
+  SolverSettings solver;
 };
 
 nlohmann::json Complex(std::complex<double> z) { return {{"re", z.real()}, {"im", z.imag()}}; }
@@ -47,13 +50,14 @@ int RunAnalyze(const AnalyzeOptions& o) {
   CheckDelays(o.tau_s, "--tau");
   if (given("--tau-max")) CheckDelay(o.tau_max_s, "--tau-max", false);
   if (given("--points")) CheckIntRange(o.points, 1, 10000, "--points");
-  const std::string method = given("--method")                              ? o.method
-                             : config.design.method == "bessel_legendre" ? "bessel_legendre"
-                                                                         : "theorem1";
+  // --method, else [design] method where it certifies a given gain, else Theorem 1 (the paper's).
+  const std::string method = given("--method")                                              ? o.method
+                             : MethodHasRole(config.design.method, MethodRole::kCertify) ? config.design.method
+                                                                                         : "theorem1";
   double tau_bar = config.design.tau_bar_s, gamma = config.design.gamma;
   if (o.certify) {
-    if (method != "theorem1" && method != "bessel_legendre")
-      throw UsageError("--method: expected theorem1 or bessel_legendre for --certify, got '" + method + "'");
+    if (!MethodHasRole(method, MethodRole::kCertify))
+      throw UsageError("--method: expected " + MethodList(MethodRole::kCertify) + " for --certify, got '" + method + "'");
     if (given("--tau-bar")) tau_bar = CheckDelay(o.tau_bar_s, "--tau-bar", false);
     else if (!(tau_bar > 0))
       throw InputError(config.path, config.design.tau_bar_line, "design.tau_bar",
@@ -138,7 +142,7 @@ int RunAnalyze(const AnalyzeOptions& o) {
   j["hinf"] = hinf;
 
   int code = kExitOk;
-  if (o.certify) code = CertifyFixedGain(config, K, tau_bar, gamma, &j, method, o.solver);
+  if (o.certify) code = CertifyGainJson(config, K, tau_bar, gamma, &j, method, o.solver);
 
   EmitJson(j, o.common.output_path, o.common.json);
   if (!o.common.json) {

@@ -2,8 +2,8 @@
 
 #include <iostream>
 
-#include "errors.h"
-#include "output.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/output.h"
 #include "tausynth/roads/road_profile_io.h"
 
 namespace tausynth::cli {

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "flag_checks.h"
+#include "contract_names.h"
 
 namespace tausynth::cli {
 

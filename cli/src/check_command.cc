@@ -1,33 +1,17 @@
-// tausynth check: re-verify designs from their stored matrices alone, for CI gates. For every
-// design in the file (a design.json, or the JSON Lines of a sweep) the eigenvalues of each LMI of
-// the condition are recomputed (synth's certificate check, no solver) on the plant the file
-// embeds, and the worst one is compared with --min-margin. Optionally the gain is re-validated in
-// the simulator. With -c CONFIG the file must belong to that config: a design's plant must be the
-// config's, and a sweep must hold every point of the config's grid once, each of this sweep.
-// --baseline gates on a regression against an earlier sweep; --junit writes a JUnit report.
+// tausynth check: re-verify designs from their stored matrices alone, for CI gates
+// (design_check.h does the checking); here the flags, the JUnit report and the text.
 
-#include <sys/stat.h>
-
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <map>
 #include <memory>
-#include <sstream>
 
 #include "app.h"
 #include "command_support.h"
-#include "design_support.h"
-#include "errors.h"
 #include "junit.h"
-#include "output.h"
 #include "output_paths.h"
-#include "sweep_io.h"
-#include "sweep_plan.h"
-#include "tausynth/synth/bessel_legendre_certificate.h"
-#include "tausynth/synth/certificate.h"
+#include "tausynth/contract/design_check.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/output.h"
 
 namespace tausynth::cli {
 namespace {
@@ -43,306 +27,6 @@ struct CheckOptions {
   double max_margin_drop = 0.5;
 };
 
-// The designs of a file: one design.json, or the lines of a sweep.
-struct DesignFile {
-  bool sweep = false;
-  std::vector<JsonlLine> docs;
-  bool dropped_partial_line = false;
-  int partial_line = 0;
-};
-
-DesignFile LoadDesignFile(const std::string& path) {
-  struct stat st;
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) throw InputError(path, 0, "", "is a directory, not a design file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open the design file");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  DesignFile f;
-  try {
-    nlohmann::json j = nlohmann::json::parse(text);
-    if (!j.is_object()) throw InputError(path, 0, "", "expected a JSON object (a design) or JSON Lines (a sweep)");
-    const std::string schema = j.contains("schema") && j["schema"].is_string() ? j["schema"].get<std::string>() : "";
-    f.sweep = j.contains("point") || schema.rfind("tausynth.sweep/", 0) == 0;
-    // Another command's result is not a design: say what the file is and what check takes.
-    if (!f.sweep && schema.rfind("tausynth.", 0) == 0 && schema.rfind("tausynth.design/", 0) != 0) {
-      const std::string what = schema.substr(9, schema.find('/') - 9);
-      std::string hint;
-      if (what == "search") hint = " (its best design is under \"design\"; write it with `tausynth design` to check it)";
-      throw InputError(path, 0, "schema",
-                       "is a `tausynth " + what + "` result (" + schema + "), not a design: check takes a design file "
-                       "(tausynth design -o design.json) or a sweep's JSON Lines" + hint);
-    }
-    f.docs.push_back({std::move(j), path, f.sweep ? 1 : 0});
-    return f;
-  } catch (const nlohmann::json::exception& e) {
-    // One JSON document with an error (a syntax error, a number beyond a double) is a broken
-    // design file; JSON Lines start with a whole JSON object on their first line.
-    const size_t b = text.find_first_not_of(" \t\r\n");
-    const size_t nl = b == std::string::npos ? std::string::npos : text.find('\n', b);
-    const std::string first = b == std::string::npos ? "" : text.substr(b, nl == std::string::npos ? std::string::npos : nl - b);
-    bool first_is_object = false;
-    try {
-      first_is_object = nlohmann::json::parse(first).is_object();
-    } catch (const nlohmann::json::exception&) {
-    }
-    if (!first_is_object) throw InputError(path, 0, "", std::string("not valid JSON (a design file): ") + e.what());
-  }
-  JsonlFile lines = ReadJsonl(path);  // a sweep
-  f.sweep = true;
-  f.docs = std::move(lines.lines);
-  f.dropped_partial_line = lines.dropped_partial_line;
-  f.partial_line = lines.partial_line;
-  if (f.docs.empty()) throw InputError(path, 0, "", "no design in the file");
-  return f;
-}
-
-// The plants the designs are checked on: the one a file embeds, else -c CONFIG's, else (older
-// files) the config the file names.
-class PlantSource {
- public:
-  explicit PlantSource(const Config* config) : config_(config) {}
-  PlantConfig Get(const nlohmann::json& d, const std::string& where) {
-    if (d.contains("plant") && d["plant"].is_object()) return PlantFromJson(d["plant"], where);
-    if (config_) return config_->plant;
-    if (d.contains("config") && d["config"].is_string()) {
-      const std::string path = d["config"].get<std::string>();
-      auto it = loaded_.find(path);
-      if (it == loaded_.end()) it = loaded_.emplace(path, LoadConfig(path)).first;
-      return it->second.plant;
-    }
-    throw InputError(where, 0, "plant", "the design embeds no plant (an older file) and names no config: give -c CONFIG");
-  }
-
- private:
-  const Config* config_;
-  std::map<std::string, Config> loaded_;
-};
-
-// The certificate of one design on its plant, by the condition its method names. A claim the
-// certificate does not prove is refused: a BRL certificate proves nothing about delays, so a BRL
-// design must claim tau_bar = 0; a bessel_legendre design's pieces must cover [0, tau_bar].
-synth::CertificateReport CheckCertificate(const synth::Plant& plant, const nlohmann::json& d, const std::string& where,
-                                          const std::string& method, const Eigen::MatrixXd& K, double gamma,
-                                          double tau_bar, const synth::MatrixMap& m, const synth::CertificateOptions& co) {
-  if (method == "brl") {
-    synth::CertificateReport rep = synth::CheckBrl(plant, K, gamma, m, co);
-    if (tau_bar != 0.0) {
-      rep.certified = false;
-      rep.message += std::string(rep.message.empty() ? "" : "; ") +
-                     "a brl certificate is delay-free: it proves nothing for tau_bar_s > 0";
-    }
-    return rep;
-  }
-  if (method == "theorem1" || method == "fixed_gain") return synth::CheckTheorem1(plant, K, gamma, tau_bar, m, co);  // (27), (19)
-  if (method != "bessel_legendre")
-    throw InputError(where, 0, "method", "'" + method + "' is not a method (expected theorem1, brl, fixed_gain or bessel_legendre)");
-  // The hierarchy of order N over the stored pieces, rebuilt from piece<i>.P/S/R alone.
-  if (!d.contains("order") || !d["order"].is_number_integer() || d["order"].get<long>() < 0)
-    throw InputError(where, 0, "order", "a bessel_legendre design needs its order (an integer >= 0)");
-  if (!d.contains("breakpoints_s") || !d["breakpoints_s"].is_array() || d["breakpoints_s"].size() < 2)
-    throw InputError(where, 0, "breakpoints_s", "a bessel_legendre design needs its piece breakpoints (an array of >= 2 delays)");
-  std::vector<double> breakpoints;
-  for (const auto& b : d["breakpoints_s"]) {
-    if (!b.is_number()) throw InputError(where, 0, "breakpoints_s", "not a number: " + b.dump());
-    breakpoints.push_back(b.get<double>());
-  }
-  const bool has_io = synth::HasDisturbanceBlock(plant) || synth::HasOutputBlock(plant);
-  synth::CertificateReport rep =
-      synth::CheckBesselLegendre(plant, K, has_io ? gamma : 1.0, d["order"].get<int>(), breakpoints, m, co);
-  if (std::abs(breakpoints.back() - tau_bar) > 1e-12 * std::max(1.0, tau_bar) || breakpoints.front() != 0.0) {
-    rep.certified = false;
-    rep.message += (rep.message.empty() ? "" : "; ") + std::string("the pieces do not cover [0, tau_bar]");
-  }
-  return rep;
-}
-
-// "gamma=11 tau_bar_s=0.026": a point's coordinates in grid order.
-std::string DescribePoint(const nlohmann::json& p) {
-  static const char* kOrder[] = {"ms", "mu", "ks", "cs", "kt", "ct", "alpha", "beta", "gamma", "tau_bar_s"};
-  std::string s;
-  for (const char* k : kOrder)
-    if (p.contains(k)) s += (s.empty() ? "" : " ") + std::string(k) + "=" + p[k].dump();
-  for (auto it = p.begin(); it != p.end(); ++it)
-    if (it.key() != "index" && std::find(std::begin(kOrder), std::end(kOrder), it.key()) == std::end(kOrder))
-      s += (s.empty() ? "" : " ") + it.key() + "=" + it.value().dump();
-  return s;
-}
-
-// The checked result of one design: its certificate re-verified, the margin, why it failed.
-struct Checked {
-  nlohmann::json result;
-  bool certified = false;     // the certificate re-verified
-  double margin = NAN;        // the worst certificate margin (-lambda_max, scaled)
-  bool failed = false;
-  bool allowed = false;       // uncertified, and uncertified in the baseline too
-  std::string type, reason;   // the first failure
-  std::string name;           // the test case's name
-  std::string key;            // matches the same point of a baseline
-  const nlohmann::json* doc = nullptr;  // the design's JSON (null for a missing point)
-  double time_s = 0.0;                  // to re-verify it
-  void Fail(const std::string& t, const std::string& why) {
-    if (!failed) type = t, reason = why;
-    failed = true;
-  }
-};
-
-Checked CheckDesign(PlantSource* plants, const JsonlLine& doc, const CheckOptions& o, bool sweep) {
-  Checked out;
-  const nlohmann::json& d = doc.value;
-  out.doc = &d;
-  const std::string where = sweep ? doc.where() : doc.file;
-  nlohmann::json& r = out.result;
-  r["where"] = where;
-  const std::string method = StringOr(d, "method");
-  if (sweep && d.contains("point") && d["point"].is_object()) {
-    out.name = "point " + (d["point"].contains("index") ? d["point"]["index"] : nlohmann::json(-1)).dump() + ": " + DescribePoint(d["point"]);
-    out.key = StringOr(d, "mode", "design") + " " + SweepGrid::Key(d["point"]);
-    r["point"] = d["point"];
-  } else if (sweep && d.contains("index")) {
-    out.name = "line " + std::to_string(doc.line) + ": index " + d["index"].dump();
-    out.key = "index " + d["index"].dump();
-    r["index"] = d["index"];
-  } else {
-    out.name = "design " + method + " gamma=" + d.value("gamma", nlohmann::json()).dump() + " tau_bar_s=" +
-               d.value("tau_bar_s", nlohmann::json()).dump();
-    out.key = "design";
-  }
-  r["name"] = out.name;
-  r["method"] = method;
-  r["gamma"] = d.value("gamma", nlohmann::json());
-  r["tau_bar_s"] = d.value("tau_bar_s", nlohmann::json());
-  r["min_margin"] = o.min_margin;
-  const bool has_matrices = d.contains("K") && d["K"].is_array() && d.contains("certificate") && d["certificate"].is_object();
-  if (!has_matrices) {
-    // A point without a design (a search that certified nothing, a rejected point): nothing to
-    // re-verify. A design that claims a certificate must carry its matrices.
-    if (BoolOr(d, "certified")) throw InputError(where, 0, "certificate", "certified, but K or the certificate is missing");
-    if (method.empty() || !d.contains("certified")) throw InputError(where, 0, "method", "missing in the design");
-    r["certified"] = false;
-    r["certificate_margin"] = nullptr;
-    r["checks"] = nlohmann::json::array();
-    r["message"] = d.contains("error") ? d["error"].get<std::string>() : "no design to re-verify (nothing was certified)";
-    out.Fail("uncertified", "not certified: " + r["message"].get<std::string>());
-    return out;
-  }
-  if (method.empty()) throw InputError(where, 0, "method", "missing in the design");
-  if (method != "theorem1" && method != "brl" && method != "fixed_gain" && method != "bessel_legendre")
-    throw InputError(where, 0, "method", "'" + method + "' is not a method (expected theorem1, brl, fixed_gain or bessel_legendre)");
-  if (!d.contains("gamma")) throw InputError(where, 0, "gamma", "missing in the design (a number)");
-  if (!d["gamma"].is_number()) throw InputError(where, 0, "gamma", "must be a number, got " + d["gamma"].dump());
-  if (!(d["gamma"].get<double>() > 0.0) || !std::isfinite(d["gamma"].get<double>()))
-    throw InputError(where, 0, "gamma", "must be a finite number > 0, got " + d["gamma"].dump());
-  // Every matrix: an array of rows of finite numbers (an overflowing 1e999 is not a number).
-  auto matrix = [&](const nlohmann::json& v, const std::string& key) {
-    try {
-      Eigen::MatrixXd M = MatrixFromJson(v, key);
-      if (!M.allFinite()) throw std::invalid_argument(key + ": a non-finite entry");
-      return M;
-    } catch (const std::invalid_argument& e) {
-      throw InputError(where, 0, key, e.what());
-    }
-  };
-  const Eigen::MatrixXd K = matrix(d["K"], "K");
-  synth::MatrixMap m;
-  for (auto it = d["certificate"].begin(); it != d["certificate"].end(); ++it)
-    m[it.key()] = matrix(it.value(), "certificate." + it.key());
-  const double gamma = d["gamma"].get<double>();
-  // The delay bound the design claims: a number >= 0; only a brl design may leave it out (0).
-  if (d.contains("tau_bar_s") && !d["tau_bar_s"].is_number())
-    throw InputError(where, 0, "tau_bar_s", "must be a number (s), got " + d["tau_bar_s"].dump());
-  if (!d.contains("tau_bar_s") && method != "brl")
-    throw InputError(where, 0, "tau_bar_s", "missing in the design (the delay bound its " + method + " certificate is for)");
-  const double tau_bar = d.contains("tau_bar_s") ? d["tau_bar_s"].get<double>() : 0.0;
-  if (!(tau_bar >= 0) || !std::isfinite(tau_bar) || tau_bar > 10)
-    throw InputError(where, 0, "tau_bar_s", "must be a delay in [0, 10] s, got " + d["tau_bar_s"].dump());
-  if (method != "brl" && !(tau_bar > 0))
-    throw InputError(where, 0, "tau_bar_s", "a " + method + " design needs tau_bar_s > 0 (a delay-free design is brl)");
-  const PlantConfig plant_config = plants->Get(d, where);
-  if (K.rows() != plant_config.dynamics.m() || K.cols() != plant_config.dynamics.n())
-    throw InputError(where, 0, "K", "does not fit the design's plant (m x n = " + std::to_string(plant_config.dynamics.m()) +
-                                        "x" + std::to_string(plant_config.dynamics.n()) + ")");
-  const synth::Plant plant = ToSynthPlant(plant_config);
-  synth::CertificateOptions co;
-  co.eps_scaled = o.eps;
-  synth::CertificateReport rep;
-  try {
-    rep = CheckCertificate(plant, d, where, method, K, gamma, tau_bar, m, co);
-  } catch (const std::invalid_argument& e) {
-    // synth refuses the certificate's matrices (a missing or misshapen one).
-    throw InputError(where, 0, "certificate", std::string("the stored matrices do not make a ") + method + " certificate: " + e.what());
-  }
-  double worst = INFINITY;
-  nlohmann::json checks = nlohmann::json::array();
-  for (const auto& c : rep.checks) {
-    if (c.required) worst = std::min(worst, -c.max_eig_scaled);
-    checks.push_back({{"name", c.name}, {"max_eig_scaled", NumberOrNull(c.max_eig_scaled)},
-                      {"max_eig_relative", NumberOrNull(c.max_eig_relative)},
-                      {"rounding_bound", NumberOrNull(c.rounding_bound)}, {"proven", c.proven},
-                      {"required", c.required}, {"coordinates", c.coordinates}, {"passed", c.passed}});
-  }
-  out.certified = rep.certified;
-  out.margin = worst;
-  if (method == "bessel_legendre") {
-    r["order"] = d["order"];
-    r["pieces"] = d["breakpoints_s"].size() - 1;
-  }
-  r["certified"] = rep.certified;
-  r["certificate_margin"] = NumberOrNull(worst);
-  r["checks"] = checks;
-  r["message"] = rep.message;
-  char margin[64];
-  std::snprintf(margin, sizeof margin, "certificate margin %.6g", worst);
-  if (!rep.certified) {
-    // A positive margin that still fails: say which test each failed inequality missed (the
-    // margin above --eps, or the floating-point proof that the exact matrix is negative definite).
-    std::string why = rep.message;
-    for (const auto& c : rep.checks) {
-      if (c.passed || !(c.max_eig_scaled < -co.eps_scaled) || c.proven) continue;
-      char b[320];
-      std::snprintf(b, sizeof b,
-                    "; %s has margin %.3g above --eps but its floating-point proof failed (rounding bound %.3g: at "
-                    "the round-off level of its entries the sign cannot be trusted)",
-                    c.name.c_str(), -c.max_eig_scaled, c.rounding_bound);
-      why += b;
-    }
-    for (const auto& c : rep.checks) {
-      if (c.passed || c.max_eig_scaled < -co.eps_scaled || !(c.max_eig_scaled < 0)) continue;
-      char b[200];
-      std::snprintf(b, sizeof b, "; %s has margin %.3g, not above --eps %g", c.name.c_str(), -c.max_eig_scaled, co.eps_scaled);
-      why += b;
-    }
-    out.Fail("uncertified", "not certified (" + std::string(margin) + "): " + why);
-  }
-  else if (!(worst >= o.min_margin)) {
-    char b[160];
-    std::snprintf(b, sizeof b, "%s below --min-margin %g", margin, o.min_margin);
-    out.Fail("margin", b);
-  }
-  if (o.validate) {
-    const PlantConfig& p = plant_config;
-    const sim::GainValidation v = sim::ValidateGain(p.dynamics, p.performance, p.physical, K, tau_bar, gamma);
-    r["validation"] = ValidationToJson(v);
-    if (!v.passed()) out.Fail("validation", "validation failed in the simulator (" + std::string(margin) + ")");
-  }
-  return out;
-}
-
-// CheckDesign, with a field of an unexpected JSON type reported as bad input at its line.
-Checked CheckOne(PlantSource* plants, const JsonlLine& doc, const CheckOptions& o, bool sweep) {
-  try {
-    return CheckDesign(plants, doc, o, sweep);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(sweep ? doc.where() : doc.file, 0, "", std::string("malformed design: ") + e.what());
-  }
-}
-
-// The searched value of a search-mode line (tau_bar or gamma), NaN otherwise.
-double SearchedValue(const nlohmann::json& d) {
-  if (!d.contains("search") || !d["search"].is_object()) return NAN;
-  const nlohmann::json& b = d["search"]["best_certified"];
-  return b.is_number() ? b.get<double>() : NAN;
-}
-
 int RunCheck(const CheckOptions& o) {
   const GivenFlags& given = o.common.given;
   given.RefuseUnless(!o.baseline_path.empty(), {"--max-margin-drop"}, "without --baseline");
@@ -353,242 +37,50 @@ int RunCheck(const CheckOptions& o) {
   CheckOutputPath(o.common.output_path, "-o", inputs);
   CheckOutputPath(o.junit_path, "--junit", inputs);
   CheckDistinctOutputs(o.common.output_path, "-o", o.junit_path, "--junit");
-  std::unique_ptr<Config> config;
-  if (!o.common.config_path.empty()) config = std::make_unique<Config>(LoadConfig(o.common.config_path));
-  const DesignFile file = LoadDesignFile(o.design_path);
-  PlantSource plants(config.get());
-
-  std::vector<Checked> checked;
-  for (const JsonlLine& doc : file.docs) {
-    const auto t0 = std::chrono::steady_clock::now();
-    checked.push_back(CheckOne(&plants, doc, o, file.sweep));
-    checked.back().time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-
-  // Does the file belong to the config, and is the sweep complete?
-  nlohmann::json missing = nlohmann::json::array(), duplicated = nlohmann::json::array(), foreign = nlohmann::json::array();
-  std::unique_ptr<SweepGrid> grid;
-  std::vector<Checked> absent;  // missing points, as results of their own
-  if (file.sweep && config) {
-    grid = std::make_unique<SweepGrid>(*config);
-    const SweepAudit audit = AuditSweep(*grid, file.docs);
-    std::map<std::string, size_t> at;
-    for (size_t i = 0; i < file.docs.size(); ++i) at[file.docs[i].where()] = i;
-    for (const auto& f : audit.foreign) {
-      checked[at[f.where]].Fail("foreign", "foreign point: " + f.reason);
-      foreign.push_back({{"where", f.where}, {"reason", f.reason}});
-    }
-    for (const auto& dup : audit.duplicated) {
-      for (size_t k = 1; k < dup.where.size(); ++k)
-        checked[at[dup.where[k]]].Fail("duplicated", "duplicated point " + std::to_string(dup.index) + " (also at " + dup.where[0] + ")");
-      duplicated.push_back({{"index", dup.index}, {"where", dup.where}});
-    }
-    for (long i : audit.missing) {
-      Checked c;
-      c.name = "point " + std::to_string(i) + ": " + grid->Describe(i);
-      c.key = grid->mode() + " " + SweepGrid::Key(grid->Point(i));
-      c.Fail("missing", "missing: point " + std::to_string(i) + " of the grid of " + o.common.config_path + " has no line");
-      c.result = {{"where", nullptr}, {"name", c.name}, {"point", grid->Point(i)}, {"certified", false}};
-      absent.push_back(c);
-      missing.push_back({{"index", i}, {"point", grid->Point(i)}});
-    }
-  } else if (file.sweep) {
-    // Without the config the grid is unknown; lines can still disagree with each other.
-    std::map<std::string, std::string> first;  // key -> where
-    std::string hash;
-    for (size_t i = 0; i < file.docs.size(); ++i) {
-      const nlohmann::json& d = file.docs[i].value;
-      const std::string h = StringOr(d, "grid_hash");
-      if (i == 0) hash = h;
-      if (h != hash) {
-        const std::string why = "from another sweep than line " + std::to_string(file.docs[0].line) + " (grid_hash differs)";
-        checked[i].Fail("foreign", "foreign point: " + why);
-        foreign.push_back({{"where", file.docs[i].where()}, {"reason", why}});
-        continue;
-      }
-      auto [it, fresh] = first.emplace(checked[i].key, file.docs[i].where());
-      if (!fresh) {
-        checked[i].Fail("duplicated", "duplicated point (also at " + it->second + ")");
-        duplicated.push_back({{"where", {it->second, file.docs[i].where()}}});
-      }
-    }
-  } else if (config) {
-    // A design: its plant must be the config's.
-    const nlohmann::json& d = file.docs[0].value;
-    if (d.contains("plant") && d["plant"].is_object()) {
-      const double dist = PlantDistance(ToSynthPlant(PlantFromJson(d["plant"], o.design_path)), ToSynthPlant(config->plant));
-      if (!(dist <= 1e-9)) {
-        char b[200];
-        if (std::isinf(dist))
-          std::snprintf(b, sizeof b, "its plant is not the plant of %s (other sizes)", o.common.config_path.c_str());
-        else
-          std::snprintf(b, sizeof b, "its plant is not the plant of %s (largest relative difference %.3g)",
-                        o.common.config_path.c_str(), dist);
-        checked[0].Fail("foreign", std::string("foreign design: ") + b);
-        foreign.push_back({{"where", o.design_path}, {"reason", b}});
-      }
-    }
-  }
-
-  // The regression gate.
-  nlohmann::json baseline_json = nullptr;
-  int lost = 0, shrunk = 0, allowed = 0;
-  if (!o.baseline_path.empty()) {
-    const DesignFile base = LoadDesignFile(o.baseline_path);
-    if (base.sweep != file.sweep)
-      throw InputError(o.baseline_path, 0, "", std::string("the baseline is ") + (base.sweep ? "a sweep" : "a design") +
-                                                   ", the file checked is " + (file.sweep ? "a sweep" : "a design"));
-    CheckOptions bo = o;
-    bo.validate = false;
-    bo.min_margin = -INFINITY;
-    std::map<std::string, std::pair<Checked, const JsonlLine*>> before;
-    for (const JsonlLine& doc : base.docs) {
-      Checked b = CheckOne(&plants, doc, bo, base.sweep);
-      const std::string key = b.key;
-      before.emplace(key, std::make_pair(std::move(b), &doc));
-    }
-    std::vector<Checked> gone;  // certified in the baseline, not in the file
-    std::map<std::string, Checked*> now;
-    for (Checked& c : checked) now.emplace(c.key, &c);
-    for (Checked& c : absent) now.emplace(c.key, &c);
-    for (auto& [key, entry] : before) {
-      const Checked& b = entry.first;
-      const nlohmann::json& bd = entry.second->value;
-      auto it = now.find(key);
-      char bm[64];
-      std::snprintf(bm, sizeof bm, "%.6g", b.margin);
-      if (it == now.end()) {
-        if (!b.certified) continue;  // not there, and not certified before: nothing lost
-        Checked c;
-        c.name = b.name;
-        c.key = key;
-        c.Fail("regression", "certified in the baseline (" + b.result["where"].get<std::string>() +
-                                 ", certificate margin " + bm + ") but missing now");
-        c.result = {{"where", nullptr}, {"name", c.name}, {"certified", false}};
-        if (b.result.contains("point")) c.result["point"] = b.result["point"];
-        gone.push_back(c);
-        ++lost;
-        continue;
-      }
-      Checked& c = *it->second;
-      c.result["baseline"] = {{"where", b.result["where"]}, {"certified", b.certified},
-                              {"certificate_margin", NumberOrNull(b.margin)}};
-      if (!b.certified) {
-        if (!c.certified && (c.type == "uncertified" || !c.failed)) {
-          c.failed = false;
-          c.allowed = true;
-          c.type.clear();
-          c.reason = "uncertified, as in the baseline (" + b.result["where"].get<std::string>() + ")";
-          ++allowed;
-        }
-        continue;
-      }
-      if (!c.certified) {
-        // Lost: the regression is the reason to report, whatever else failed.
-        c.reason = (c.type == "missing" ? "certified in the baseline (certificate margin " + std::string(bm) + ") but " + c.reason
-                                        : "lost its certificate: certified in the baseline (certificate margin " +
-                                              std::string(bm) + "), now " + c.reason);
-        c.type = "regression";
-        c.failed = true;
-        ++lost;
-        continue;
-      }
-      const nlohmann::json& cd = *c.doc;
-      const std::string mode = StringOr(cd, "mode", "design");
-      double drop = NAN;
-      std::string what;
-      if (mode == "max_tau_bar" || mode == "min_gamma") {
-        const double vb = SearchedValue(bd), vc = SearchedValue(cd);
-        drop = mode == "max_tau_bar" ? (vb - vc) / vb : (vc - vb) / vb;
-        char b2[200];
-        std::snprintf(b2, sizeof b2, "%s %s from %.6g to %.6g", mode == "max_tau_bar" ? "the largest certified tau_bar" : "the smallest certified gamma",
-                      mode == "max_tau_bar" ? "fell" : "rose", vb, vc);
-        what = b2;
-      } else {
-        drop = (b.margin - c.margin) / b.margin;
-        char b2[200];
-        std::snprintf(b2, sizeof b2, "the certificate margin fell from %.6g to %.6g", b.margin, c.margin);
-        what = b2;
-      }
-      c.result["baseline"]["relative_drop"] = NumberOrNull(drop);
-      if (std::isfinite(drop) && drop > o.max_margin_drop) {
-        char b3[300];
-        std::snprintf(b3, sizeof b3, "regression: %s (%.1f %%, more than --max-margin-drop %.1f %%)", what.c_str(),
-                      100 * drop, 100 * o.max_margin_drop);
-        c.Fail("regression", b3);
-        ++shrunk;
-      }
-    }
-    for (Checked& c : gone) absent.push_back(std::move(c));
-    baseline_json = {{"file", o.baseline_path}, {"points", base.docs.size()}, {"lost", lost},
-                     {"margin_dropped", shrunk}, {"allowed_uncertified", allowed}, {"max_margin_drop", o.max_margin_drop}};
-  }
-
-  // Results: the file's designs, then missing points.
-  std::vector<const Checked*> all;
-  for (const Checked& c : checked) all.push_back(&c);
-  for (const Checked& c : absent) all.push_back(&c);
-  int passed = 0, failed = 0;
-  nlohmann::json results = nlohmann::json::array();
-  std::vector<JunitCase> cases;
-  const std::string stem = [&]() {
-    std::string s = o.design_path.substr(o.design_path.find_last_of('/') + 1);
-    return s.substr(0, s.find('.'));
-  }();
-  for (const Checked* c : all) {
-    nlohmann::json r = c->result;
-    r["passed"] = !c->failed;
-    r["status"] = c->failed ? "failed" : (c->allowed ? "allowed" : "passed");
-    r["reason"] = c->failed || c->allowed ? nlohmann::json(c->reason) : nlohmann::json(nullptr);
-    if (c->failed) r["failure"] = c->type;
-    results.push_back(r);
-    (c->failed ? failed : passed)++;
-    JunitCase jc;
-    jc.name = c->name;
-    jc.classname = "tausynth.check." + stem;
-    jc.status = c->failed ? JunitCase::Status::kFailed : c->allowed ? JunitCase::Status::kSkipped : JunitCase::Status::kPassed;
-    jc.type = c->type;
-    jc.message = c->reason;
-    jc.time_s = c->time_s;
-    std::string details = "where: " + (r["where"].is_string() ? r["where"].get<std::string>() : "(no line)") + "\n";
-    if (c->failed || c->allowed) details += "reason: " + c->reason + "\n";
-    details += "certified: " + r.value("certified", nlohmann::json(false)).dump() + "\n";
-    details += "certificate margin: " + r.value("certificate_margin", nlohmann::json()).dump() + " (--min-margin " +
-               nlohmann::json(o.min_margin).dump() + ")\n";
-    if (r.contains("baseline")) details += "baseline: " + r["baseline"].dump() + "\n";
-    if (r.contains("point")) details += "point: " + r["point"].dump() + "\n";
-    jc.details = details;
-    cases.push_back(jc);
-  }
-
-  nlohmann::json j = config ? Envelope("check", *config) : Envelope("check", DefaultConfig());
-  if (!config) j["config"] = nullptr;
-  j["file"] = o.design_path;
-  j["kind"] = file.sweep ? "sweep" : "design";
-  j["designs"] = results;
-  j["passed"] = passed;
-  j["failed"] = failed;
-  j["allowed"] = allowed;
-  j["complete"] = file.sweep && grid ? nlohmann::json(missing.empty() && duplicated.empty() && foreign.empty()) : nlohmann::json(nullptr);
-  if (grid) {
-    j["grid_hash"] = grid->grid_hash();
-    j["grid_points"] = grid->size();
-  }
-  j["missing"] = missing;
-  j["duplicated"] = duplicated;
-  j["foreign"] = foreign;
-  j["baseline"] = baseline_json;
-  j["dropped_partial_line"] = file.dropped_partial_line ? nlohmann::json(file.partial_line) : nlohmann::json(nullptr);
+  CheckRequest req;
+  req.design_path = o.design_path;
+  req.config_path = o.common.config_path;
+  req.min_margin = o.min_margin;
+  req.validate = o.validate;
+  req.eps = o.eps;
+  req.baseline_path = o.baseline_path;
+  req.max_margin_drop = o.max_margin_drop;
+  const CheckOutcome out = RunChecks(req);
+  const nlohmann::json& j = out.report;
   if (!o.junit_path.empty()) {
+    const std::string stem = [&]() {
+      std::string s = o.design_path.substr(o.design_path.find_last_of('/') + 1);
+      return s.substr(0, s.find('.'));
+    }();
+    std::vector<JunitCase> cases;
+    for (const CheckedDesign& c : out.designs) {
+      const nlohmann::json& r = c.result;
+      JunitCase jc;
+      jc.name = c.name;
+      jc.classname = "tausynth.check." + stem;
+      jc.status = c.failed ? JunitCase::Status::kFailed : c.allowed ? JunitCase::Status::kSkipped : JunitCase::Status::kPassed;
+      jc.type = c.type;
+      jc.message = c.reason;
+      jc.time_s = c.time_s;
+      std::string details = "where: " + (r["where"].is_string() ? r["where"].get<std::string>() : "(no line)") + "\n";
+      if (c.failed || c.allowed) details += "reason: " + c.reason + "\n";
+      details += "certified: " + r.value("certified", nlohmann::json(false)).dump() + "\n";
+      details += "certificate margin: " + r.value("certificate_margin", nlohmann::json()).dump() + " (--min-margin " +
+                 nlohmann::json(o.min_margin).dump() + ")\n";
+      if (r.contains("baseline")) details += "baseline: " + r["baseline"].dump() + "\n";
+      if (r.contains("point")) details += "point: " + r["point"].dump() + "\n";
+      jc.details = details;
+      cases.push_back(jc);
+    }
     std::vector<std::pair<std::string, std::string>> props = {{"file", o.design_path}};
-    if (config) props.emplace_back("config", o.common.config_path);
-    if (grid) props.emplace_back("grid_hash", grid->grid_hash());
+    if (!o.common.config_path.empty()) props.emplace_back("config", o.common.config_path);
+    if (out.has_grid) props.emplace_back("grid_hash", out.grid_hash);
     if (!o.baseline_path.empty()) props.emplace_back("baseline", o.baseline_path);
     WriteFileAtomic(o.junit_path, JunitXml("tausynth check " + o.design_path, cases, props));
   }
   EmitJson(j, o.common.output_path, o.common.json);
   if (!o.common.json) {
-    for (const nlohmann::json& r : results) {
+    for (const nlohmann::json& r : j["designs"]) {
       const std::string where = r["where"].is_string() ? r["where"].get<std::string>() : o.design_path;
       const nlohmann::json m = r.value("certificate_margin", nlohmann::json());
       std::printf("%s: %s %s%s%s%s\n", where.c_str(),
@@ -597,17 +89,17 @@ int RunCheck(const CheckOptions& o) {
                   r["reason"].is_string() ? (": " + r["reason"].get<std::string>()).c_str() : "",
                   r.contains("validation") ? (r["validation"]["passed"].get<bool>() ? ", validated" : ", VALIDATION FAILED") : "");
     }
-    if (file.dropped_partial_line)
-      std::printf("note: %s:%d, a partial last line (a killed sweep), was left out\n", o.design_path.c_str(), file.partial_line);
-    if (file.sweep && !config) std::printf("note: completeness not checked (give -c CONFIG to check the grid)\n");
-    std::printf("%d passed, %d failed", passed - allowed, failed);
-    if (allowed) std::printf(", %d allowed (uncertified in the baseline too)", allowed);
-    if (file.sweep && grid)
-      std::printf("; %zu missing, %zu duplicated, %zu foreign of %ld grid points", missing.size(), duplicated.size(),
-                  foreign.size(), grid->size());
+    if (out.dropped_partial_line)
+      std::printf("note: %s:%d, a partial last line (a killed sweep), was left out\n", o.design_path.c_str(), out.partial_line);
+    if (out.sweep && o.common.config_path.empty()) std::printf("note: completeness not checked (give -c CONFIG to check the grid)\n");
+    std::printf("%d passed, %d failed", out.passed - out.allowed, out.failed);
+    if (out.allowed) std::printf(", %d allowed (uncertified in the baseline too)", out.allowed);
+    if (out.sweep && out.has_grid)
+      std::printf("; %zu missing, %zu duplicated, %zu foreign of %ld grid points", out.missing, out.duplicated, out.foreign,
+                  out.grid_points);
     std::printf("\n");
   }
-  return failed == 0 ? kExitOk : kExitNotCertified;
+  return out.failed == 0 ? kExitOk : kExitNotCertified;
 }
 
 }  // namespace

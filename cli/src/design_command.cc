@@ -8,11 +8,14 @@
 
 #include "app.h"
 #include "command_support.h"
-#include "design_support.h"
-#include "design_warnings.h"
-#include "errors.h"
+#include "design_flags.h"
+#include "tausynth/contract/design_file.h"
+#include "tausynth/contract/validation_policy.h"
+#include "tausynth/contract/design_warnings.h"
+#include "tausynth/contract/errors.h"
 #include "flag_checks.h"
-#include "output.h"
+#include "tausynth/contract/method_rules.h"
+#include "tausynth/contract/output.h"
 #include "output_paths.h"
 
 namespace tausynth::cli {
@@ -24,7 +27,7 @@ struct DesignCommandOptions {
   double gamma = -1;
   double tau_bar_s = -1;
   bool min_gamma = false;
-  SolverFlags solver;
+  SolverSettings solver;
   bool no_paper_seeds = false;
   bool no_validate = false;
 };
@@ -33,22 +36,23 @@ int RunDesign(DesignCommandOptions o) {
   const GivenFlags& given = o.common.given;
   const Config config = LoadConfigOrDefault(o.common.config_path);
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path});
-  if (given("--method") && o.method != "theorem1" && o.method != "brl" && o.method != "bessel_legendre")
-    throw UsageError("--method: expected theorem1, brl or bessel_legendre, got '" + o.method + "'");
+  if (given("--method") && !MethodHasRole(o.method, MethodRole::kDesign))
+    throw UsageError("--method: expected " + MethodList(MethodRole::kDesign) + ", got '" + o.method + "'");
   const std::string method = given("--method") ? o.method : config.design.method;
+  const bool delay_free = !synth::GetMethodInfo(method).delay_dependent;
   given.RefuseUnless(!o.min_gamma, {"--gamma"}, "with --min-gamma (gamma is what it minimises)");
   const double gamma = given("--gamma") ? CheckPositive(o.gamma, "--gamma") : config.design.gamma;
   double tau_bar = config.design.tau_bar_s;
   if (given("--tau-bar")) {
     // Zero passes the range check so that a delay-free request gets the message that says what to
     // use instead (below), not only "must be > 0".
-    tau_bar = CheckDelay(o.tau_bar_s, "--tau-bar", method == "brl" || o.tau_bar_s == 0.0);
-    if (method == "brl" && tau_bar > 0)
-      throw UsageError("--tau-bar: method brl is delay-free (it certifies tau_bar = 0 only); for a delay bound use "
-                       "--method theorem1 or bessel_legendre");
-    if (method != "brl" && !(tau_bar > 0))
+    tau_bar = CheckDelay(o.tau_bar_s, "--tau-bar", delay_free || o.tau_bar_s == 0.0);
+    if (delay_free && tau_bar > 0)
+      throw UsageError("--tau-bar: method " + method + " is delay-free (it certifies tau_bar = 0 only); for a delay bound use "
+                       "--method " + MethodList(MethodRole::kSearch));
+    if (!delay_free && !(tau_bar > 0))
       throw UsageError("--tau-bar: " + method + " needs tau_bar > 0 s; use --method brl for no delay");
-  } else if (method != "brl" && !(tau_bar > 0)) {
+  } else if (!delay_free && !(tau_bar > 0)) {
     throw InputError(config.path, config.design.tau_bar_line, "design.tau_bar",
                      method + " needs tau_bar > 0 s (got " + Fmt(tau_bar) + "); give --tau-bar, or method brl for no delay");
   }
@@ -71,13 +75,12 @@ int RunDesign(DesignCommandOptions o) {
       }
     };
   }
-  const synth::Method m = synth::MethodFromString(method);
   if (!o.common.quiet)
     std::fprintf(stderr, "design: %s, %s at %s ...\n", method.c_str(),
                  o.min_gamma ? "minimising gamma" : ("gamma = " + std::to_string(gamma)).c_str(),
-                 method == "brl" ? "no delay" : ("tau_bar = " + Ms(tau_bar, 3)).c_str());
-  const synth::DesignResult r = o.min_gamma ? synth::DesignMinGamma(plant, m, tau_bar, opts)
-                                            : synth::Design(plant, m, gamma, method == "brl" ? 0.0 : tau_bar, opts);
+                 delay_free ? "no delay" : ("tau_bar = " + Ms(tau_bar, 3)).c_str());
+  const synth::DesignResult r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
+                                            : synth::Design(plant, method, gamma, tau_bar, opts);
   nlohmann::json j = Envelope("design", config, {o.solver.seed});
   j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
   nlohmann::json d = DesignToJson(r);

@@ -9,7 +9,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tausynth/contract/value_checks.h"
+#include "contract_names.h"
+
 namespace tausynth::cli {
+
 
 /// The flags given to one subcommand.
 class GivenFlags {
@@ -32,17 +36,5 @@ class GivenFlags {
 /// A CLI11 check for an unsigned flag (a seed): the text must be a whole number >= 0 (CLI11
 /// would otherwise wrap "-5" into a huge unsigned value).
 CLI::Validator NonNegativeInteger();
-
-/// A number as users write it (%g, never 300 digits).
-std::string Fmt(double v);
-
-/// Range checks: each throws UsageError "FLAG: must be RANGE UNIT, got VALUE".
-double CheckPositive(double v, const std::string& flag, const std::string& unit = "");       ///< finite, > 0
-double CheckNonNegative(double v, const std::string& flag, const std::string& unit = "");    ///< finite, >= 0
-double CheckInRange(double v, double lo_exclusive, double hi_inclusive, const std::string& flag,
-                    const std::string& unit = "");                                            ///< (lo, hi]
-long CheckIntRange(long v, long lo, long hi, const std::string& flag);                        ///< [lo, hi]
-/// A delay bound or delay in seconds: finite, >= 0 (or > 0), at most 10 s (larger looks like ms).
-double CheckDelay(double v, const std::string& flag, bool allow_zero);
 
 }  // namespace tausynth::cli

@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 #include <vector>
+#include "contract_names.h"
 
 namespace tausynth::cli {
 

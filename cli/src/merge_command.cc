@@ -9,11 +9,11 @@
 
 #include "app.h"
 #include "command_support.h"
-#include "errors.h"
-#include "output.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/output.h"
 #include "output_paths.h"
-#include "sweep_io.h"
-#include "sweep_plan.h"
+#include "tausynth/contract/sweep_io.h"
+#include "tausynth/contract/sweep_plan.h"
 
 namespace tausynth::cli {
 namespace {

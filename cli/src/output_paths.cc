@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "errors.h"
+#include "tausynth/contract/errors.h"
 
 namespace tausynth::cli {
 

@@ -22,11 +22,14 @@
 
 #include "app.h"
 #include "command_support.h"
-#include "design_support.h"
-#include "errors.h"
-#include "output.h"
-#include "road_input.h"
-#include "search_support.h"
+#include "design_flags.h"
+#include "tausynth/contract/design_file.h"
+#include "tausynth/contract/validation_policy.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/output.h"
+#include "tausynth/contract/road_input.h"
+#include "search_print.h"
+#include "tausynth/contract/search_json.h"
 #include "tables_support.h"
 #include "tausynth/sim/delay_margin.h"
 #include "tausynth/sim/exact_rms.h"
@@ -229,7 +232,7 @@ int RunReproduce(const ReproduceOptions& o) {
   rep.Step("Theorem 1 design at gamma = 11, tau_bar = 26 ms");
   md << "## Designs\n\n| design | certified | margin (relative) | delay margin | max true H-inf norm on [0, tau_bar] |\n|---|---|---|---|---|\n";
   const synth::Plant plant = ToSynthPlant(config.plant);
-  const synth::DesignOptions dopts = MakeDesignOptions(config, SolverFlags{});
+  const synth::DesignOptions dopts = MakeDesignOptions(config, SolverSettings{});
   Eigen::MatrixXd K_new;
   auto design_row = [&](const std::string& name, const nlohmann::json& d) {
     const auto& v = d["validation"];
@@ -238,7 +241,7 @@ int RunReproduce(const ReproduceOptions& o) {
        << (v.is_null() ? "-" : v["max_hinf_norm"].dump()) << " |\n";
   };
   {
-    const synth::DesignResult r = synth::Design(plant, synth::Method::kTheorem1, 11.0, 0.026, dopts);
+    const synth::DesignResult r = synth::Design(plant, "theorem1", 11.0, 0.026, dopts);
     nlohmann::json j = Envelope("design", config, {1});
     nlohmann::json d = DesignToJson(r);
     if (!AttachValidation(config, r, &d)) ++failures;
@@ -250,7 +253,7 @@ int RunReproduce(const ReproduceOptions& o) {
   }
   rep.Step("BRL design at gamma = 11");
   {
-    const synth::DesignResult r = synth::Design(plant, synth::Method::kBrl, 11.0, 0.0, dopts);
+    const synth::DesignResult r = synth::Design(plant, "brl", 11.0, 0.0, dopts);
     nlohmann::json j = Envelope("design", config, {1});
     nlohmann::json d = DesignToJson(r);
     if (!AttachValidation(config, r, &d)) ++failures;
@@ -262,7 +265,7 @@ int RunReproduce(const ReproduceOptions& o) {
   rep.Step("Theorem 1 with the published Controller I gain fixed");
   {
     nlohmann::json j = Envelope("analyze", config);
-    const int code = CertifyFixedGain(config, K1, 0.026, 11.0, &j);
+    const int code = CertifyGainJson(config, K1, 0.026, 11.0, &j);
     rep.Json("certify_controller_I.json", j);
     md << "| Controller I (published), Theorem 1 with K fixed, gamma 11, tau_bar 26 ms | "
        << (code == 0 ? "yes" : "**no**") << " | " << j["margin"]["relative"].dump() << " | " << Ms(margin[0], 1) << " | - |\n";
@@ -276,7 +279,7 @@ int RunReproduce(const ReproduceOptions& o) {
   // 6. Searches and the frontier.
   if (!o.skip_search) {
     SearchRequest req;
-    req.quiet = true;
+
     req.gamma = 11.0;
     req.tau_bar_s = 0.026;
     md << "\n## Searches (beyond the paper)\n\n";
@@ -318,7 +321,7 @@ int RunReproduce(const ReproduceOptions& o) {
       // hierarchy), on the same range, for the comparison plot.
       rep.Step("gamma-tau_bar frontier, bessel_legendre");
       SearchRequest bl = fr;
-      bl.method = synth::Method::kBesselLegendre;
+      bl.method = "bessel_legendre";
       bl.points = o.bessel_legendre_points;
       nlohmann::json fb = Envelope("search", config, {1});
       fb.update(Frontier(config, bl));

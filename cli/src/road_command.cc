@@ -10,8 +10,8 @@
 
 #include "app.h"
 #include "command_support.h"
-#include "errors.h"
-#include "output.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/output.h"
 #include "output_paths.h"
 #include "tausynth/roads/harmonic_road.h"
 #include "tausynth/roads/iso8608.h"

@@ -14,12 +14,16 @@
 
 #include "app.h"
 #include "command_support.h"
-#include "design_support.h"
-#include "errors.h"
-#include "gain_source.h"
-#include "output.h"
+#include "design_flags.h"
+#include "tausynth/contract/design_file.h"
+#include "tausynth/contract/validation_policy.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/gain_source.h"
+#include "tausynth/contract/output.h"
 #include "output_paths.h"
-#include "search_support.h"
+#include "search_print.h"
+#include "tausynth/contract/method_rules.h"
+#include "tausynth/contract/search_json.h"
 
 namespace tausynth::cli {
 namespace {
@@ -31,7 +35,7 @@ struct SearchCommandOptions {
   double gamma = -1, tau_bar_s = -1, tau_bar_max_s = -1;
   double tol_s = 1e-4, rel_tol = 1e-3;
   int points = 20;
-  SolverFlags solver;
+  SolverSettings solver;
   bool no_paper_seeds = false;
 };
 
@@ -57,11 +61,10 @@ int RunSearch(SearchCommandOptions o) {
   if (given("--tol")) CheckInRange(o.tol_s, 0.0, 1.0, "--tol", "s");
   if (given("--rel-tol")) CheckInRange(o.rel_tol, 0.0, 1.0, "--rel-tol");
   if (given("--points")) CheckIntRange(o.points, 2, 1000, "--points");
-  if (given("--method") && o.method != "theorem1" && o.method != "bessel_legendre")
-    throw UsageError("--method: expected theorem1 or bessel_legendre, got '" + o.method + "'");
+  if (given("--method") && !MethodHasRole(o.method, MethodRole::kSearch))
+    throw UsageError("--method: expected " + MethodList(MethodRole::kSearch) + ", got '" + o.method + "'");
   o.solver.paper_seeds = !o.no_paper_seeds;
   req.solver = o.solver;
-  req.quiet = o.common.quiet;
   req.tol_s = o.tol_s;
   req.rel_tol = o.rel_tol;
   req.gamma = given("--gamma") ? CheckPositive(o.gamma, "--gamma") : config.design.gamma;
@@ -74,25 +77,33 @@ int RunSearch(SearchCommandOptions o) {
   std::string method = o.method;
   if (!given("--method")) {
     method = config.design.method;
-    if (method == "brl" && !delay_free)
+    if (!MethodHasRole(method, MethodRole::kSearch) && !delay_free)
       throw InputError(config.path, config.design.method_line, "design.method",
-                       std::string("search ") + mode + " searches with theorem1 or bessel_legendre; brl is delay-free" +
-                           (o.min_gamma ? " (it answers --tau-bar 0 only)" : "") + ": give --method");
-    if (method == "brl") method = "theorem1";
+                       std::string("search ") + mode + " searches with " + MethodList(MethodRole::kSearch) + "; " +
+                           method + " is delay-free" + (o.min_gamma ? " (it answers --tau-bar 0 only)" : "") +
+                           ": give --method");
   }
   if (o.min_gamma && !given("--tau-bar") && !(req.tau_bar_s >= 0))
     throw InputError(config.path, config.design.tau_bar_line, "design.tau_bar", "must be >= 0 s; give --tau-bar");
   CheckSolverFlags(o.solver, given, method);
-  req.method = synth::MethodFromString(method);
+  req.method = method;
+  if (!o.common.quiet) {
+    req.on_probe = [tau = o.max_tau_bar](const synth::SearchProbe& p) {
+      if (tau)
+        std::fprintf(stderr, "  tau_bar = %s: %s (solver margin %.3g, %s, %d solves)\n", Ms(p.value, 3).c_str(),
+                     p.certified ? "certified" : "not certified", p.margin, p.kind.c_str(), p.solves);
+      else
+        std::fprintf(stderr, "  gamma = %.6g: %s (solver margin %.3g, %s, %d solves)\n", p.value,
+                     p.certified ? "certified" : "not certified", p.margin, p.kind.c_str(), p.solves);
+    };
+  }
   if (o.fixed_gain) req.K = RequireGain(o.gain, o.gain_file, config);
   MakeDesignOptions(config, req.solver);  // the remaining solver options, before any work
 
   nlohmann::json j = Envelope("search", config, {o.solver.seed});
   int code = kExitOk;
   if (o.max_tau_bar || o.min_gamma) {
-    const nlohmann::json r = o.max_tau_bar ? SearchMaxTauBar(config, req)
-                             : delay_free  ? SearchMinGammaDelayFree(config, req)
-                                           : SearchMinGamma(config, req);
+    const nlohmann::json r = o.max_tau_bar ? SearchMaxTauBar(config, req) : SearchMinGamma(config, req);
     j.update(r);
     code = r["best_certified"].is_null() ? kExitNotCertified : kExitOk;
   } else {
@@ -108,7 +119,10 @@ int RunSearch(SearchCommandOptions o) {
                          "--frontier: the range [0, 2 x tau_bar] is empty (tau_bar = " + Fmt(config.design.tau_bar_s) +
                              " s); give --tau-bar-max");
     }
-    const nlohmann::json r = Frontier(config, req);
+    auto progress = ProgressPrinter("frontier", o.common.quiet);
+    const nlohmann::json r = Frontier(config, req, [&](int done, int total) {
+      if (progress) progress(done, total);
+    });
     j.update(r);
     if (!o.csv_path.empty()) WriteFileAtomic(o.csv_path, FrontierCsv(r));
     code = r["certified_points"].get<int>() == static_cast<int>(r["points"].size()) ? kExitOk : kExitNotCertified;

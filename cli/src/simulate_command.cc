@@ -12,11 +12,11 @@
 
 #include "app.h"
 #include "command_support.h"
-#include "errors.h"
-#include "gain_source.h"
-#include "output.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/gain_source.h"
+#include "tausynth/contract/output.h"
 #include "output_paths.h"
-#include "road_input.h"
+#include "tausynth/contract/road_input.h"
 #include "tausynth/sim/loop_stability.h"
 #include "tausynth/sim/response_growth.h"
 

@@ -17,12 +17,15 @@
 
 #include "app.h"
 #include "command_support.h"
-#include "design_support.h"
-#include "errors.h"
-#include "output.h"
+#include "design_flags.h"
+#include "tausynth/contract/design_file.h"
+#include "tausynth/contract/validation_policy.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/output.h"
 #include "output_paths.h"
-#include "sweep_io.h"
-#include "sweep_plan.h"
+#include "tausynth/contract/sweep_io.h"
+#include "tausynth/contract/method_rules.h"
+#include "tausynth/contract/sweep_plan.h"
 
 namespace tausynth::cli {
 namespace {
@@ -30,7 +33,7 @@ namespace {
 struct SweepOptions {
   CommonOptions common;
   std::string shard = "0/1";
-  SolverFlags solver;
+  SolverSettings solver;
   int jobs = 0;  // 0: not given, all cores
   bool resume = false;
   bool no_validate = false;
@@ -62,19 +65,20 @@ int RunSweep(SweepOptions o) {
   Config base = LoadConfig(o.common.config_path);
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path});
   if (!o.method.empty()) {
-    if (o.method != "theorem1" && o.method != "brl" && o.method != "bessel_legendre")
-      throw UsageError("--method: expected theorem1, brl or bessel_legendre, got '" + o.method + "'");
-    if (base.sweep.fixed_gain && o.method == "brl")
-      throw UsageError("--method brl: a fixed-gain sweep ([sweep] fixed_gain = true) analyses the gain by theorem1 or "
-                       "bessel_legendre; brl designs one");
-    if (base.sweep.mode != "design" && o.method == "brl")
-      throw UsageError("--method brl: mode = \"" + base.sweep.mode + "\" searches with theorem1 or bessel_legendre");
+    if (!MethodHasRole(o.method, MethodRole::kDesign))
+      throw UsageError("--method: expected " + MethodList(MethodRole::kDesign) + ", got '" + o.method + "'");
+    if (base.sweep.fixed_gain && !MethodHasRole(o.method, MethodRole::kCertify))
+      throw UsageError("--method " + o.method + ": a fixed-gain sweep ([sweep] fixed_gain = true) analyses the gain by " +
+                       MethodList(MethodRole::kCertify) + "; " + o.method + " designs one");
+    if (base.sweep.mode != "design" && !MethodHasRole(o.method, MethodRole::kSearch))
+      throw UsageError("--method " + o.method + ": mode = \"" + base.sweep.mode + "\" searches with " +
+                       MethodList(MethodRole::kSearch));
     base.sweep.method = o.method;
   }
   const Shard shard = ParseShard(o.shard);
   o.solver.paper_seeds = !o.no_paper_seeds;
   const SweepGrid grid(base);
-  CheckSolverFlags(o.solver, given, grid.method() == "fixed_gain" ? "theorem1" : grid.method());
+  CheckSolverFlags(o.solver, given, grid.design_method());
   MakeDesignOptions(base, o.solver);  // rejects a bad --solver now
   SweepRunOptions run;
   run.solver = o.solver;

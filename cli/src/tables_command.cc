@@ -7,9 +7,9 @@
 
 #include "app.h"
 #include "command_support.h"
-#include "errors.h"
-#include "gain_source.h"
-#include "output.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/gain_source.h"
+#include "tausynth/contract/output.h"
 #include "output_paths.h"
 #include "tables_support.h"
 

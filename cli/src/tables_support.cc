@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "command_support.h"
-#include "errors.h"
-#include "output.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/output.h"
 #include "tausynth/sim/paper_tables.h"
 
 namespace tausynth::cli {

@@ -7,7 +7,8 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
-#include "config.h"
+#include "tausynth/contract/config.h"
+#include "contract_names.h"
 
 namespace tausynth::cli {
 

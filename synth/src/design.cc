@@ -1,5 +1,5 @@
-// The public design API (design.h): argument checks, then the multi-start driver of
-// solve_condition.cc or the min-γ procedure of min_gamma.cc.
+// The public design API (design.h): argument checks, then the registered method's strategy
+// (methods/method.h). No method is named here.
 
 #include "tausynth/synth/design.h"
 
@@ -8,9 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "tausynth/roads/enum_string.h"
-#include "solve_condition.h"
-#include "tausynth/synth/true_norm_design.h"
+#include "methods/lmi_driver.h"
+#include "methods/method.h"
 
 namespace tausynth::synth {
 namespace {
@@ -20,33 +19,29 @@ void CheckCommon(const Plant& plant, const DesignOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument(why);
 }
-void CheckGamma(double gamma) {
+void CheckGamma(const Plant& plant, double gamma) {
+  if (plant.IsPureStability()) return;  // γ is ignored
   if (!(gamma > 0.0) || !std::isfinite(gamma)) throw std::invalid_argument("gamma must be > 0 and finite");
 }
-void CheckTau(double tau) {
-  if (!(tau > 0.0) || !std::isfinite(tau)) throw std::invalid_argument("tau_bar_s must be > 0 and finite");
+// τ̄ as the method claims it: > 0 for a delay-dependent method; a delay-free one ignores it.
+double CheckTau(const MethodInfo& m, double tau) {
+  if (!m.delay_dependent) return 0.0;
+  if (!(tau > 0.0) || !std::isfinite(tau))
+    throw std::invalid_argument("tau_bar_s must be > 0 and finite for method " + m.name);
+  return tau;
 }
 void CheckGain(const Plant& plant, const Eigen::MatrixXd& K) {
   if (K.rows() != plant.m() || K.cols() != plant.n() || !K.allFinite())
     throw std::invalid_argument("K must be m x n and finite");
 }
+const Method& DesignMethod(const std::string& name) {
+  const Method& m = FindMethod(name);
+  if (!m.info().designs_gain)
+    throw std::invalid_argument("method " + name + " certifies a given gain and designs none (use Certify)");
+  return m;
+}
 
 }  // namespace
-
-std::string ToString(Method m) {
-  switch (m) {
-    case Method::kTheorem1: return "theorem1";
-    case Method::kBrl: return "brl";
-    case Method::kFixedGain: return "fixed_gain";
-    case Method::kBesselLegendre: return "bessel_legendre";
-  }
-  return "theorem1";
-}
-
-Method MethodFromString(const std::string& s) {
-  return roads::EnumFromString(s, {Method::kTheorem1, Method::kBrl, Method::kFixedGain, Method::kBesselLegendre},
-                               ToString, "method");
-}
 
 bool DesignOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& msg) {
@@ -54,13 +49,11 @@ bool DesignOptions::IsValid(std::string* why) const {
     return false;
   };
   std::string sub;
-  if (backend != Backend::kBarrier && backend != Backend::kIpopt)
-    return fail("options.backend must be barrier or ipopt (the alternation is how barrier solves Theorem 1)");
+  if (backend != Backend::kBarrier && backend != Backend::kIpopt) return fail("options.backend must be barrier or ipopt");
   if (!barrier.IsValid(&sub)) return fail("options.barrier." + sub);
   if (!alternation.IsValid(&sub)) return fail("options.alternation." + sub);
   if (!ipopt.IsValid(&sub)) return fail("options.ipopt." + sub);
   if (!certificate.IsValid(&sub)) return fail("options." + sub);
-  if (!(cholesky_delta > 0.0) || !std::isfinite(cholesky_delta)) return fail("options.cholesky_delta must be > 0");
   if (!(min_gamma_margin > 0.0) || !std::isfinite(min_gamma_margin)) return fail("options.min_gamma_margin must be > 0");
   if (!(min_gamma_tolerance > 0.0) || !(min_gamma_tolerance < 1.0)) return fail("options.min_gamma_tolerance must be in (0, 1)");
   if (!(min_gamma_start >= 0.0) || !std::isfinite(min_gamma_start)) return fail("options.min_gamma_start must be >= 0");
@@ -93,7 +86,7 @@ bool TrueNormOptions::IsValid(std::string* why) const {
 }
 
 bool DesignSummary::IsUsable() const {
-  return termination == NlpTermination::kConverged || termination == NlpTermination::kAcceptable;
+  return termination == SolveTermination::kConverged || termination == SolveTermination::kAcceptable;
 }
 
 void DesignSummary::Accumulate(const DesignSummary& other) {
@@ -111,7 +104,7 @@ void DesignSummary::SetCounts(const DesignSummary& other) {
 std::string DesignSummary::BriefReport() const {
   char buf[320];
   std::snprintf(buf, sizeof buf, "%s (%s%s%s), start %s, %d iterations; %d solves, %d Newton steps, %d Ipopt iterations, %.1f ms",
-                ToString(termination).c_str(), ToString(backend).c_str(), ipopt ? " " : "",
+                ToString(termination).c_str(), solver.c_str(), ipopt ? " " : "",
                 ipopt ? ToString(ipopt->solver_return).c_str() : "", start.c_str(), iterations, solves,
                 newton_steps, ipopt_iterations, 1e3 * wall_time_s);
   return buf;
@@ -122,7 +115,7 @@ std::string DesignSummary::FullReport() const {
   s << "Design summary\n"
     << "  termination          " << ToString(termination) << "\n"
     << "  message              " << message << "\n"
-    << "  backend              " << ToString(backend) << " (of the returned solve)\n"
+    << "  backend              " << ToString(backend) << " (of the returned solve: " << solver << ")\n"
     << "  start                " << start << "\n"
     << "  iterations           " << iterations << " (returned solve)\n"
     << "  solves               " << solves << "\n"
@@ -138,153 +131,71 @@ std::string DesignSummary::FullReport() const {
   return s.str();
 }
 
-DesignResult Design(const Plant& plant, Method method, double gamma, double tau_bar_s, const DesignOptions& options,
-                    const DesignResult* warm_start) {
-  const auto t0 = DesignClock::now();
+DesignResult Design(const Plant& plant, const std::string& method, double gamma, double tau_bar_s,
+                    const DesignOptions& options, const DesignResult* warm_start) {
   CheckCommon(plant, options);
-  if (method == Method::kFixedGain) throw std::invalid_argument("Design: method fixed_gain needs AnalyzeFixedGain");
-  if (method == Method::kBesselLegendre) return DesignTrueNorm(plant, gamma, tau_bar_s, options);
-  if (!plant.IsPureStability()) CheckGamma(gamma);
-  if (method == Method::kTheorem1) CheckTau(tau_bar_s);
-  ConditionSpec spec;
-  spec.method = method;
-  spec.gamma = plant.IsPureStability() ? 1.0 : gamma;
-  spec.gamma_ref = spec.gamma;
-  spec.tau = method == Method::kTheorem1 ? tau_bar_s : 0.0;
-  DesignSummary total;
-  return SolveCondition(plant, spec, options, warm_start, t0, &total);
+  const Method& m = DesignMethod(method);
+  CheckGamma(plant, gamma);
+  MethodCall c;
+  c.plant = &plant;
+  c.gamma = gamma;
+  c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
+  c.options = &options;
+  c.stop = CallStop(options);
+  c.warm = warm_start;
+  return m.MaxMargin(c);
 }
 
-namespace {
-
-// Theorem 1 min γ at τ̄ by the bilinear search (min_gamma.cc) from warm (may be null), then from
-// the delay-free optimum's gains (theorem1_min_gamma.cc), with which the answer tends to the
-// BRL optimum as τ̄ → 0; the best rung warm-starts the bilinear search once more.
-DesignResult Theorem1MinGammaAt(const Plant& plant, const ConditionSpec& spec, double tau_bar_s,
-                                const DesignOptions& options, const std::vector<BrlRung>& rungs,
-                                const DesignResult* warm) {
-  const auto t0 = DesignClock::now();
-  DesignResult r = MinGamma(plant, spec, options, warm);
-  DesignSummary spent;
-  DesignOptions left = options;
-  if (options.time_limit_s > 0.0) left.time_limit_s = std::max(RemainingTime(options, t0), 1e-3);
-  if (!(options.time_limit_s > 0.0) || RemainingTime(options, t0) > 0.0) {
-    DesignResult ladder =
-        Theorem1MinGammaFromBrlGains(plant, tau_bar_s, left, rungs, r.certified ? r.gamma : INFINITY, &spent);
-    if (ladder.certified && (!r.certified || ladder.gamma < r.gamma)) {
-      if (options.time_limit_s > 0.0) left.time_limit_s = std::max(RemainingTime(options, t0), 1e-3);
-      DesignResult w = MinGamma(plant, spec, left, &ladder);
-      spent.Accumulate(w.summary);
-      const DesignSummary kept = r.summary;
-      r = w.certified && w.gamma <= ladder.gamma ? std::move(w) : std::move(ladder);
-      r.summary.SetCounts(kept);
-    }
-  }
-  r.summary.Accumulate(spent);
-  r.summary.wall_time_s = std::chrono::duration<double>(DesignClock::now() - t0).count();
-  return r;
-}
-
-// Theorem1MinGammaAt, continued from 10 τ̄ at small τ̄.
-DesignResult Theorem1MinGammaByContinuation(const Plant& plant, const ConditionSpec& spec, double tau_bar_s,
-                                            const DesignOptions& options, const std::vector<BrlRung>& rungs) {
-  // Small τ̄ (against the plant's fastest time scale 1/ρ(A)): the Lyapunov–Krasovskii matrices
-  // X, Z grow like 1/τ̄ and the min-γ NLP started cold stalls (the quarter car at τ̄ = 10 µs stayed
-  // at the first phase's γ = 10). But a Theorem 1 point at τ̄₁ > τ̄ is strictly feasible at τ̄ with
-  // the same matrices: (27) is (1,1)-terms + τ̄ (X + Fᵀ Z F) by a Schur complement, with X ⪰ 0 by
-  // (19) and Z ≻ 0, so it only improves as τ̄ decreases. Hence a continuation: the min-γ design at
-  // 10 τ̄ (recursively, up to τ̄ ρ(A) ≥ 0.01) is the warm start, and the answer at τ̄ is never
-  // worse than at 10 τ̄.
-  double omega = plant.A.eigenvalues().cwiseAbs().maxCoeff();
-  if (!(omega > 0.0)) omega = plant.A.norm();
-  if (!(omega > 0.0 && tau_bar_s * omega < 0.01)) return Theorem1MinGammaAt(plant, spec, tau_bar_s, options, rungs, nullptr);
-  ConditionSpec coarse_spec = spec;
-  coarse_spec.tau = 10.0 * tau_bar_s;
-  const DesignResult coarse = Theorem1MinGammaByContinuation(plant, coarse_spec, 10.0 * tau_bar_s, options, rungs);
-  DesignResult r = Theorem1MinGammaAt(plant, spec, tau_bar_s, options, rungs, coarse.certified ? &coarse : nullptr);
-  if (coarse.certified) {
-    // The coarse design's matrices, re-certified at τ̄ (they are feasible there, see above).
-    const CertificateReport rep =
-        CheckTheorem1(plant, coarse.K, coarse.gamma, tau_bar_s, coarse.certificate, options.certificate);
-    if (rep.certified && (!r.certified || coarse.gamma < r.gamma)) {
-      DesignResult c = coarse;
-      c.tau_bar_s = tau_bar_s;
-      c.checks = rep.checks;
-      c.gain_consistency = rep.gain_consistency;
-      c.certificate_message = rep.message;
-      c.summary.start = "continuation from tau_bar = " + std::to_string(10.0 * tau_bar_s) + " s";
-      c.summary.solves = r.summary.solves;
-      c.summary.newton_steps = r.summary.newton_steps;
-      c.summary.ipopt_iterations = r.summary.ipopt_iterations;
-      c.summary.wall_time_s = r.summary.wall_time_s;
-      r = std::move(c);
-    }
-  }
-  r.summary.solves += coarse.summary.solves;
-  r.summary.newton_steps += coarse.summary.newton_steps;
-  r.summary.ipopt_iterations += coarse.summary.ipopt_iterations;
-  r.summary.wall_time_s += coarse.summary.wall_time_s;
-  return r;
-}
-
-}  // namespace
-
-DesignResult DesignMinGamma(const Plant& plant, Method method, double tau_bar_s, const DesignOptions& options,
-                            const DesignResult* warm_start) {
+DesignResult DesignMinGamma(const Plant& plant, const std::string& method, double tau_bar_s,
+                            const DesignOptions& options, const DesignResult* warm_start) {
   CheckCommon(plant, options);
-  if (method == Method::kFixedGain) throw std::invalid_argument("DesignMinGamma: use AnalyzeFixedGainMinGamma");
-  if (method == Method::kBesselLegendre) return DesignTrueNormMinGamma(plant, tau_bar_s, options);
-  if (method == Method::kTheorem1) CheckTau(tau_bar_s);
-  ConditionSpec spec;
-  spec.method = method;
-  spec.tau = method == Method::kTheorem1 ? tau_bar_s : 0.0;
-  if (method != Method::kTheorem1 || warm_start) return MinGamma(plant, spec, options, warm_start);
-  // The BRL gains are the same at every level of the continuation: designed once, in at most
-  // half of the call's time limit; the continuation gets what is left.
-  const auto t0 = DesignClock::now();
-  DesignSummary brl;
-  DesignOptions ladder = options, rest = options;
-  if (options.time_limit_s > 0.0) ladder.time_limit_s = 0.5 * options.time_limit_s;
-  const std::vector<BrlRung> rungs = BrlGainLadder(plant, ladder, &brl);
-  if (options.time_limit_s > 0.0) rest.time_limit_s = std::max(RemainingTime(options, t0), 1e-3);
-  DesignResult r = Theorem1MinGammaByContinuation(plant, spec, tau_bar_s, rest, rungs);
-  r.summary.Accumulate(brl);
-  r.summary.wall_time_s = std::chrono::duration<double>(DesignClock::now() - t0).count();
-  if (options.time_limit_s > 0.0 && RemainingTime(options, t0) <= 0.0 &&
-      r.summary.termination != NlpTermination::kTimeLimit) {
-    r.summary.termination = NlpTermination::kTimeLimit;
-    r.summary.message = "time limit reached (the best point so far); " + r.summary.message;
-  }
-  return r;
+  const Method& m = DesignMethod(method);
+  if (plant.IsPureStability())
+    throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
+  MethodCall c;
+  c.plant = &plant;
+  c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
+  c.options = &options;
+  c.stop = CallStop(options);
+  c.warm = warm_start;
+  return m.MinGamma(c);
 }
 
-DesignResult AnalyzeFixedGain(const Plant& plant, const Eigen::MatrixXd& K, double gamma, double tau_bar_s,
-                              const DesignOptions& options, const DesignResult* warm_start) {
-  const auto t0 = DesignClock::now();
+DesignResult Certify(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K, double gamma,
+                     double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start) {
   CheckCommon(plant, options);
   CheckGain(plant, K);
-  if (!plant.IsPureStability()) CheckGamma(gamma);
-  CheckTau(tau_bar_s);
-  ConditionSpec spec;
-  spec.method = Method::kFixedGain;
-  spec.gamma = plant.IsPureStability() ? 1.0 : gamma;
-  spec.gamma_ref = spec.gamma;
-  spec.tau = tau_bar_s;
-  spec.K_fixed = K;
-  DesignSummary total;
-  return SolveCondition(plant, spec, options, warm_start, t0, &total);
+  const Method& m = FindGivenGainMethod(method);
+  CheckGamma(plant, gamma);
+  MethodCall c;
+  c.plant = &plant;
+  c.gamma = gamma;
+  c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
+  c.gain = &K;
+  c.options = &options;
+  c.stop = CallStop(options);
+  c.warm = warm_start;
+  return m.MaxMargin(c);
 }
 
-DesignResult AnalyzeFixedGainMinGamma(const Plant& plant, const Eigen::MatrixXd& K, double tau_bar_s,
-                                      const DesignOptions& options, const DesignResult* warm_start) {
+DesignResult CertifyMinGamma(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K,
+                             double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start,
+                             double gamma_floor) {
   CheckCommon(plant, options);
   CheckGain(plant, K);
-  CheckTau(tau_bar_s);
-  ConditionSpec spec;
-  spec.method = Method::kFixedGain;
-  spec.tau = tau_bar_s;
-  spec.K_fixed = K;
-  return MinGamma(plant, spec, options, warm_start);
+  const Method& m = FindGivenGainMethod(method);
+  if (plant.IsPureStability())
+    throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
+  if (!(gamma_floor >= 0.0) || !std::isfinite(gamma_floor)) throw std::invalid_argument("gamma_floor must be >= 0");
+  MethodCall c;
+  c.plant = &plant;
+  c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
+  c.gain = &K;
+  c.options = &options;
+  c.stop = CallStop(options);
+  c.warm = warm_start;
+  c.gamma_floor = gamma_floor;
+  return m.MinGamma(c);
 }
 
 }  // namespace tausynth::synth

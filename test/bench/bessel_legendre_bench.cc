@@ -5,7 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include "../synth/quarter_car_plant.h"
-#include "tausynth/synth/bessel_legendre.h"
+#include "methods/bessel_legendre/bessel_legendre_analysis.h"
 #include "tausynth/synth/search.h"
 
 namespace {
@@ -17,7 +17,7 @@ void Certificate(benchmark::State& state, double tau_bar) {
   o.order = 3;
   o.pieces = 1;
   DesignResult r;
-  for (auto _ : state) r = AnalyzeBesselLegendre(p, testing::ControllerI(), 11.0, tau_bar, o);
+  for (auto _ : state) r = Certify(p, "bessel_legendre", testing::ControllerI(), 11.0, tau_bar, o);
   state.counters["certified"] = r.certified;
   state.counters["newton_steps"] = r.summary.newton_steps;
 }
@@ -31,7 +31,7 @@ BENCHMARK(BM_BesselLegendreOrder3OnePiece80ms)->Unit(benchmark::kMillisecond);
 void BM_DesignedMaxTauBarGamma11(benchmark::State& state) {
   const Plant p = testing::QuarterCarPlant();
   SearchOptions so;
-  so.method = Method::kBesselLegendre;
+  so.method = "bessel_legendre";
   Eigen::MatrixXd k2(1, 4);
   k2 << -89220, -1447, -36650, 1491;
   so.design.seed_gains = {testing::ControllerI(), k2};

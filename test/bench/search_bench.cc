@@ -3,29 +3,28 @@
 // number of probes (each a certified solve) and the bracket.
 #include <benchmark/benchmark.h>
 
-#include "config.h"
-#include "search_support.h"
+#include "tausynth/contract/config.h"
+#include "tausynth/contract/search_json.h"
 
 namespace {
 
-using tausynth::cli::Config;
-using tausynth::cli::SearchRequest;
+using tausynth::contract::Config;
+using tausynth::contract::SearchRequest;
 
 const Config& PaperConfig() {
-  static const Config c = tausynth::cli::LoadConfig(std::string(TAUSYNTH_SOURCE_DIR) + "/data/quarter_car.toml");
+  static const Config c = tausynth::contract::LoadConfig(std::string(TAUSYNTH_SOURCE_DIR) + "/data/quarter_car.toml");
   return c;
 }
 
 void MaxTauBar(benchmark::State& state, tausynth::synth::BracketAlgorithm alg, bool fixed_gain) {
   SearchRequest req;
-  req.quiet = true;
   req.validate = false;
   req.gamma = 11.0;
   req.tol_s = 1e-4;
   req.algorithm = alg;
   if (fixed_gain) req.K = *PaperConfig().gain;
   nlohmann::json j;
-  for (auto _ : state) j = tausynth::cli::SearchMaxTauBar(PaperConfig(), req);
+  for (auto _ : state) j = tausynth::contract::SearchMaxTauBar(PaperConfig(), req);
   state.counters["probes"] = j["probe_count"].get<int>();
   state.counters["nlp_solves"] = j["solves"].get<int>();
   state.counters["newton_steps"] = j["newton_steps"].get<double>();
@@ -40,12 +39,11 @@ void BM_FixedGainMaxTauBarBisection(benchmark::State& s) { MaxTauBar(s, tausynth
 
 void BM_Frontier20(benchmark::State& state) {
   SearchRequest req;
-  req.quiet = true;
   req.validate = false;
   req.points = 20;
   req.tau_bar_max_s = 0.044;
   nlohmann::json j;
-  for (auto _ : state) j = tausynth::cli::Frontier(PaperConfig(), req);
+  for (auto _ : state) j = tausynth::contract::Frontier(PaperConfig(), req);
   state.counters["certified_points"] = j["certified_points"].get<int>();
   state.counters["nlp_solves"] = j["solves"].get<int>();
 }

@@ -14,12 +14,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "config.h"
-#include "sweep_plan.h"
+#include "tausynth/contract/config.h"
+#include "tausynth/contract/sweep_plan.h"
 
 namespace {
 
-using tausynth::cli::SweepGrid;
+using tausynth::contract::SweepGrid;
 
 const SweepGrid& Grid() {
   static const SweepGrid grid = [] {
@@ -28,7 +28,7 @@ const SweepGrid& Grid() {
     std::ofstream(path) << "[plant]\ntype = \"quarter_car\"\n[design]\nmethod = \"theorem1\"\n"
                            "[sweep]\ngamma = [9.0, 10.0, 11.0, 13.0, 15.0, 20.0]\n"
                            "tau_bar = [0.002, 0.005, 0.010, 0.015, 0.020, 0.026, 0.030, 0.035]\n";
-    const tausynth::cli::Config config = tausynth::cli::LoadConfig(path);
+    const tausynth::contract::Config config = tausynth::contract::LoadConfig(path);
     std::remove(path.c_str());
     return SweepGrid(config);
   }();
@@ -37,8 +37,8 @@ const SweepGrid& Grid() {
 
 void BM_Sweep(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
-  tausynth::cli::SweepRunOptions run;
-  const nlohmann::json header = tausynth::cli::SweepLineHeader(Grid(), run);
+  tausynth::contract::SweepRunOptions run;
+  const nlohmann::json header = tausynth::contract::SweepLineHeader(Grid(), run);
   std::vector<long> all;
   for (long i = 0; i < Grid().size(); ++i) all.push_back(i);
   long points = 0, certified = 0;
@@ -51,7 +51,7 @@ void BM_Sweep(benchmark::State& state) {
   for (auto _ : state) {
     const double c0 = process_cpu();
     const auto t0 = std::chrono::steady_clock::now();
-    tausynth::cli::SolveSweepPoints(Grid(), all, run, header, jobs, [&](long, const nlohmann::json& line) {
+    tausynth::contract::SolveSweepPoints(Grid(), all, run, header, jobs, [&](long, const nlohmann::json& line) {
       ++points;
       certified += line.value("certified", false);
     });

@@ -14,7 +14,7 @@ namespace {
 using namespace tausynth::synth;
 
 // Times Design(method, γ = 11, τ̄) and reports the last run's solver effort and certificate.
-void TimeDesign(benchmark::State& state, Method method, double tau_bar, const DesignOptions& o) {
+void TimeDesign(benchmark::State& state, const std::string& method, double tau_bar, const DesignOptions& o) {
   const Plant p = testing::QuarterCarPlant();
   DesignSummary s;
   bool certified = false;
@@ -49,23 +49,23 @@ DesignOptions IpoptPath(DesignOptions o) {
   return o;
 }
 
-void BM_BrlQuarterCar(benchmark::State& state) { TimeDesign(state, Method::kBrl, 0.0, BrlOptions()); }
+void BM_BrlQuarterCar(benchmark::State& state) { TimeDesign(state, "brl", 0.0, BrlOptions()); }
 BENCHMARK(BM_BrlQuarterCar)->Unit(benchmark::kMillisecond);
 
 void BM_Theorem1QuarterCar(benchmark::State& state) {
-  TimeDesign(state, Method::kTheorem1, 0.026, Theorem1Options());
+  TimeDesign(state, "theorem1", 0.026, Theorem1Options());
 }
 BENCHMARK(BM_Theorem1QuarterCar)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The BRL with the default starts: from the identity Ipopt stops at a stationary point with L
 // singular (t = 0, not certified); the first seeded random start reaches the barrier's margin.
 void BM_BrlQuarterCarIpopt(benchmark::State& state) {
-  TimeDesign(state, Method::kBrl, 0.0, IpoptPath(DesignOptions()));
+  TimeDesign(state, "brl", 0.0, IpoptPath(DesignOptions()));
 }
 BENCHMARK(BM_BrlQuarterCarIpopt)->Unit(benchmark::kMillisecond);
 
 void BM_Theorem1QuarterCarIpopt(benchmark::State& state) {
-  TimeDesign(state, Method::kTheorem1, 0.026, IpoptPath(Theorem1Options()));
+  TimeDesign(state, "theorem1", 0.026, IpoptPath(Theorem1Options()));
 }
 BENCHMARK(BM_Theorem1QuarterCarIpopt)->Unit(benchmark::kMillisecond)->Iterations(3);
 
@@ -76,7 +76,7 @@ void BM_FixedGainQuarterCar(benchmark::State& state) {
   int newton = 0;
   bool certified = false;
   for (auto _ : state) {
-    const DesignResult r = AnalyzeFixedGain(p, testing::ControllerI(), 11.0, 0.026, o);
+    const DesignResult r = Certify(p, "fixed_gain", testing::ControllerI(), 11.0, 0.026, o);
     newton = r.summary.newton_steps;
     certified = r.certified;
   }
@@ -102,7 +102,7 @@ void BM_Theorem1StateDimension(benchmark::State& state) {
   double wall = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    const DesignResult r = Design(p, Method::kTheorem1, 50.0, 0.01, o);
+    const DesignResult r = Design(p, "theorem1", 50.0, 0.01, o);
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     s = r.summary;
     certified = r.certified;

@@ -7,12 +7,12 @@
 #include <gtest/gtest.h>
 
 #include "../common/test_temp_dir.h"
-#include "config.h"
-#include "errors.h"
-#include "gain_source.h"
-#include "sha256.h"
+#include "tausynth/contract/config.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/contract/gain_source.h"
+#include "tausynth/contract/sha256.h"
 
-namespace tausynth::cli {
+namespace tausynth::contract {
 namespace {
 
 // Expect an InputError at `line` whose key is `key`. The config is a file in the test's own
@@ -158,4 +158,4 @@ TEST(Sha256, KnownVectors) {
 }
 
 }  // namespace
-}  // namespace tausynth::cli
+}  // namespace tausynth::contract

@@ -6,14 +6,14 @@
 #include <gtest/gtest.h>
 
 #include "../common/test_temp_dir.h"
-#include "config.h"
-#include "design_support.h"
-#include "errors.h"
+#include "tausynth/contract/config.h"
+#include "tausynth/contract/design_file.h"
+#include "tausynth/contract/errors.h"
 #include "junit.h"
-#include "sweep_io.h"
-#include "sweep_plan.h"
+#include "tausynth/contract/sweep_io.h"
+#include "tausynth/contract/sweep_plan.h"
 
-namespace tausynth::cli {
+namespace tausynth::contract {
 namespace {
 
 using test_support::TestTempDir;
@@ -123,7 +123,9 @@ TEST(AuditSweep, MissingDuplicatedForeign) {
 }
 
 TEST(Junit, EscapesWhatXmlCannotCarry) {
-  EXPECT_EQ(XmlEscape("a&b<c>\"d'\x01\te"), "a&amp;b&lt;c&gt;&quot;d&apos;\te");
+  using cli::JunitCase;
+  using cli::JunitXml;
+  EXPECT_EQ(cli::XmlEscape("a&b<c>\"d'\x01\te"), "a&amp;b&lt;c&gt;&quot;d&apos;\te");
   JunitCase c;
   c.name = "point 0: gamma=4.0 <bad>";
   c.classname = "tausynth.check.x";
@@ -137,4 +139,4 @@ TEST(Junit, EscapesWhatXmlCannotCarry) {
 }
 
 }  // namespace
-}  // namespace tausynth::cli
+}  // namespace tausynth::contract

@@ -125,7 +125,7 @@ TEST_P(Catalogue, KnownAnswer) {
   const DesignOptions o = Options();
   if (pr.kind == Kind::kBrlMinGamma) {
     const double ref = testing::RiccatiOptimalGamma(p);
-    const DesignResult r = DesignMinGamma(p, Method::kBrl, 0.0, o);
+    const DesignResult r = DesignMinGamma(p, "brl", 0.0, o);
     EXPECT_EQ(r.summary.backend, backend);
     double limit = 1.01;
     bool may_fail = false;
@@ -149,7 +149,7 @@ TEST_P(Catalogue, KnownAnswer) {
       EXPECT_LT(r.summary.solver_min_gamma, ref * 1.01);
     }
     // Below the optimum nothing may be certified.
-    const DesignResult below = Design(p, Method::kBrl, 0.97 * ref, 0.0, o);
+    const DesignResult below = Design(p, "brl", 0.97 * ref, 0.0, o);
     EXPECT_FALSE(below.certified);
     EXPECT_LE(below.margin.raw, 0.0);
     return;
@@ -160,13 +160,16 @@ TEST_P(Catalogue, KnownAnswer) {
     // The quarter car starts from the published gain, as `tausynth design` does: without it the
     // NLP diverges from the BRL and random starts (measured: DIVERGING_ITERATES).
     if (pr.plant < 0) ot.seed_gains.push_back(testing::ControllerI());
-    r = Design(p, Method::kTheorem1, pr.gamma, pr.tau_bar_s, ot);
+    r = Design(p, "theorem1", pr.gamma, pr.tau_bar_s, ot);
   } else {
-    r = AnalyzeFixedGain(p, testing::ControllerI(), pr.gamma, pr.tau_bar_s, o);
+    r = Certify(p, "fixed_gain", testing::ControllerI(), pr.gamma, pr.tau_bar_s, o);
   }
-  EXPECT_EQ(r.summary.backend,
-            backend == Backend::kIpopt ? Backend::kIpopt
-                                       : (pr.kind == Kind::kTheorem1 ? Backend::kAlternation : Backend::kBarrier));
+  // The factory's choice: the chosen backend does the work; with the barrier a bilinear condition
+  // (Theorem 1 with K free) runs as the alternation of its convex halves.
+  EXPECT_EQ(r.summary.backend, backend);
+  EXPECT_EQ(r.summary.solver, backend == Backend::kIpopt                                 ? "ipopt"
+                              : pr.kind == Kind::kTheorem1 ? "alternation"
+                                                           : "barrier");
   // The paper's point certifies, except the fixed-gain LMI through the NLP, a known limit: Ipopt
   // stops at an acceptable point where (7) and (27) fail the certificate (measured), while the
   // barrier finds the LMI's optimum.

@@ -6,11 +6,18 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "tausynth/synth/barrier_backend.h"
-#include "tausynth/synth/ipopt_backend.h"
+#include "backends/barrier_backend.h"
+#include "backends/ipopt_backend.h"
 
 namespace tausynth::synth {
 namespace {
+
+// A request that holds the flagged variables at their start values.
+SolveRequest FixedVariables(const std::vector<bool>* fixed) {
+  SolveRequest r;
+  r.fixed = fixed;
+  return r;
+}
 
 // max t s.t. AᵀP + PA ≺ −t I, −P ≺ −t I, tr P ≤ n (n = rows of A): P's variable in *lmi.
 MatrixVariable LyapunovMarginProblem(const Eigen::MatrixXd& A, LmiProblem* lmi) {
@@ -98,7 +105,7 @@ TEST(BarrierBackend, MinModeFindsTheEigenvalue) {
   // An infeasible start is a status, not a throw.
   x0[x.offset] = 0.0;
   const BackendSummary bad = BarrierBackend().Solve(lmi, x0, &sol);
-  EXPECT_EQ(bad.termination, NlpTermination::kLocallyInfeasible);
+  EXPECT_EQ(bad.termination, SolveTermination::kLocallyInfeasible);
   EXPECT_EQ(sol[x.offset], 0.0);
 }
 
@@ -196,7 +203,7 @@ TEST(BarrierBackend, InvalidOptionsAndNonAffineBlocksThrow) {
   // Fixing the non-affine variable makes the block affine (a constant): no throw.
   std::vector<bool> fixed(lmi.variables().size(), false);
   fixed[p.offset] = true;
-  const BackendSummary s = BarrierBackend().SolveWith(lmi, x0, &sol, nullptr, &fixed);
+  const BackendSummary s = BarrierBackend().Solve(lmi, x0, &sol, FixedVariables(&fixed));
   EXPECT_TRUE(s.IsUsable()) << s.BriefReport();
   EXPECT_NEAR(lmi.Margin(sol), 1.0, 1e-6);  // −P = −c² = −1 at c = 1
   EXPECT_EQ(sol[p.offset], 1.0);
@@ -221,14 +228,14 @@ TEST(BarrierBackend, FixedVariablesMakeABilinearBlockAffine) {
   EXPECT_THROW(BarrierBackend().Solve(lmi, x0, &sol), std::invalid_argument);  // bilinear
   std::vector<bool> fix_y(lmi.variables().size(), false);
   fix_y[y.offset] = true;
-  const BackendSummary s = BarrierBackend().SolveWith(lmi, x0, &sol, nullptr, &fix_y);
+  const BackendSummary s = BarrierBackend().Solve(lmi, x0, &sol, FixedVariables(&fix_y));
   ASSERT_TRUE(s.IsUsable()) << s.BriefReport();
   EXPECT_NEAR(sol[x.offset], 1.0 / 3.0, 1e-6);
   EXPECT_NEAR(lmi.Margin(sol), 1.0 / 3.0, 1e-6);
   EXPECT_EQ(sol[y.offset], 2.0);
   std::vector<bool> fix_t(lmi.variables().size(), false);
   fix_t[lmi.margin_variable().offset] = true;
-  EXPECT_THROW(BarrierBackend().SolveWith(lmi, x0, &sol, nullptr, &fix_t), std::invalid_argument);
+  EXPECT_THROW(BarrierBackend().Solve(lmi, x0, &sol, FixedVariables(&fix_t)), std::invalid_argument);
 }
 
 }  // namespace

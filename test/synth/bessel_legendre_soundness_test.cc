@@ -10,10 +10,11 @@
 #include <string>
 
 #include "tausynth/sim/delay_margin.h"
-#include "tausynth/synth/bessel_legendre.h"
+#include "methods/bessel_legendre/bessel_legendre_analysis.h"
+#include "tausynth/synth/true_norm.h"
 #include "tausynth/synth/bessel_legendre_certificate.h"
 #include "tausynth/synth/search.h"
-#include "tausynth/synth/true_norm_design.h"
+#include "methods/true_norm/true_norm_search.h"
 
 namespace tausynth::synth {
 namespace {
@@ -99,16 +100,16 @@ TEST(BesselLegendreSoundness, RandomPlantCampaignHasNoFalseCertificate) {
     // A stabilising gain: the BRL design at twice the delay-free optimum.
     DesignOptions o;
     o.random_starts = 0;
-    const DesignResult brl_min = DesignMinGamma(p, Method::kBrl, 0.0, o);
+    const DesignResult brl_min = DesignMinGamma(p, "brl", 0.0, o);
     if (!brl_min.certified) continue;
-    const DesignResult brl = Design(p, Method::kBrl, 2.0 * brl_min.gamma, 0.0, o);
+    const DesignResult brl = Design(p, "brl", 2.0 * brl_min.gamma, 0.0, o);
     if (!brl.certified) continue;
     ++plants;
     const MatrixXd K = brl.K;
     const TrueNormFigures at0 = EvaluateTrueNorm(p, K, 0.0, 0.0, 2);
     const double gamma = 1.3 * at0.max_norm;
     SearchOptions so;
-    so.method = Method::kBesselLegendre;
+    so.method = "bessel_legendre";
     so.fixed_gain = K;
     so.design.order = 2;
     so.design.max_pieces = 3;

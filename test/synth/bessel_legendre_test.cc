@@ -6,15 +6,16 @@
 #include <cmath>
 #include <random>
 
-#include "../../synth/src/bessel_legendre_condition.h"
+#include "methods/bessel_legendre/bessel_legendre_condition.h"
 #include "plant_families.h"
 #include "quarter_car_plant.h"
 #include "tausynth/sim/delay_margin.h"
 #include "tausynth/sim/hinf_norm.h"
-#include "tausynth/synth/bessel_legendre.h"
+#include "methods/bessel_legendre/bessel_legendre_analysis.h"
+#include "tausynth/synth/true_norm.h"
 #include "tausynth/synth/bessel_legendre_certificate.h"
 #include "tausynth/synth/search.h"
-#include "tausynth/synth/true_norm_design.h"
+#include "methods/true_norm/true_norm_search.h"
 
 namespace tausynth::synth {
 namespace {
@@ -42,7 +43,7 @@ constexpr double kStateDelayMargin = 6.17258;
 
 SearchSummary MaxTau(const Plant& p, const MatrixXd& K, double gamma, int order, int pieces, double tol = 1e-4) {
   SearchOptions o;
-  o.method = Method::kBesselLegendre;
+  o.method = "bessel_legendre";
   o.fixed_gain = K;
   o.design.order = order;
   o.design.pieces = pieces;
@@ -80,8 +81,8 @@ TEST(BesselLegendre, StateDelayNothingAtOrBeyondTheExactMargin) {
   for (int N = 0; N <= 4; ++N) {
     o.order = N;
     o.pieces = 8;
-    EXPECT_FALSE(AnalyzeBesselLegendre(p, StateDelayAd(), 1.0, kStateDelayMargin, o).certified) << N;
-    EXPECT_FALSE(AnalyzeBesselLegendre(p, StateDelayAd(), 1.0, 1.01 * kStateDelayMargin, o).certified) << N;
+    EXPECT_FALSE(Certify(p, "bessel_legendre", StateDelayAd(), 1.0, kStateDelayMargin, o).certified) << N;
+    EXPECT_FALSE(Certify(p, "bessel_legendre", StateDelayAd(), 1.0, 1.01 * kStateDelayMargin, o).certified) << N;
   }
 }
 
@@ -153,11 +154,11 @@ TEST(BesselLegendre, IpoptCrossCheck) {
     DesignOptions o;
     o.order = c.order;
     o.pieces = 1;
-    const DesignResult a = AnalyzeBesselLegendre(c.p, c.K, c.gamma, c.tau, o);
+    const DesignResult a = Certify(c.p, "bessel_legendre", c.K, c.gamma, c.tau, o);
     DesignOptions oi = o;
     oi.backend = Backend::kIpopt;
     oi.ipopt.ipopt.max_iterations = 1000;  // the slack-factor NLP from the default start
-    const DesignResult b = AnalyzeBesselLegendre(c.p, c.K, c.gamma, c.tau, oi);
+    const DesignResult b = Certify(c.p, "bessel_legendre", c.K, c.gamma, c.tau, oi);
     EXPECT_TRUE(a.certified) << a.summary.message;
     EXPECT_TRUE(b.certified) << b.summary.message;
     EXPECT_EQ(b.summary.backend, Backend::kIpopt);
@@ -168,7 +169,7 @@ TEST(BesselLegendre, IpoptCrossCheck) {
   oi.backend = Backend::kIpopt;
   oi.order = 2;
   oi.pieces = 1;
-  EXPECT_FALSE(AnalyzeBesselLegendre(StateDelayPlant(), StateDelayAd(), 1.0, 6.2, oi).certified);
+  EXPECT_FALSE(Certify(StateDelayPlant(), "bessel_legendre", StateDelayAd(), 1.0, 6.2, oi).certified);
 }
 
 // Controller I at γ = 11: the certified τ̄ grows with N (one piece: 71.6, 82.4, 90.0, 91.7 ms),
@@ -202,7 +203,7 @@ TEST(BesselLegendre, QuarterCarCertifiedGammaAboveTheTrueNorm) {
   for (double tau : {0.026, 0.06}) {
     DesignOptions o;
     const double start = EvaluateTrueNorm(p, K, 0.0, tau, 5).max_norm;
-    const DesignResult r = AnalyzeBesselLegendreMinGamma(p, K, tau, o, start, 5e-3);
+    const DesignResult r = AnalyzeBesselLegendreMinGamma(p, K, tau, o, StopToken(), start, 5e-3);
     ASSERT_TRUE(r.certified) << r.summary.message;
     const TrueNormFigures truth = EvaluateTrueNorm(p, K, r.gamma, tau);
     EXPECT_GE(r.gamma, truth.max_norm) << tau;
@@ -225,14 +226,14 @@ TEST(BesselLegendre, ShortIntervalsAndTheSearchCertifyOnAnUnstableRandomPlant) {
   DesignOptions o;
   o.random_starts = 0;
   o.order = 2;
-  const DesignResult opt = DesignMinGamma(p, Method::kBrl, 0.0, o);
+  const DesignResult opt = DesignMinGamma(p, "brl", 0.0, o);
   ASSERT_TRUE(opt.certified);
-  const DesignResult stab = Design(p, Method::kBrl, 2.0 * opt.gamma, 0.0, o);
+  const DesignResult stab = Design(p, "brl", 2.0 * opt.gamma, 0.0, o);
   ASSERT_TRUE(stab.certified);
   const TrueNormFigures at0 = EvaluateTrueNorm(p, stab.K, 0.0, 0.0, 2);
   const double gamma = 1.3 * at0.max_norm;
   for (double tau : {1e-4, 1e-3, 1e-2}) {
-    const DesignResult r = AnalyzeBesselLegendre(p, stab.K, gamma, tau, o);
+    const DesignResult r = Certify(p, "bessel_legendre", stab.K, gamma, tau, o);
     ASSERT_TRUE(r.certified) << "tau " << tau << ": " << r.certificate_message;
     EXPECT_DOUBLE_EQ(r.tau_bar_s, tau);
     EXPECT_TRUE(CheckBesselLegendre(p, stab.K, gamma, r.order, r.breakpoints_s, r.certificate, o.certificate).certified);
@@ -248,7 +249,7 @@ TEST(BesselLegendre, ShortIntervalsAndTheSearchCertifyOnAnUnstableRandomPlant) {
   so.tau_bar_limit_s = 2.0 * at0.delay_margin_s;
   so.tau_tolerance_s = 0.01 * at0.delay_margin_s;
   const SearchSummary t1 = SearchMaxTauBar(p, gamma, so);
-  so.method = Method::kBesselLegendre;
+  so.method = "bessel_legendre";
   const SearchSummary bl = SearchMaxTauBar(p, gamma, so);
   ASSERT_TRUE(t1.has_certified);
   ASSERT_TRUE(bl.has_certified) << bl.BriefReport();

@@ -17,7 +17,7 @@ namespace {
 
 TEST(Brl, QuarterCarAtGamma11IsCertified) {
   const Plant p = testing::QuarterCarPlant();
-  const DesignResult r = Design(p, Method::kBrl, 11.0, 0.0, DesignOptions());
+  const DesignResult r = Design(p, "brl", 11.0, 0.0, DesignOptions());
   ASSERT_TRUE(r.certified) << r.summary.message;
   EXPECT_GT(r.margin.raw, 0.0);
   EXPECT_GT(r.margin.relative, 0.0);
@@ -32,7 +32,7 @@ TEST(Brl, QuarterCarAtGamma11IsCertified) {
 TEST(Brl, QuarterCarMinimalGammaMatchesRiccati) {
   const Plant p = testing::QuarterCarPlant();
   const double ref = testing::RiccatiOptimalGamma(p);
-  const DesignResult r = DesignMinGamma(p, Method::kBrl, 0.0, DesignOptions());
+  const DesignResult r = DesignMinGamma(p, "brl", 0.0, DesignOptions());
   ASSERT_TRUE(r.certified) << r.summary.message;
   EXPECT_GE(r.gamma, ref * (1 - 1e-6));  // no certificate below the optimum
   EXPECT_LT(r.gamma, ref * 1.005) << "riccati " << ref;
@@ -46,8 +46,8 @@ TEST(Brl, IpoptNlpAgreesWithTheBarrierAndRiccati) {
   const Plant p = testing::QuarterCarPlant();
   DesignOptions nlp;
   nlp.backend = Backend::kIpopt;
-  const DesignResult a = Design(p, Method::kBrl, 11.0, 0.0, nlp);
-  const DesignResult b = Design(p, Method::kBrl, 11.0, 0.0, DesignOptions());
+  const DesignResult a = Design(p, "brl", 11.0, 0.0, nlp);
+  const DesignResult b = Design(p, "brl", 11.0, 0.0, DesignOptions());
   ASSERT_TRUE(a.certified) << a.summary.message;
   ASSERT_TRUE(b.certified) << b.summary.message;
   // Each result names the backend that ran it; only the Ipopt one carries Ipopt's details.
@@ -63,7 +63,7 @@ TEST(Brl, IpoptNlpAgreesWithTheBarrierAndRiccati) {
   EXPECT_EQ(b.summary.FullReport().find("Ipopt return"), std::string::npos);
   EXPECT_NEAR(a.margin.relative, b.margin.relative, 0.01 * b.margin.relative);
   const double ref = testing::RiccatiOptimalGamma(p);
-  const DesignResult m = DesignMinGamma(p, Method::kBrl, 0.0, nlp);
+  const DesignResult m = DesignMinGamma(p, "brl", 0.0, nlp);
   ASSERT_TRUE(m.certified) << m.summary.message;
   EXPECT_GE(m.gamma, ref * (1 - 1e-6));
   EXPECT_LT(m.gamma, ref * 1.005) << "riccati " << ref;
@@ -73,12 +73,12 @@ TEST(Brl, GammaBelowTheOptimumIsNotCertified) {
   const Plant p = testing::QuarterCarPlant();
   const double ref = testing::RiccatiOptimalGamma(p);
   DesignResult r;
-  ASSERT_NO_THROW(r = Design(p, Method::kBrl, 0.9 * ref, 0.0, DesignOptions()));
+  ASSERT_NO_THROW(r = Design(p, "brl", 0.9 * ref, 0.0, DesignOptions()));
   EXPECT_FALSE(r.certified);
   // The barrier method solved it to its optimum, which is infeasible: a negative margin and
   // the barrier's own status, no Ipopt status.
   EXPECT_EQ(r.summary.backend, Backend::kBarrier);
-  EXPECT_EQ(r.summary.termination, NlpTermination::kConverged);
+  EXPECT_EQ(r.summary.termination, SolveTermination::kConverged);
   EXPECT_FALSE(r.summary.ipopt.has_value());
   EXPECT_LE(r.margin.raw, 0.0);
 }
@@ -94,9 +94,9 @@ TEST(Brl, UnstabilisablePlantGivesACleanStatus) {
   p.C1 = Eigen::MatrixXd::Identity(2, 2);
   p.D12 = Eigen::MatrixXd::Zero(2, 1);
   DesignResult r;
-  ASSERT_NO_THROW(r = Design(p, Method::kBrl, 10.0, 0.0, DesignOptions()));
+  ASSERT_NO_THROW(r = Design(p, "brl", 10.0, 0.0, DesignOptions()));
   EXPECT_FALSE(r.certified);
-  EXPECT_NE(r.summary.termination, NlpTermination::kNotRun);
+  EXPECT_NE(r.summary.termination, SolveTermination::kNotRun);
   EXPECT_FALSE(r.summary.message.empty());
 }
 
@@ -106,8 +106,8 @@ TEST(Brl, IterationLimitGivesACleanStatus) {
   o.ipopt.ipopt.max_iterations = 2;
   o.random_starts = 0;
   o.backend = Backend::kIpopt;
-  const DesignResult r = Design(p, Method::kBrl, 11.0, 0.0, o);
-  EXPECT_EQ(r.summary.termination, NlpTermination::kIterationLimit);
+  const DesignResult r = Design(p, "brl", 11.0, 0.0, o);
+  EXPECT_EQ(r.summary.termination, SolveTermination::kIterationLimit);
   ASSERT_TRUE(r.summary.ipopt.has_value());
   EXPECT_EQ(r.summary.ipopt->solver_return, IpoptSolverReturn::kMaxiterExceeded);
   EXPECT_LE(r.summary.ipopt_iterations, 2 * r.summary.solves);
@@ -115,8 +115,8 @@ TEST(Brl, IterationLimitGivesACleanStatus) {
   // The same limit on the barrier: its Newton-step cap ends the solve with a status.
   DesignOptions b;
   b.barrier.max_newton_steps = 3;
-  const DesignResult rb = Design(p, Method::kBrl, 11.0, 0.0, b);
-  EXPECT_EQ(rb.summary.termination, NlpTermination::kIterationLimit);
+  const DesignResult rb = Design(p, "brl", 11.0, 0.0, b);
+  EXPECT_EQ(rb.summary.termination, SolveTermination::kIterationLimit);
   EXPECT_EQ(rb.summary.iterations, 3);
 }
 
@@ -133,7 +133,7 @@ TEST(Brl, MinGammaOnCheapControlPlantsIsNotTheFirstPhaseFallback) {
     const Plant& p = fp.plant;
     DesignOptions o;
     o.random_starts = 0;
-    const DesignResult r = DesignMinGamma(p, Method::kBrl, 0.0, o);
+    const DesignResult r = DesignMinGamma(p, "brl", 0.0, o);
     ASSERT_TRUE(r.certified) << fp.name() << ": " << r.certificate_message;
     EXPECT_LT(r.gamma, 9.99) << fp.name();
     const sim::HinfNormResult h = testing::SimHinfNorm(p, r.K, 0.0);
@@ -143,7 +143,7 @@ TEST(Brl, MinGammaOnCheapControlPlantsIsNotTheFirstPhaseFallback) {
   const testing::FamilyPlant fp = testing::DrawPlant(testing::Family::kCheapControl, 1);
   DesignOptions o;
   o.random_starts = 0;
-  const DesignResult r = DesignMinGamma(fp.plant, Method::kBrl, 0.0, o);
+  const DesignResult r = DesignMinGamma(fp.plant, "brl", 0.0, o);
   EXPECT_LE(r.gamma, 1.02 * testing::RiccatiOptimalGamma(fp.plant));
 }
 
@@ -161,7 +161,7 @@ TEST(Brl, NearlyUncontrollablePlantsCertifyInLyapunovCoordinates) {
   o.random_starts = 0;
   DesignOptions state_only = o;
   state_only.certificate.lyapunov_coordinates = false;
-  const DesignResult thin = Design(fp.plant, Method::kBrl, 9000.0, 0.0, state_only);
+  const DesignResult thin = Design(fp.plant, "brl", 9000.0, 0.0, state_only);
   EXPECT_FALSE(thin.certified);
   EXPECT_NE(thin.certificate_message.find("proven negative definite"), std::string::npos) << thin.certificate_message;
   for (const CertificateCheck& c : thin.checks) {
@@ -170,7 +170,7 @@ TEST(Brl, NearlyUncontrollablePlantsCertifyInLyapunovCoordinates) {
     EXPECT_GT(c.max_eig_scaled, -1e-7) << c.name;
     EXPECT_EQ(c.coordinates, "state") << c.name;
   }
-  const DesignResult r = Design(fp.plant, Method::kBrl, 9000.0, 0.0, o);
+  const DesignResult r = Design(fp.plant, "brl", 9000.0, 0.0, o);
   ASSERT_TRUE(r.certified) << r.certificate_message;
   ASSERT_FALSE(r.checks.empty());
   EXPECT_EQ(r.checks[0].name, "BRL");
@@ -189,7 +189,7 @@ TEST(Brl, NearlyUncontrollablePlantsCertifyInLyapunovCoordinates) {
   for (int seed : {0, 2, 5, 10, 28}) {
     const testing::FamilyPlant f = testing::DrawPlant(testing::Family::kNearlyUncontrollable, seed);
     const double ref = testing::RiccatiOptimalGamma(f.plant);
-    const DesignResult m = DesignMinGamma(f.plant, Method::kBrl, 0.0, o);
+    const DesignResult m = DesignMinGamma(f.plant, "brl", 0.0, o);
     ASSERT_TRUE(m.certified) << f.name() << ": " << m.certificate_message;
     const sim::HinfNormResult hm = testing::SimHinfNorm(f.plant, m.K, 0.0);
     EXPECT_TRUE(hm.stable) << f.name();
@@ -201,16 +201,17 @@ TEST(Brl, NearlyUncontrollablePlantsCertifyInLyapunovCoordinates) {
 
 TEST(Brl, InvalidCallsThrow) {
   const Plant p = testing::QuarterCarPlant();
-  EXPECT_THROW(Design(p, Method::kBrl, -1.0, 0.0, DesignOptions()), std::invalid_argument);
-  EXPECT_THROW(Design(p, Method::kFixedGain, 11.0, 0.0, DesignOptions()), std::invalid_argument);
+  EXPECT_THROW(Design(p, "brl", -1.0, 0.0, DesignOptions()), std::invalid_argument);
+  EXPECT_THROW(Design(p, "fixed_gain", 11.0, 0.0, DesignOptions()), std::invalid_argument);  // certifies, designs nothing
+  EXPECT_THROW(Design(p, "no_such_method", 11.0, 0.0, DesignOptions()), std::invalid_argument);
   Plant bad = p;
   bad.B2 = Eigen::MatrixXd::Ones(3, 1);
-  EXPECT_THROW(Design(bad, Method::kBrl, 11.0, 0.0, DesignOptions()), std::invalid_argument);
+  EXPECT_THROW(Design(bad, "brl", 11.0, 0.0, DesignOptions()), std::invalid_argument);
   DesignOptions o;
-  o.cholesky_delta = 0.0;
-  EXPECT_THROW(Design(p, Method::kBrl, 11.0, 0.0, o), std::invalid_argument);
+  o.ipopt.cholesky_delta = 0.0;
+  EXPECT_THROW(Design(p, "brl", 11.0, 0.0, o), std::invalid_argument);
   DesignOptions alt;
-  alt.backend = Backend::kAlternation;  // not a choice: how the barrier solves Theorem 1
+  alt.backend = static_cast<Backend>(99);  // no such backend
   std::string why;
   EXPECT_FALSE(alt.IsValid(&why));
   EXPECT_NE(why.find("options.backend"), std::string::npos) << why;

@@ -24,9 +24,10 @@
 #include "riccati_reference.h"
 #include "sim_norm.h"
 #include "tausynth/sim/hinf_norm.h"
+#include "tausynth/synth/true_norm.h"
 #include "tausynth/synth/design.h"
 #include "tausynth/synth/search.h"
-#include "tausynth/synth/true_norm_design.h"
+#include "methods/true_norm/true_norm_search.h"
 
 namespace tausynth::synth::testing {
 
@@ -84,7 +85,7 @@ inline CampaignCounts RunCampaign(int first, int count, bool verbose) {
       const double opt = RiccatiOptimalGamma(p);
       const bool attainable = Eigen::FullPivLU<Eigen::MatrixXd>(p.D12).rank() == p.m();
       // 1. BRL min-γ.
-      const DesignResult brl = DesignMinGamma(p, Method::kBrl, 0.0, o);
+      const DesignResult brl = DesignMinGamma(p, "brl", 0.0, o);
       if (brl.certified) {
         ++c.brl_certified;
         // Sound: the loop's delay-free norm is at most γ, and with D12 of full column rank γ is
@@ -110,7 +111,7 @@ inline CampaignCounts RunCampaign(int first, int count, bool verbose) {
       const double gamma = opt * (1.5 + 1.5 * U(rng));
       const double tau = (0.02 + 0.18 * U(rng)) / std::max(omega, 0.1);
       ++c.theorem1_tried;
-      const DesignResult t1 = Design(p, Method::kTheorem1, gamma, tau, o);
+      const DesignResult t1 = Design(p, "theorem1", gamma, tau, o);
       if (t1.certified) {
         ++c.theorem1_certified;
         std::string why;
@@ -118,7 +119,7 @@ inline CampaignCounts RunCampaign(int first, int count, bool verbose) {
       }
       line += t1.certified ? " t1 certified" : " t1 not certified";
       // 3. A stabilising gain and its fixed-gain max-τ̄ search.
-      const DesignResult stab = Design(p, Method::kBrl, 2.0 * opt, 0.0, o);
+      const DesignResult stab = Design(p, "brl", 2.0 * opt, 0.0, o);
       if (stab.certified) {
         const TrueNormFigures at0 = EvaluateTrueNorm(p, stab.K, 0.0, 0.0, 2);
         if (std::isfinite(at0.max_norm) && at0.max_norm > 0.0 && at0.delay_margin_s > 0.0) {
@@ -144,7 +145,7 @@ inline CampaignCounts RunCampaign(int first, int count, bool verbose) {
           }
           // 4. The same search by the hierarchy.
           SearchOptions bo = so;
-          bo.method = Method::kBesselLegendre;
+          bo.method = "bessel_legendre";
           bo.design.order = 2;
           ++c.bessel_legendre_tried;
           const SearchSummary b = SearchMaxTauBar(p, g, bo);

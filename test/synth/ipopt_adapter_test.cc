@@ -1,34 +1,34 @@
 #include <gtest/gtest.h>
 
-#include "tausynth/synth/ipopt_adapter.h"
+#include "backends/ipopt_adapter.h"
 
 namespace tausynth::synth {
 namespace {
 
 TEST(IpoptAdapter, EveryIpoptCodeMapsToOneOfOurs) {
-  const std::pair<IpoptSolverReturn, NlpTermination> expected[] = {
-      {IpoptSolverReturn::kSuccess, NlpTermination::kConverged},
-      {IpoptSolverReturn::kMaxiterExceeded, NlpTermination::kIterationLimit},
-      {IpoptSolverReturn::kCputimeExceeded, NlpTermination::kTimeLimit},
-      {IpoptSolverReturn::kStopAtTinyStep, NlpTermination::kNumericalFailure},
-      {IpoptSolverReturn::kStopAtAcceptablePoint, NlpTermination::kAcceptable},
-      {IpoptSolverReturn::kLocalInfeasibility, NlpTermination::kLocallyInfeasible},
-      {IpoptSolverReturn::kUserRequestedStop, NlpTermination::kUserStop},
-      {IpoptSolverReturn::kFeasiblePointFound, NlpTermination::kConverged},
-      {IpoptSolverReturn::kDivergingIterates, NlpTermination::kDiverging},
-      {IpoptSolverReturn::kRestorationFailure, NlpTermination::kNumericalFailure},
-      {IpoptSolverReturn::kErrorInStepComputation, NlpTermination::kNumericalFailure},
-      {IpoptSolverReturn::kInvalidNumberDetected, NlpTermination::kNumericalFailure},
-      {IpoptSolverReturn::kTooFewDegreesOfFreedom, NlpTermination::kInvalidProblem},
-      {IpoptSolverReturn::kInvalidOption, NlpTermination::kInvalidProblem},
-      {IpoptSolverReturn::kOutOfMemory, NlpTermination::kInternalError},
-      {IpoptSolverReturn::kInternalError, NlpTermination::kInternalError},
-      {IpoptSolverReturn::kUnassigned, NlpTermination::kInternalError},
+  const std::pair<IpoptSolverReturn, SolveTermination> expected[] = {
+      {IpoptSolverReturn::kSuccess, SolveTermination::kConverged},
+      {IpoptSolverReturn::kMaxiterExceeded, SolveTermination::kIterationLimit},
+      {IpoptSolverReturn::kCputimeExceeded, SolveTermination::kTimeLimit},
+      {IpoptSolverReturn::kStopAtTinyStep, SolveTermination::kNumericalFailure},
+      {IpoptSolverReturn::kStopAtAcceptablePoint, SolveTermination::kAcceptable},
+      {IpoptSolverReturn::kLocalInfeasibility, SolveTermination::kLocallyInfeasible},
+      {IpoptSolverReturn::kUserRequestedStop, SolveTermination::kUserStop},
+      {IpoptSolverReturn::kFeasiblePointFound, SolveTermination::kConverged},
+      {IpoptSolverReturn::kDivergingIterates, SolveTermination::kDiverging},
+      {IpoptSolverReturn::kRestorationFailure, SolveTermination::kNumericalFailure},
+      {IpoptSolverReturn::kErrorInStepComputation, SolveTermination::kNumericalFailure},
+      {IpoptSolverReturn::kInvalidNumberDetected, SolveTermination::kNumericalFailure},
+      {IpoptSolverReturn::kTooFewDegreesOfFreedom, SolveTermination::kInvalidProblem},
+      {IpoptSolverReturn::kInvalidOption, SolveTermination::kInvalidProblem},
+      {IpoptSolverReturn::kOutOfMemory, SolveTermination::kInternalError},
+      {IpoptSolverReturn::kInternalError, SolveTermination::kInternalError},
+      {IpoptSolverReturn::kUnassigned, SolveTermination::kInternalError},
   };
   for (const auto& [r, t] : expected) {
     EXPECT_EQ(TerminationFromIpopt(r), t) << ToString(r);
     EXPECT_EQ(IpoptSolverReturnFromString(ToString(r)), r);
-    EXPECT_EQ(NlpTerminationFromString(ToString(t)), t);
+    EXPECT_EQ(SolveTerminationFromString(ToString(t)), t);
   }
   EXPECT_THROW(IpoptSolverReturnFromString("x"), std::invalid_argument);
 }
@@ -57,7 +57,7 @@ TEST(IpoptAdapter, IterationLimitIsAStatus) {
   o.max_iterations = 0;
   Eigen::VectorXd x;
   const NlpSummary s = SolveWithIpopt(SmallNlp(), Eigen::Vector2d(3, 3), o, &x);
-  EXPECT_EQ(s.termination, NlpTermination::kIterationLimit);
+  EXPECT_EQ(s.termination, SolveTermination::kIterationLimit);
   EXPECT_FALSE(s.IsUsable());
 }
 

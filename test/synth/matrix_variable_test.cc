@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tausynth/synth/matrix_variable.h"
+#include "modelling/matrix_variable.h"
 
 namespace tausynth::synth {
 namespace {

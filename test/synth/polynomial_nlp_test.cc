@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "tausynth/synth/ipopt_backend.h"
-#include "tausynth/synth/lmi_problem.h"
-#include "tausynth/synth/polynomial_nlp.h"
+#include "backends/ipopt_backend.h"
+#include "modelling/lmi_problem.h"
+#include "backends/polynomial_nlp.h"
 
 namespace tausynth::synth {
 namespace {

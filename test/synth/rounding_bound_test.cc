@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../../synth/src/bounded_matrix.h"
+#include "certificate/bounded_matrix.h"
 #include "tausynth/synth/certificate.h"
 
 namespace {

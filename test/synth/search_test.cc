@@ -52,7 +52,7 @@ TEST(Search, FixedGainMaxTauBarBracketsBelowTheExactMargin) {
   o.on_probe = [&](const SearchProbe&) { ++calls; };
   const SearchSummary s = SearchMaxTauBar(ScalarUnstable(), 1.0, o);
   EXPECT_EQ(s.termination, BracketTermination::kConverged) << s.FullReport();
-  EXPECT_EQ(s.condition, Method::kFixedGain);
+  EXPECT_EQ(s.condition, "fixed_gain");
   ExpectConsistentLog(s);
   EXPECT_EQ(calls, s.probe_count());
   // Sound (never at or beyond the exact margin) and not far below it: Theorem 1 with K fixed
@@ -84,9 +84,9 @@ TEST(Search, FrontierIsMonotoneAndStartsAtTheBrl) {
   const FrontierSummary f = Frontier(testing::QuarterCarPlant(), {0.0, 0.01, 0.02}, o);
   ASSERT_EQ(f.points.size(), 3u);
   EXPECT_EQ(f.certified_points, 3);
-  EXPECT_EQ(f.points[0].design.method, Method::kBrl);
+  EXPECT_EQ(f.points[0].design.method, "brl");
   for (size_t i = 1; i < f.points.size(); ++i) {
-    EXPECT_EQ(f.points[i].design.method, Method::kTheorem1);
+    EXPECT_EQ(f.points[i].design.method, "theorem1");
     // A larger τ̄ never certifies a smaller γ than the delay-free optimum; the frontier rises.
     EXPECT_GT(f.points[i].design.gamma, f.points[0].design.gamma);
     EXPECT_GE(f.points[i].design.gamma, f.points[i - 1].design.gamma * (1 - 1e-3));
@@ -121,7 +121,7 @@ TEST(Search, MaxTauBarOnIntegratorChainsDoesNotStopAtOneFailedProbe) {
   for (int i = 0; i < 8; ++i) {
     const testing::FamilyPlant fp = testing::DrawPlant(testing::Family::kIntegratorChain, i);
     DesignOptions d;
-    const DesignResult at30 = DesignMinGamma(fp.plant, Method::kTheorem1, 0.03, d);
+    const DesignResult at30 = DesignMinGamma(fp.plant, "theorem1", 0.03, d);
     if (!at30.certified) continue;
     const double gamma = 1.05 * at30.gamma;
     SearchOptions o;

@@ -218,7 +218,7 @@ TEST(Theorem1, QuarterCarGamma11Tau26msIsCertified) {
   const Plant p = testing::QuarterCarPlant();
   DesignOptions o;
   o.seed_gains.push_back(testing::ControllerI());  // the paper's gain as one start
-  const DesignResult r = Design(p, Method::kTheorem1, 11.0, 0.026, o);
+  const DesignResult r = Design(p, "theorem1", 11.0, 0.026, o);
   ASSERT_TRUE(r.certified) << r.summary.message;
   EXPECT_GT(r.margin.raw, 0.0);
   EXPECT_GT(r.margin.relative, 0.0);
@@ -236,13 +236,13 @@ TEST(Theorem1, QuarterCarGamma11Tau26msByTheIpoptNlp) {
   o.seed_gains.push_back(testing::ControllerI());
   DesignOptions nlp = o;
   nlp.backend = Backend::kIpopt;
-  const DesignResult a = Design(p, Method::kTheorem1, 11.0, 0.026, nlp);
+  const DesignResult a = Design(p, "theorem1", 11.0, 0.026, nlp);
   ASSERT_TRUE(a.certified) << a.summary.message;
   EXPECT_GT(a.summary.ipopt_iterations, 0);
   EXPECT_EQ(a.summary.backend, Backend::kIpopt);
   ExpectIndependentlyCertified(p, a);
   ExpectRejectedWhenPerturbed(p, a, 1.5, 0.8);
-  const DesignResult b = Design(p, Method::kTheorem1, 11.0, 0.026, o);
+  const DesignResult b = Design(p, "theorem1", 11.0, 0.026, o);
   ASSERT_TRUE(b.certified) << b.summary.message;
   EXPECT_GT(a.margin.relative, 0.5 * b.margin.relative);
   EXPECT_LT(a.margin.relative, 2.0 * b.margin.relative);
@@ -255,9 +255,9 @@ TEST(Theorem1, QuarterCarGamma11Tau44msIsCertifiedFromThe26msDesign) {
   DesignOptions o;
   o.random_starts = 0;
   o.seed_gains.push_back(testing::ControllerI());
-  const DesignResult r26 = Design(p, Method::kTheorem1, 11.0, 0.026, o);
+  const DesignResult r26 = Design(p, "theorem1", 11.0, 0.026, o);
   ASSERT_TRUE(r26.certified) << r26.summary.message;
-  const DesignResult r = Design(p, Method::kTheorem1, 11.0, 0.044, o, &r26);
+  const DesignResult r = Design(p, "theorem1", 11.0, 0.044, o, &r26);
   ASSERT_TRUE(r.certified) << r.summary.message;
   EXPECT_DOUBLE_EQ(r.tau_bar_s, 0.044);
   EXPECT_GT(r.margin.raw, 0.0);
@@ -271,9 +271,9 @@ TEST(Theorem1, QuarterCarMinGammaAtTau26msIsAtMost8p7) {
   DesignOptions o;
   o.random_starts = 0;
   o.seed_gains.push_back(testing::ControllerI());
-  const DesignResult r26 = Design(p, Method::kTheorem1, 11.0, 0.026, o);
+  const DesignResult r26 = Design(p, "theorem1", 11.0, 0.026, o);
   ASSERT_TRUE(r26.certified) << r26.summary.message;
-  const DesignResult g = DesignMinGamma(p, Method::kTheorem1, 0.026, o, &r26);
+  const DesignResult g = DesignMinGamma(p, "theorem1", 0.026, o, &r26);
   ASSERT_TRUE(g.certified) << g.summary.message;
   EXPECT_LE(g.gamma, 8.7);
   EXPECT_GT(g.gamma, 5.0);  // above the delay-free BRL optimum (≈ 5.16): Theorem 1 is a bound
@@ -283,7 +283,7 @@ TEST(Theorem1, QuarterCarMinGammaAtTau26msIsAtMost8p7) {
 
 TEST(FixedGain, ControllerIIsCertifiedAtGamma11Tau20ms) {
   const Plant p = testing::QuarterCarPlant();
-  const DesignResult r = AnalyzeFixedGain(p, testing::ControllerI(), 11.0, 0.020, DesignOptions());
+  const DesignResult r = Certify(p, "fixed_gain", testing::ControllerI(), 11.0, 0.020, DesignOptions());
   ASSERT_TRUE(r.certified) << r.summary.message;
   EXPECT_EQ(r.K, testing::ControllerI());
   ExpectIndependentlyCertified(p, r);
@@ -293,7 +293,7 @@ TEST(FixedGain, ControllerIIsCertifiedAtGamma11Tau20ms) {
 // The published gain, at the published design point (the convex barrier solve; no stall).
 TEST(FixedGain, ControllerIIsCertifiedAtGamma11Tau26ms) {
   const Plant p = testing::QuarterCarPlant();
-  const DesignResult r = AnalyzeFixedGain(p, testing::ControllerI(), 11.0, 0.026, DesignOptions());
+  const DesignResult r = Certify(p, "fixed_gain", testing::ControllerI(), 11.0, 0.026, DesignOptions());
   ASSERT_TRUE(r.certified) << r.summary.message;
   ExpectIndependentlyCertified(p, r);
   ExpectRejectedWhenPerturbed(p, r, 1.5, 0.8);
@@ -306,14 +306,14 @@ TEST(FixedGain, ControllerIMarginIsPositiveAndDecreasingInTau) {
   const Plant p = testing::QuarterCarPlant();
   double previous = std::numeric_limits<double>::infinity();
   for (double tau : {0.005, 0.010, 0.015, 0.020, 0.026}) {
-    const DesignResult r = AnalyzeFixedGain(p, testing::ControllerI(), 11.0, tau, DesignOptions());
+    const DesignResult r = Certify(p, "fixed_gain", testing::ControllerI(), 11.0, tau, DesignOptions());
     ASSERT_TRUE(r.certified) << tau << ": " << r.summary.message;
     EXPECT_GT(r.margin.raw, 0.0);
     EXPECT_LE(r.margin.raw, previous * (1.0 + 1e-6)) << tau;
     ExpectIndependentlyCertified(p, r);
     previous = r.margin.raw;
   }
-  const DesignResult g = AnalyzeFixedGainMinGamma(p, testing::ControllerI(), 0.026, DesignOptions());
+  const DesignResult g = CertifyMinGamma(p, "fixed_gain", testing::ControllerI(), 0.026, DesignOptions());
   ASSERT_TRUE(g.certified) << g.summary.message;
   EXPECT_LT(g.gamma, 11.0);
   ExpectIndependentlyCertified(p, g);
@@ -332,7 +332,7 @@ TEST(FixedGain, StateDelaySystemPureStability) {
   p.B2 = Eigen::MatrixXd::Identity(2, 2);
   Eigen::MatrixXd Ad(2, 2);
   Ad << -1.0, 0.0, -1.0, -1.0;
-  const DesignResult r = AnalyzeFixedGain(p, Ad, 1.0, 0.5, DesignOptions());
+  const DesignResult r = Certify(p, "fixed_gain", Ad, 1.0, 0.5, DesignOptions());
   ASSERT_TRUE(r.certified) << r.summary.message;
   EXPECT_GT(r.margin.raw, 0.0);
   // No false certificate: the second route agrees, and rejects the same matrices at twice the
@@ -343,8 +343,8 @@ TEST(FixedGain, StateDelaySystemPureStability) {
 
   // The margin is positive just below the bound and not positive just above it (0.1 % either
   // side: the margin falls by about 2.8e-4 per second of h near the bound).
-  const DesignResult below = AnalyzeFixedGain(p, Ad, 1.0, kBound * (1 - 1e-3), DesignOptions());
-  const DesignResult above = AnalyzeFixedGain(p, Ad, 1.0, kBound * (1 + 1e-3), DesignOptions());
+  const DesignResult below = Certify(p, "fixed_gain", Ad, 1.0, kBound * (1 - 1e-3), DesignOptions());
+  const DesignResult above = Certify(p, "fixed_gain", Ad, 1.0, kBound * (1 + 1e-3), DesignOptions());
   std::printf("Moon et al. bound: margin %.4g at %.5f s, %.4g at %.5f s\n", below.margin.raw,
               below.tau_bar_s, above.margin.raw, above.tau_bar_s);
   ASSERT_TRUE(below.certified) << below.summary.message;
@@ -376,7 +376,7 @@ TEST(FixedGain, DestabilisingGainIsNotCertified) {
   o.random_starts = 0;
   o.ipopt.ipopt.max_iterations = 100;
   DesignResult r;
-  ASSERT_NO_THROW(r = AnalyzeFixedGain(p, K, 11.0, 0.026, o));
+  ASSERT_NO_THROW(r = Certify(p, "fixed_gain", K, 11.0, 0.026, o));
   EXPECT_FALSE(r.certified);
   // A + B2 K is unstable, so (27) ≺ 0 with P ≻ 0 has no solution: the best margin is negative,
   // some check failed, and the second route rejects the returned matrices too.
@@ -392,11 +392,12 @@ TEST(FixedGain, DestabilisingGainIsNotCertified) {
 
 TEST(Theorem1, InvalidCallsThrow) {
   const Plant p = testing::QuarterCarPlant();
-  EXPECT_THROW(Design(p, Method::kTheorem1, 11.0, 0.0, DesignOptions()), std::invalid_argument);
-  EXPECT_THROW(AnalyzeFixedGain(p, Eigen::MatrixXd::Ones(2, 4), 11.0, 0.02, DesignOptions()),
+  EXPECT_THROW(Design(p, "theorem1", 11.0, 0.0, DesignOptions()), std::invalid_argument);
+  EXPECT_THROW(Certify(p, "fixed_gain", Eigen::MatrixXd::Ones(2, 4), 11.0, 0.02, DesignOptions()),
                std::invalid_argument);
-  EXPECT_EQ(MethodFromString(ToString(Method::kFixedGain)), Method::kFixedGain);
-  EXPECT_THROW(MethodFromString("lqr"), std::invalid_argument);
+  EXPECT_EQ(GetMethodInfo("fixed_gain").name, "fixed_gain");
+  EXPECT_THROW(GetMethodInfo("lqr"), std::invalid_argument);
+  EXPECT_THROW(Design(p, "lqr", 11.0, 0.02, DesignOptions()), std::invalid_argument);
 }
 
 }  // namespace
@@ -408,8 +409,8 @@ TEST(Theorem1, MinGammaAtSmallTauBarIsCertifiedAndNeverWorseThanAtTenTimesIt) {
   // stays above the delay-free optimum 5.1602 (Riccati bisection, brl_test.cc).
   const Plant p = testing::QuarterCarPlant();
   const DesignOptions o;
-  const DesignResult r4 = DesignMinGamma(p, Method::kTheorem1, 1e-4, o);
-  const DesignResult r5 = DesignMinGamma(p, Method::kTheorem1, 1e-5, o);
+  const DesignResult r4 = DesignMinGamma(p, "theorem1", 1e-4, o);
+  const DesignResult r5 = DesignMinGamma(p, "theorem1", 1e-5, o);
   ASSERT_TRUE(r4.certified) << r4.certificate_message;
   ASSERT_TRUE(r5.certified) << r5.certificate_message;
   EXPECT_DOUBLE_EQ(r5.tau_bar_s, 1e-5);

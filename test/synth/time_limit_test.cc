@@ -22,9 +22,9 @@ TEST(TimeLimit, DesignEndsWithTheStatusAndTheBestPointSoFar) {
   DesignOptions o;
   o.time_limit_s = 1.0;
   const auto t0 = std::chrono::steady_clock::now();
-  const DesignResult r = Design(LargePlant(), Method::kTheorem1, 50.0, 0.01, o);
+  const DesignResult r = Design(LargePlant(), "theorem1", 50.0, 0.01, o);
   const double wall = Seconds(t0);
-  EXPECT_EQ(r.summary.termination, NlpTermination::kTimeLimit) << r.summary.FullReport();
+  EXPECT_EQ(r.summary.termination, SolveTermination::kTimeLimit) << r.summary.FullReport();
   EXPECT_NE(r.summary.message.find("time limit"), std::string::npos) << r.summary.message;
   // Stopped near the limit (one Newton step of a 16-state problem is well under a second here);
   // the bound is loose on purpose: this checks that the limit is honoured, not a speed.
@@ -39,8 +39,8 @@ TEST(TimeLimit, MinGammaAndSearchEndWithTheStatus) {
   DesignOptions o;
   o.time_limit_s = 1.0;
   auto t0 = std::chrono::steady_clock::now();
-  const DesignResult r = DesignMinGamma(LargePlant(), Method::kTheorem1, 0.01, o);
-  EXPECT_EQ(r.summary.termination, NlpTermination::kTimeLimit) << r.summary.FullReport();
+  const DesignResult r = DesignMinGamma(LargePlant(), "theorem1", 0.01, o);
+  EXPECT_EQ(r.summary.termination, SolveTermination::kTimeLimit) << r.summary.FullReport();
   EXPECT_LT(Seconds(t0), 15.0);
   SearchOptions so;
   so.time_limit_s = 1.5;

@@ -8,9 +8,10 @@
 #include "sim_norm.h"
 #include "tausynth/sim/closed_loop_response.h"
 #include "tausynth/sim/hinf_norm.h"
+#include "tausynth/synth/true_norm.h"
 #include "tausynth/synth/bessel_legendre_certificate.h"
 #include "tausynth/synth/search.h"
-#include "tausynth/synth/true_norm_design.h"
+#include "methods/true_norm/true_norm_search.h"
 
 namespace tausynth::synth {
 namespace {
@@ -63,7 +64,7 @@ TEST(TrueNorm, PeakGradientMatchesFiniteDifferences) {
 // norm (Theorem 1: 8.57; the paper: 11; the delay-free optimum 5.160).
 TEST(TrueNorm, QuarterCarMinGammaAt26ms) {
   const Plant p = testing::QuarterCarPlant();
-  const DesignResult r = DesignTrueNormMinGamma(p, 0.026, QuarterCarOptions());
+  const DesignResult r = DesignMinGamma(p, "bessel_legendre", 0.026, QuarterCarOptions());
   ASSERT_TRUE(r.certified) << r.summary.message;
   ASSERT_TRUE(r.true_norm.has_value());
   EXPECT_LE(r.gamma, 5.6);
@@ -79,7 +80,7 @@ TEST(TrueNorm, QuarterCarMaxTauBarAtGamma11) {
   const Plant p = testing::QuarterCarPlant();
   SearchOptions so;
   so.design = QuarterCarOptions();
-  so.method = Method::kBesselLegendre;
+  so.method = "bessel_legendre";
   const SearchSummary s = SearchMaxTauBar(p, 11.0, so);
   ASSERT_TRUE(s.has_certified) << s.message;
   ASSERT_TRUE(s.design && s.design->certified);
@@ -99,7 +100,7 @@ TEST(TrueNorm, QuarterCarFrontierCertifiesEveryPoint) {
   const Plant p = testing::QuarterCarPlant();
   SearchOptions so;
   so.design = QuarterCarOptions();
-  so.method = Method::kBesselLegendre;
+  so.method = "bessel_legendre";
   const FrontierSummary f = Frontier(p, {0.0, 0.0088237, 0.0176474, 0.0264711}, so);
   ASSERT_EQ(f.points.size(), 4u);
   EXPECT_EQ(f.certified_points, 4);

@@ -29,6 +29,9 @@ namespace tausynth::synth {
 struct BracketProbe {
   bool certified = false;  ///< independent certificate passed at this value
   double margin = -1.0;    ///< continuous margin, > 0 where the solver found a feasible point
+  /// The probe was cut short by a stop (a deadline, a cancellation): if not certified, it says
+  /// nothing about the value, and the search ends with kTimeLimit without using it.
+  bool interrupted = false;
 };
 
 using BracketOracle = std::function<BracketProbe(double value)>;
@@ -41,7 +44,8 @@ enum class BracketTermination {
   kNoCertifiedPoint,  ///< not even the good end of the initial range was certified
   kAllCertified,      ///< certified up to the range limit: the bracket is open
   kSolveLimit,        ///< max_solves reached before the tolerance
-  kTimeLimit,         ///< time_limit_s reached before the tolerance (the bracket so far is kept)
+  kTimeLimit,         ///< time_limit_s reached (or a probe was interrupted) before the tolerance (the bracket so far is kept)
+  kCancelled,         ///< stopped on request before the tolerance (the bracket so far is kept)
 };
 const char* ToString(BracketTermination t);
 const char* ToString(BracketAlgorithm a);

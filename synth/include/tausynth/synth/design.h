@@ -1,33 +1,30 @@
 #pragma once
 /// \file design.h
-/// The public design API of synth: delay-dependent H∞ state feedback by Theorem 1 of the paper
-/// (Eqs. 7, 8 ⇔ 27, 19), the delay-free bounded real lemma (the paper's Controller II), and the
-/// analysis of a fixed gain by Theorem 1 (Eqs. 27, 19 with K fixed, an LMI).
+/// The public design API of synth: delay-dependent H∞ state feedback for an actuator delay
+/// τ ∈ [0, τ̄] by one of the registered methods (MethodNames(): "theorem1", the paper's Theorem 1,
+/// Eqs. 7, 8 ⇔ 27, 19; "brl", the delay-free bounded real lemma, the paper's Controller II;
+/// "bessel_legendre", a gain found on the true delayed-loop norm and certified by the
+/// Bessel–Legendre hierarchy), and the certificate of a given gain ("fixed_gain", Theorem 1 with
+/// K fixed, an LMI; or "bessel_legendre").
 ///
-/// Each call models its condition as an LmiProblem in balanced coordinates (plant_scaling.h),
-/// solves it from several starts with the backend that DesignOptions::backend selects
-/// (lmi_backend.h), maps the result back to the original coordinates and certifies it
-/// independently (certificate.h). `certified` is the certificate's verdict, never a solver's.
+/// Each call models its condition in balanced coordinates (the plant's states and inputs scaled
+/// by powers of two), solves it from several starts with the backend of DesignOptions::backend,
+/// maps the result back to the original coordinates and certifies it independently
+/// (certificate.h). `certified` is the certificate's verdict, never a solver's.
 ///
-///  - Backend::kBarrier (default): the convex conditions (fixed gain, BRL) by the log-barrier
-///    Newton method, to their global optimum; Theorem 1 with K free, bilinear in ({K}, {P, Z}),
-///    by the alternation of its two convex halves (alternation_backend.h).
-///  - Backend::kIpopt: every condition as the slack-factor NLP over Cholesky factors.
+/// Two modes:
+///  - max margin at fixed γ (Design, Certify): maximise the margin t;
+///  - min γ at fixed τ̄ (DesignMinGamma, CertifyMinGamma): the smallest certified γ, to
+///    min_gamma_tolerance.
 ///
-/// Two modes for each condition:
-///  - max margin at fixed γ (Design, AnalyzeFixedGain): maximise the margin t;
-///  - min γ at fixed τ̄ (DesignMinGamma, AnalyzeFixedGainMinGamma): minimise γ² with t ≥ t_min,
-///    then find the smallest certified γ above the one reached, to min_gamma_tolerance, by
-///    max-margin solves (upward steps, then bisection), each certified independently.
-///
-/// Scaling. The problems are solved in balanced coordinates; the block row of the disturbance
-/// is congruence-scaled by 1/γ_ref and the ẋ block of (27) by 1/√τ̄, so that its diagonal blocks
-/// read −I, −Z. Every returned matrix is in the original coordinates.
+/// Limits. DesignOptions::time_limit_s and DesignOptions::stop (stop_token.h) end a call within
+/// one backend iteration; the result is then the best point so far, termination kTimeLimit
+/// (or kUserStop), never kConverged. DesignOptions::progress receives one "solve" event per
+/// backend solve (as many as summary.solves counts) and events of the long stages.
 ///
 /// Pure stability (B1 = 0 and C1 = D12 = 0, e.g. ẋ = A x + A_d x(t − h) as B2 = I, K = A_d): the
 /// disturbance and output blocks are dropped and the inequalities are homogeneous, so the
-/// Lyapunov variables are normalised (trace P + trace Z + trace Q ≤ 3n, trace L ≤ n for the
-/// BRL). γ is then ignored.
+/// Lyapunov variables are normalised (trace bounds). γ is then ignored.
 
 #include <cstdint>
 #include <functional>
@@ -38,29 +35,44 @@
 
 #include <Eigen/Dense>
 
-#include "tausynth/synth/alternation_backend.h"
-#include "tausynth/synth/barrier_backend.h"
+#include "tausynth/synth/backend_options.h"
 #include "tausynth/synth/certificate.h"
-#include "tausynth/synth/ipopt_backend.h"
-#include "tausynth/synth/lyapunov.h"
 #include "tausynth/synth/plant.h"
 #include "tausynth/synth/solver_types.h"
+#include "tausynth/synth/stop_token.h"
 
 namespace tausynth::synth {
 
-/// Which condition.
-enum class Method {
-  kTheorem1,   ///< "theorem1": Eqs. (7), (8) ⇔ (27), (19), K free
-  kBrl,        ///< "brl": state-feedback bounded real lemma, delay ignored
-  kFixedGain,  ///< "fixed_gain": (27), (19) with K given (an LMI)
-  /// "bessel_legendre": the Bessel–Legendre hierarchy of order N for a fixed gain, piecewise over
-  /// [0, τ̄] (bessel_legendre_certificate.h); with K free, K is first found on the true
-  /// delayed-loop norm (true_norm_design.h) and then certified by the hierarchy.
-  kBesselLegendre,
+/// What a method is and what it may claim (the registry's entry; design.cc, MethodNames()).
+struct MethodInfo {
+  std::string name;     ///< "theorem1", "brl", "fixed_gain", "bessel_legendre"
+  std::string summary;  ///< one line, for help texts
+  /// Design() and DesignMinGamma() find the gain (false: the method only certifies a given one).
+  bool designs_gain = false;
+  /// The method that certifies a given gain for this one (Certify with this name): itself, or
+  /// "fixed_gain" for "theorem1"; empty when there is none ("brl").
+  std::string given_gain_method;
+  /// A design claims τ̄ > 0 (false: τ̄ = 0 only, the delay-free "brl").
+  bool delay_dependent = true;
+  /// The condition is convex in its variables (with the gain fixed where it is given): one
+  /// optimum, so the searches spend no multi-start rounds.
+  bool convex = false;
+  /// The method takes DesignOptions::order and pieces (the Bessel–Legendre hierarchy).
+  bool has_order_and_pieces = false;
+  /// The frontier's point at τ̄ = 0 for a design by this method: the delay-free optimum of this
+  /// registered method ("brl"; NOTES.md item 10: Theorem 1 at τ̄ → 0 is not the BRL).
+  std::string delay_free_method;
+  /// The names of the certificate's matrices ("piece<i>.P" for each piece i).
+  std::vector<std::string> matrices;
+  /// The backend capabilities the method's problems need: "convex LMI", or "bilinear" (Theorem 1
+  /// with K free: the alternation, or Ipopt's NLP).
+  std::string needs;
 };
-std::string ToString(Method m);
-/// Throws std::invalid_argument for an unknown name.
-Method MethodFromString(const std::string& s);
+
+/// The registered methods, in the registry's order.
+std::vector<std::string> MethodNames();
+/// The entry of a method; throws std::invalid_argument naming the known methods for an unknown one.
+const MethodInfo& GetMethodInfo(const std::string& name);
 
 struct DesignResult;
 /// Options of the bessel_legendre design's gain search on the true delayed-loop norm
@@ -96,22 +108,20 @@ struct TrueNormOptions {
 
 /// Options of every entry point.
 struct DesignOptions {
-  /// Which backend solves the conditions: kBarrier (convex conditions by the barrier method,
-  /// Theorem 1 with K free by its alternation) or kIpopt (the slack-factor NLP). kAlternation is
-  /// not a choice: it is how kBarrier solves the bilinear Theorem 1.
+  /// The backend the user chose: kBarrier (the default: the LMIs by the log-barrier method, a
+  /// bilinear condition by alternating its convex halves) or kIpopt (the slack-factor NLP over
+  /// Cholesky factors). A factory builds each problem's solver from it (backend_options.h).
   Backend backend = Backend::kBarrier;
-  /// The barrier method of the convex conditions (fixed gain, BRL).
+  /// The barrier method of the convex conditions (fixed gain, BRL, Bessel–Legendre pieces).
   BarrierOptions barrier;
-  /// The alternation of Theorem 1 with K free (its own barrier options for each half-step).
+  /// The alternation of a bilinear condition (Theorem 1 with K free; its own barrier options for
+  /// each half-step).
   AlternationOptions alternation;
-  /// The Ipopt backend (backend = kIpopt). Its slack_diagonal_lower applies to Theorem 1 and the
-  /// fixed gain; the BRL always leaves the slack diagonals free (measured: ~10× fewer
-  /// iterations, ipopt_backend.h).
+  /// The Ipopt backend (backend = kIpopt): its settings, the slack-factor diagonals and the
+  /// Cholesky factors' lower bound (in balanced coordinates).
   IpoptBackendOptions ipopt;
   /// The independent check.
   CertificateOptions certificate;
-  /// Lower bound on diag of every Cholesky factor (kIpopt), in balanced coordinates. > 0.
-  double cholesky_delta = 1e-7;
   /// Balance states and inputs before solving (strongly recommended; false for tests).
   bool balance = true;
   /// Min-γ mode: the margin floor t ≥ t_min (the block-scaled LMI, where the output block is −I).
@@ -139,9 +149,14 @@ struct DesignOptions {
   /// the call then ends with termination kTimeLimit and the best point so far, certified or not);
   /// 0 = none. ≥ 0.
   double time_limit_s = 0.0;
+  /// Cancellation (and a deadline of its own) for the call; time_limit_s narrows it.
+  StopToken stop;
   /// Called after every start's solve with its label and result (progress of long designs). May
   /// be empty.
   std::function<void(const std::string& start, const DesignResult& result)> on_start;
+  /// Progress events (stop_token.h): one "solve" event per backend solve, and the events of the
+  /// long stages. May be empty.
+  ProgressSink progress;
   /// Bessel–Legendre: the order N ≥ 0 of the hierarchy (0 = Jensen, 1 = Wirtinger-based). Each
   /// order adds n rows and (N+1)n(n+1)/2-ish variables; N = 3 certifies within 0.5 % of the true
   /// limit on the quarter car at ~10 ms a piece.
@@ -167,9 +182,11 @@ struct Margin {
 
 /// What one entry point did, whichever backend ran.
 struct DesignSummary {
-  NlpTermination termination = NlpTermination::kNotRun;  ///< of the returned solve
+  SolveTermination termination = SolveTermination::kNotRun;  ///< of the returned solve
   std::string message;
-  Backend backend = Backend::kBarrier;  ///< that ran the returned solve
+  Backend backend = Backend::kBarrier;  ///< the backend of the returned solve
+  /// The solver of the returned solve: "barrier", "ipopt" or "alternation" (solver_types.h).
+  std::string solver = "barrier";
   /// Iterations of the returned solve, of its backend's kind (Newton steps or Ipopt iterations).
   int iterations = 0;
   int solves = 0;            ///< backend solves over the call (starts, BRL seed, phases)
@@ -197,7 +214,7 @@ struct DesignSummary {
 };
 
 /// What a gain truly achieves on the delayed loop, from sim's exact delay margin and H∞ norm
-/// (true_norm_design.h). The design search of the bessel_legendre method steers by it; the
+/// (true_norm.h). The design search of the bessel_legendre method steers by it; the
 /// certificate never uses it. The ratios are the conservatism of the certificate.
 struct TrueNormFigures {
   double gamma = std::numeric_limits<double>::quiet_NaN();      ///< γ of the result
@@ -218,7 +235,7 @@ struct TrueNormFigures {
 struct DesignResult {
   DesignSummary summary;
   bool certified = false;  ///< the independent check passed (certificate.h)
-  Method method = Method::kTheorem1;
+  std::string method = "theorem1";  ///< the registered method (MethodNames())
   double gamma = std::numeric_limits<double>::quiet_NaN();      ///< the γ certified (or tried)
   double tau_bar_s = std::numeric_limits<double>::quiet_NaN();  ///< s; 0 for the BRL
   Eigen::MatrixXd K;  ///< m×n gain, u = K x
@@ -238,30 +255,32 @@ struct DesignResult {
   std::optional<TrueNormFigures> true_norm;
 };
 
-/// Designs K by Theorem 1 (method = kTheorem1, tau_bar_s > 0) or the BRL (kBrl, tau_bar_s
-/// ignored) at the given γ > 0, maximising the margin; kBesselLegendre is DesignTrueNorm
-/// (true_norm_design.h: K on the true norm, certified by the hierarchy). warm_start (may be null) is a previous
-/// result (of any method) whose K and matrices start the first solve: pass the last result of a
-/// τ̄ or γ continuation. Throws std::invalid_argument for an invalid plant, options, γ, τ̄ or
-/// method = kFixedGain.
-DesignResult Design(const Plant& plant, Method method, double gamma, double tau_bar_s,
+/// Designs K by `method` (a registered method that designs gains: "theorem1" with τ̄ > 0,
+/// "brl" with τ̄ = 0, "bessel_legendre" with τ̄ > 0) at γ > 0, maximising the margin. warm_start
+/// (may be null) is a previous result (of any method) whose K and matrices start the first
+/// solve: pass the last result of a τ̄ or γ continuation. Throws std::invalid_argument for an
+/// unknown method or one that does not design gains, an invalid plant, options, γ or τ̄.
+DesignResult Design(const Plant& plant, const std::string& method, double gamma, double tau_bar_s,
                     const DesignOptions& options, const DesignResult* warm_start = nullptr);
 
-/// Minimal γ by Theorem 1 (tau_bar_s > 0) or the BRL: minimise γ² with margin ≥ min_gamma_margin.
-/// kBesselLegendre is DesignTrueNormMinGamma (true_norm_design.h).
-/// result.gamma is the γ found (certified or not: see result.certified).
-DesignResult DesignMinGamma(const Plant& plant, Method method, double tau_bar_s,
+/// The smallest certified γ at τ̄ by `method` (as Design). result.gamma is the γ found
+/// (certified or not: see result.certified).
+DesignResult DesignMinGamma(const Plant& plant, const std::string& method, double tau_bar_s,
                             const DesignOptions& options, const DesignResult* warm_start = nullptr);
 
-/// Which (τ̄, γ) does Theorem 1 certify for the given gain K (m×n)? Eqs. (27), (19) with K fixed.
-/// Max margin at the given γ (ignored for a pure-stability plant).
-DesignResult AnalyzeFixedGain(const Plant& plant, const Eigen::MatrixXd& K, double gamma,
-                              double tau_bar_s, const DesignOptions& options,
-                              const DesignResult* warm_start = nullptr);
+/// Which (τ̄, γ) does `method` certify for the given gain K (m×n)? "theorem1" or "fixed_gain":
+/// Theorem 1's (27), (19) with K fixed (an LMI); "bessel_legendre": the hierarchy of order
+/// options.order over options.pieces pieces. Max margin at γ (ignored for a pure-stability
+/// plant), τ̄ > 0. Throws std::invalid_argument as Design, and for a method without a
+/// certificate for a given gain ("brl").
+DesignResult Certify(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K, double gamma,
+                     double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start = nullptr);
 
-/// Minimal γ certified by Theorem 1 for the fixed gain K at tau_bar_s.
-DesignResult AnalyzeFixedGainMinGamma(const Plant& plant, const Eigen::MatrixXd& K,
-                                      double tau_bar_s, const DesignOptions& options,
-                                      const DesignResult* warm_start = nullptr);
+/// The smallest γ `method` certifies for the gain K at τ̄ > 0. gamma_floor (≥ 0): a γ known
+/// not to be certifiable, e.g. K's true worst-case norm on [0, τ̄], the lower end of the
+/// search; 0 = none.
+DesignResult CertifyMinGamma(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K,
+                             double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start = nullptr,
+                             double gamma_floor = 0.0);
 
 }  // namespace tausynth::synth

@@ -1,10 +1,12 @@
 #pragma once
 /// \file search.h
-/// The outer searches over certified designs: the largest τ̄ that Theorem 1 certifies at fixed γ,
-/// the smallest γ at fixed τ̄, and the frontier γ_min(τ̄). Each probe is a full design (or, with a
-/// fixed gain, an analysis) followed by the independent certificate; NLopt drives the bracket
-/// (bracket_search.h). They return typed summaries; turning them into JSON or text is the
-/// caller's business.
+/// The outer searches over certified designs, for any registered method (design.h,
+/// MethodNames()): the largest τ̄ certified at fixed γ, the smallest γ at fixed τ̄, and the
+/// frontier γ_min(τ̄). One search engine runs them all: each probe is a design (or, with a fixed
+/// gain, a certificate of that gain) followed by the independent certificate; NLopt drives the
+/// bracket (bracket_search.h); a method supplies how it certifies a probe (the Bessel–Legendre
+/// hierarchy extends its cover of pieces). They return typed summaries; turning them into JSON or
+/// text is the caller's business.
 ///
 /// How the searches spend solves (SearchAlgorithm kNlopt): once a certified design exists, each
 /// probe is warm-started from the nearest certified design alone (a continuation in τ̄ or γ); the
@@ -52,12 +54,12 @@ struct SearchProbe {
 struct SearchOptions {
   /// Options of every probe's design (its multi-start is the "full" probe's).
   DesignOptions design;
-  /// The condition: kTheorem1 (the paper's, default) or kBesselLegendre (the hierarchy of order
+  /// The method: "theorem1" (the paper's, default) or "bessel_legendre" (the hierarchy of order
   /// design.order over design.pieces pieces; with K free, the gain is found on the true norm
-  /// first, true_norm_design.h, and each result carries its true-norm figures).
-  Method method = Method::kTheorem1;
-  /// Set: analyse this gain (m×n) with K fixed (Theorem 1's (27), (19), or the hierarchy)
-  /// instead of designing K.
+  /// first, true_norm.h, and each result carries its true-norm figures).
+  std::string method = "theorem1";
+  /// Set: certify this gain (m×n) instead of designing K, by the method's certificate for a
+  /// given gain (MethodInfo::given_gain_method: Theorem 1's (27), (19), or the hierarchy).
   std::optional<Eigen::MatrixXd> fixed_gain;
   BracketAlgorithm algorithm = BracketAlgorithm::kNlopt;
   /// τ̄ search: stop when the bracket is this narrow, s. > 0.
@@ -72,10 +74,15 @@ struct SearchOptions {
   double gamma_relative_tolerance = 1e-3;
   /// kNlopt: full multi-start probes at the far end of a converged bracket (0 = none). ≥ 0.
   int improvement_rounds = 3;
-  /// Wall-clock limit of the whole search in s: checked between probes, and each probe's design
-  /// gets what is left (DesignOptions::time_limit_s). The search then ends with termination
-  /// time_limit and the bracket so far (best certified point included); 0 = none. ≥ 0.
+  /// Wall-clock limit of the whole search in s, checked in every backend iteration: each probe
+  /// gets what is left, and a probe the limit cuts short is not counted as "not certified". The
+  /// search then ends with termination time_limit and the bracket so far (best certified point
+  /// included), never converged; 0 = none. ≥ 0. (design.time_limit_s must be 0: the search's
+  /// limit is the one limit.)
   double time_limit_s = 0.0;
+  /// Cancellation (and a deadline of its own) for the whole search; the search then ends with
+  /// termination cancelled (or time_limit) and the bracket so far.
+  StopToken stop;
   /// Called after every probe (progress, logs). May be empty.
   std::function<void(const SearchProbe&)> on_probe;
 
@@ -86,8 +93,9 @@ struct SearchOptions {
 /// What a max-τ̄ or min-γ search did.
 struct SearchSummary {
   SearchQuantity quantity = SearchQuantity::kTauBar;
-  /// kTheorem1, kFixedGain (Theorem 1 with a fixed gain) or kBesselLegendre.
-  Method condition = Method::kTheorem1;
+  /// The method that certified the probes: "theorem1", "fixed_gain" (Theorem 1 with a fixed
+  /// gain) or "bessel_legendre".
+  std::string condition = "theorem1";
   BracketAlgorithm algorithm = BracketAlgorithm::kNlopt;
   BracketTermination termination = BracketTermination::kNotRun;
   std::string message;
@@ -120,7 +128,9 @@ struct SearchSummary {
 /// std::invalid_argument for an invalid plant, options or γ.
 SearchSummary SearchMaxTauBar(const Plant& plant, double gamma, const SearchOptions& options);
 
-/// The smallest γ certified at τ̄ (> 0 s). Throws std::invalid_argument as above, and for a plant
+/// The smallest γ certified at τ̄ (≥ 0 s; τ̄ = 0 is the frontier's own point: the delay-free
+/// optimum of the method's delay-free counterpart, or a given gain's certificate at 1 µs, one
+/// convex solve and one probe "delay_free"). Throws std::invalid_argument as above, and for a plant
 /// without an H∞ channel.
 SearchSummary SearchMinGamma(const Plant& plant, double tau_bar_s, const SearchOptions& options);
 
@@ -132,12 +142,12 @@ struct FrontierPoint {
 
 /// γ_min(τ̄) over a list of τ̄.
 struct FrontierSummary {
-  Method condition = Method::kTheorem1;
+  std::string condition = "theorem1";  ///< the method of the points (search options' method, or its given-gain method)
   std::vector<FrontierPoint> points;
   int certified_points = 0;
   int solves = 0;
   double wall_s = 0.0;
-  bool time_limit = false;  ///< stopped by SearchOptions::time_limit_s before the last point
+  bool time_limit = false;  ///< stopped by SearchOptions::time_limit_s (or its stop) before the last point
   std::string BriefReport() const;
 };
 

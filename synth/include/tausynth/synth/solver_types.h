@@ -1,8 +1,8 @@
 #pragma once
 /// \file solver_types.h
-/// The backend-neutral vocabulary of every LMI solve: how a solve ended (NlpTermination), which
-/// backend ran (Backend) and what it reports (BackendSummary, with a typed details struct for
-/// Ipopt). Nothing here includes a solver's own headers.
+/// The backend-neutral vocabulary of every LMI solve: how a solve ended (SolveTermination), which
+/// backend the user chose (Backend), and what a solve reports (BackendSummary, with a typed
+/// details struct for Ipopt). Nothing here includes a solver's own headers.
 
 #include <limits>
 #include <optional>
@@ -11,7 +11,7 @@
 namespace tausynth::synth {
 
 /// How a solve ended, whichever backend ran it.
-enum class NlpTermination {
+enum class SolveTermination {
   kNotRun,             ///< not solved yet
   kConverged,          ///< optimal to the requested tolerance
   kAcceptable,         ///< stopped at Ipopt's "acceptable" tolerance
@@ -26,15 +26,17 @@ enum class NlpTermination {
   kInternalError,      ///< out of memory, Ipopt internal error, unknown code
 };
 /// "not_run", "converged", … (snake_case of the enumerator).
-std::string ToString(NlpTermination t);
+std::string ToString(SolveTermination t);
 /// Throws std::invalid_argument for an unknown name.
-NlpTermination NlpTerminationFromString(const std::string& s);
+SolveTermination SolveTerminationFromString(const std::string& s);
 
-/// The LMI backends (lmi_backend.h), one file each.
+/// The backends a user can choose (DesignOptions::backend). A factory builds the solver of each
+/// problem from this choice and what the problem needs: a convex problem goes to the chosen
+/// backend; a bilinear one (Theorem 1 with K free) to the chosen backend's own NLP if it takes
+/// one (Ipopt), else to the alternation of its convex halves, each solved by the chosen backend.
 enum class Backend {
-  kBarrier,      ///< "barrier": dense log-barrier Newton method, convex problems (barrier_backend.h)
-  kIpopt,        ///< "ipopt": the slack-factor NLP over Cholesky factors in Ipopt (ipopt_backend.h)
-  kAlternation,  ///< "alternation": bilinear problems by alternating convex halves (alternation_backend.h)
+  kBarrier,  ///< "barrier": dense log-barrier Newton method on the LMIs (the default)
+  kIpopt,    ///< "ipopt": the slack-factor NLP over Cholesky factors, solved by Ipopt
 };
 std::string ToString(Backend b);
 /// Throws std::invalid_argument for an unknown name.
@@ -77,8 +79,11 @@ struct IpoptDetails {
 
 /// What one backend solve did (LmiBackend::Solve).
 struct BackendSummary {
-  Backend backend = Backend::kBarrier;                   ///< which backend ran
-  NlpTermination termination = NlpTermination::kNotRun;  ///< how it ended
+  Backend backend = Backend::kBarrier;                   ///< the backend that did the work
+  /// The solver that ran, for reports and files: "barrier", "ipopt", or "alternation" (a
+  /// bilinear problem by alternating convex solves of `backend`).
+  std::string solver = "barrier";
+  SolveTermination termination = SolveTermination::kNotRun;  ///< how it ended
   std::string message;
   /// Iterations of the backend's own kind: Newton steps (barrier; alternation: over all of its
   /// convex solves) or Ipopt iterations.

@@ -1,0 +1,72 @@
+#pragma once
+/// \file design_file.h
+/// The bridge between the config and synth, and the JSON form of a design (the contract fields:
+/// certified, method, gamma, tau_bar_s, K, margin {raw, relative}, certificate {matrices},
+/// validation {delay_margin_s, max_hinf_norm, stable_on_grid}): writing a design and reading one
+/// back for its re-verification.
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tausynth/contract/config.h"
+#include "tausynth/contract/validation.h"
+#include "tausynth/synth/design.h"
+#include "tausynth/synth/stored_design.h"
+
+namespace CLI {
+class App;
+}
+
+namespace tausynth::contract {
+
+/// The generalised plant of Eq. (4) from the config: A, B1, B2, and z = C1 x + D12 u(t − τ).
+synth::Plant ToSynthPlant(const PlantConfig& plant);
+
+/// The solver settings of design, search and sweep (the command line's solver flags, Python's
+/// keyword arguments). Every field is used as given (checked by MakeDesignOptions).
+struct SolverSettings {
+  int max_iterations = 300;
+  int random_starts = 2;
+  uint64_t seed = 1;
+  bool brl_seed = true;
+  bool paper_seeds = true;  ///< quarter car: also start from the published gains
+  int print_level = 0;
+  /// "barrier" (default): convex subproblems by the dense log-barrier Newton method, Theorem 1 by
+  /// alternating them; "ipopt": the NLP over Cholesky and slack factors, solved by Ipopt.
+  std::string solver = "barrier";
+  /// --time-limit in s (0 = none): of the design; search: of the whole search; sweep: of each point.
+  double time_limit_s = 0.0;
+  /// bessel_legendre: the order N and the number of pieces (0 = automatic); −1 = [design] order /
+  /// pieces of the config.
+  int order = -1;
+  int pieces = -1;
+};
+/// The synth options of the settings and the config (seed gains: the published ones for the
+/// quarter car, and [gain] K). Throws UsageError naming the flag for an invalid value.
+synth::DesignOptions MakeDesignOptions(const Config& config, const SolverSettings& settings);
+
+/// The plant a design was made for, as a design file embeds it (DESIGN.md: a design file is
+/// self-contained): {"type", "A", "B1", "B2", "C1", "D12"} (the matrices synth worked on, original
+/// coordinates), and for a quarter car also "quarter_car" {ms, mu, ks, cs, kt, ct} and "weights"
+/// {alpha, beta}.
+nlohmann::json PlantToJson(const PlantConfig& plant);
+/// The plant back from PlantToJson's object, with the outputs validation needs (the physical
+/// outputs from the quarter-car parameters, or those of a matrix plant). `where` names the file
+/// (and line) in errors; throws InputError for a malformed object.
+PlantConfig PlantFromJson(const nlohmann::json& j, const std::string& where);
+/// Largest |a - b| / max(1, |a|) over A, B1, B2, C1, D12 of two plants (infinity if the sizes
+/// differ): how far a design file's plant is from a config's.
+double PlantDistance(const synth::Plant& a, const synth::Plant& b);
+
+/// The design's JSON object (no envelope). Validation is added by the caller
+/// (validation_policy.h).
+nlohmann::json DesignToJson(const synth::DesignResult& r);
+
+/// The fields of a design's JSON object that its certificate is rebuilt from, on `plant` (the
+/// plant the file embeds, or the config's). `where` names the file (and line). Throws InputError
+/// naming the key for a missing or malformed field.
+synth::StoredDesign StoredDesignFromJson(const nlohmann::json& d, const PlantConfig& plant, const std::string& where);
+
+}  // namespace tausynth::contract

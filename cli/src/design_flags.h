@@ -1,0 +1,34 @@
+#pragma once
+// The solver flags shared by design, search and sweep, and the one-line texts of designs.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "command_support.h"
+#include "flag_checks.h"
+#include "tausynth/contract/design_file.h"
+#include "contract_names.h"
+
+namespace CLI {
+class App;
+}
+
+namespace tausynth::cli {
+
+/// The solver settings that were given, checked against their ranges and against `method`
+/// (--order and --pieces need bessel_legendre, --ipopt-print-level needs --solver ipopt):
+/// UsageError naming the flag.
+void CheckSolverFlags(const SolverSettings& flags, const GivenFlags& given, const std::string& method);
+/// The solver flags shared by design, search and sweep (--max-iter, --random-starts, --seed,
+/// --no-paper-seeds, --ipopt-print-level, --solver, --time-limit, --order, --pieces).
+void AddSolverFlags(CLI::App* sub, SolverSettings* flags, bool* no_paper_seeds);
+
+void PrintCertifySummary(const nlohmann::json& j);
+/// One-line text summary of a design for the terminal.
+std::string DesignBrief(const nlohmann::json& design);
+/// "certificate margin M (solver margin raw R, relative Q)": M is certificate_margin.scaled, the
+/// margin `check` recomputes and --min-margin gates on.
+std::string MarginText(const nlohmann::json& design);
+
+}  // namespace tausynth::cli

@@ -1,0 +1,58 @@
+// The text of a search's result (search_print.h).
+
+#include "search_print.h"
+
+#include <cstdio>
+#include <string>
+
+#include "command_support.h"
+#include "design_flags.h"
+
+namespace tausynth::cli {
+
+void PrintSearch(const nlohmann::json& j) {
+  const std::string q = j["quantity"].get<std::string>();
+  if (q == "frontier") {
+    std::printf("gamma_min(tau_bar) (%s): %d of %zu points certified, %d solves, %.2f s\n",
+                j["condition"].get<std::string>().c_str(), j["certified_points"].get<int>(), j["points"].size(),
+                j["solves"].get<int>(), j["wall_s"].get<double>());
+    std::printf("%12s %12s %10s %14s %14s\n", "tau_bar", "gamma_min", "certified", "delay margin", "true norm");
+    auto num = [](const nlohmann::json& v) {
+      if (!v.is_number()) return std::string("-");
+      char b[32];
+      std::snprintf(b, sizeof b, "%.6g", v.get<double>());
+      return std::string(b);
+    };
+    for (const auto& p : j["points"]) {
+      const auto& c = p["conservatism"];
+      std::printf("%12s %12s %10s %14s %14s\n", Ms(p["tau_bar_s"].get<double>(), 2).c_str(), num(p["gamma_min"]).c_str(),
+                  p["certified"].get<bool>() ? "yes" : "no",
+                  c.is_null() || c["delay_margin_s"].is_null() ? "-" : Ms(c["delay_margin_s"].get<double>(), 1).c_str(),
+                  c.is_null() ? "-" : num(c["max_true_hinf_norm"]).c_str());
+    }
+    return;
+  }
+  const bool tau = q == "tau_bar";
+  auto show = [&](const nlohmann::json& v) {
+    if (v.is_null()) return std::string("none");
+    return tau ? Ms(v.get<double>(), 3) : std::to_string(v.get<double>());
+  };
+  std::printf("%s (%s, %s): best certified %s, not found beyond %s; %s, %d probes, %d NLP solves, %.2f s\n",
+              tau ? "largest tau_bar" : "smallest gamma", j["condition"].get<std::string>().c_str(),
+              j["algorithm"].get<std::string>().c_str(), show(j["best_certified"]).c_str(),
+              show(j["not_found_beyond"]).c_str(), j["termination"].get<std::string>().c_str(),
+              j["probe_count"].get<int>(), j["solves"].get<int>(), j["wall_s"].get<double>());
+  if (j["termination"] != "converged" && j["message"].is_string())
+    std::printf("note: %s\n", j["message"].get<std::string>().c_str());
+  if (!j["design"].is_null()) std::printf("design: %s\n", DesignBrief(j["design"]).c_str());
+  if (!j["conservatism"].is_null()) {
+    const auto& c = j["conservatism"];
+    std::printf("conservatism: tau_bar / delay margin = %s, gamma / true norm = %s", c["tau_bar_over_delay_margin"].dump().c_str(),
+                c["gamma_over_true_norm"].dump().c_str());
+    if (c.contains("tau_bar_over_true_limit"))
+      std::printf(", tau_bar / (delay where the true norm reaches gamma) = %s", c["tau_bar_over_true_limit"].dump().c_str());
+    std::printf("\n");
+  }
+}
+
+}  // namespace tausynth::cli

@@ -1,0 +1,92 @@
+// The frontier γ_min(τ̄) (search.h): one min-γ point per τ̄, each continued from the last
+// certified one, by the method's FrontierPoint (method.h); τ̄ = 0 is the delay-free optimum of
+// the method's delay-free counterpart (the BRL; NOTES.md item 10: Theorem 1 at τ̄ → 0 differs),
+// or, for a given gain, its certificate at a tiny τ̄ (every certificate for a given gain needs
+// τ̄ > 0).
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "methods/lmi_driver.h"
+#include "methods/method.h"
+#include "tausynth/synth/search.h"
+
+namespace tausynth::synth {
+
+std::string FrontierSummary::BriefReport() const {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "frontier (%s): %d of %zu points certified, %d solves, %.2f s", condition.c_str(),
+                certified_points, points.size(), solves, wall_s);
+  return buf;
+}
+
+FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars_s, const SearchOptions& o,
+                         const std::function<void(int, int)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ThrowIfInvalid(plant);
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  if (plant.IsPureStability())
+    throw std::invalid_argument("frontier: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
+  if (tau_bars_s.empty()) throw std::invalid_argument("frontier: no tau_bar given");
+  for (size_t i = 0; i < tau_bars_s.size(); ++i) {
+    const double t = tau_bars_s[i];
+    if (!(t >= 0.0) || !std::isfinite(t)) throw std::invalid_argument("frontier: every tau_bar must be >= 0 and finite");
+    for (size_t j = 0; j < i; ++j)
+      if (tau_bars_s[j] == t)
+        throw std::invalid_argument("frontier: tau_bar " + std::to_string(t) + " s is given twice (an empty range?)");
+  }
+  const std::optional<Eigen::MatrixXd>& K = o.fixed_gain;
+  if (K && (K->rows() != plant.m() || K->cols() != plant.n()))
+    throw std::invalid_argument("options.fixed_gain must be m x n");
+  const Method& m = K ? FindGivenGainMethod(o.method) : FindMethod(o.method);
+  const Method* delay_free = nullptr;
+  if (!K) {
+    if (m.info().delay_free_method.empty())
+      throw std::invalid_argument("frontier: method " + m.info().name + " has no delay-free counterpart");
+    delay_free = &FindMethod(m.info().delay_free_method);
+  }
+  const StopToken stop = o.stop.WithTimeLimit(o.time_limit_s);
+  DesignOptions d = o.design;
+  d.stop = stop;
+  FrontierSummary out;
+  out.condition = m.info().name;
+  std::shared_ptr<DesignResult> prev;
+  for (size_t i = 0; i < tau_bars_s.size(); ++i) {
+    if (stop.StopRequested()) {
+      out.time_limit = true;
+      break;
+    }
+    const double tau = tau_bars_s[i];
+    MethodCall c;
+    c.plant = &plant;
+    c.gain = K ? &*K : nullptr;
+    c.options = &d;
+    c.stop = stop;
+    DesignResult r;
+    if (tau == 0.0) {
+      // The delay-free optimum; a given gain's certificate needs τ̄ > 0, so it is taken at 1 µs.
+      c.tau_bar_s = K ? 1e-6 : 0.0;
+      r = (K ? m : *delay_free).FrontierPoint(c, &out.solves);
+    } else {
+      c.tau_bar_s = tau;
+      // Continue from the last certified point of this method (a delay-free point starts afresh).
+      c.warm = prev && prev->method == m.info().name ? prev.get() : nullptr;
+      r = m.FrontierPoint(c, &out.solves);
+    }
+    if (r.certified) {
+      ++out.certified_points;
+      prev = std::make_shared<DesignResult>(r);
+    }
+    out.points.push_back({tau, std::move(r)});
+    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(tau_bars_s.size()));
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace tausynth::synth
