@@ -9,7 +9,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "../common/brl_min_gamma_run.h"
 #include "../common/lagrange_plant.h"
+#include "../synth/riccati_reference.h"
 #include "config.h"
 
 namespace tausynth::cli {
@@ -270,6 +272,27 @@ TEST(FullCarLagsExample, ConstantRoadPlaneVelocitiesMoveTheCarRigidly) {
   EXPECT_LT((x.segment(7, 3) - c).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((x.segment(10, 4) - w).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT(x.tail(4).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The file designs. With D12 = 0 the minimal gamma is an infimum of ever larger gains, which make
+// the lags arbitrarily fast: it is the optimum of the same car with instantaneous actuators
+// (x without f, u = f). That car's D12 (the f columns of C1) has rank 3 < 4 (a warp pattern of
+// forces moves no body acceleration), so the Riccati reference (../synth/riccati_reference.h)
+// regularises it and is only close from above: the BRL gamma must agree within 0.1 %.
+TEST(FullCarLagsExample, BrlMinGammaIsTheOptimumWithoutLags) {
+  const test_support::TestTempDir dir;
+  const test_support::BrlMinGammaRun run =
+      test_support::RunBrlMinGamma(dir, std::string(TAUSYNTH_SOURCE_DIR) + "/data/examples/full_car_lags.toml");
+  const Config& c = File();
+  const Eigen::MatrixXd& A = c.plant.dynamics.A;
+  const synth::Plant instant{A.topLeftCorner(14, 14), c.plant.dynamics.B1.topRows(14), A.topRightCorner(14, 4),
+                             c.plant.performance.C.leftCols(14), c.plant.performance.C.rightCols(4)};
+  EXPECT_EQ(Eigen::FullPivLU<Eigen::MatrixXd>(instant.D12).rank(), 3);
+  const double optimum = synth::testing::RiccatiOptimalGamma(instant, 1e-7);
+  EXPECT_EQ(run.code, 0);
+  EXPECT_TRUE(run.certified);
+  EXPECT_GT(run.certificate_margin, 0.0);
+  EXPECT_LT(std::abs(run.gamma - optimum), 1e-3 * optimum) << run.gamma << " vs " << optimum;
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "../common/brl_min_gamma_run.h"
 #include "../common/lagrange_plant.h"
+#include "../synth/riccati_reference.h"
 #include "config.h"
 
 namespace tausynth::cli {
@@ -167,6 +169,24 @@ TEST(HalfCarExample, ConstantRoadVelocitiesMoveTheCarRigidly) {
   EXPECT_NEAR(x(5), (w(0) - w(1)) / (kA + kB), 1e-12);
   EXPECT_NEAR(x(6), w(0), 1e-12);
   EXPECT_NEAR(x(7), w(1), 1e-12);
+}
+
+// The file designs: the BRL minimal gamma (no delay) is certified and is the Riccati optimum of
+// the full-information problem (../synth/riccati_reference.h; D12 has full column rank, so the
+// reference is exact to 1e-7): never below it (that would be a false certificate), within 0.1 %.
+TEST(HalfCarExample, BrlMinGammaIsTheRiccatiOptimum) {
+  const test_support::TestTempDir dir;
+  const test_support::BrlMinGammaRun run =
+      test_support::RunBrlMinGamma(dir, std::string(TAUSYNTH_SOURCE_DIR) + "/data/examples/half_car.toml");
+  const sim::DelayedPlant& g = File().plant.dynamics;
+  const synth::Plant plant{g.A, g.B1, g.B2, File().plant.performance.C, File().plant.performance.D};
+  const double optimum = synth::testing::RiccatiOptimalGamma(plant, 1e-7);
+  EXPECT_EQ(run.code, 0);
+  EXPECT_TRUE(run.certified);
+  EXPECT_GT(run.certificate_margin, 0.0);
+  EXPECT_GE(run.gamma, optimum * (1 - 1e-6));
+  EXPECT_LT(run.gamma, optimum * (1 + 1e-3));
+  EXPECT_LT(optimum, 15.0);  // the passive car's norm is 15.18: control helps
 }
 
 }  // namespace

@@ -10,7 +10,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "../common/brl_min_gamma_run.h"
 #include "../common/lagrange_plant.h"
+#include "../synth/riccati_reference.h"
 #include "config.h"
 
 namespace tausynth::cli {
@@ -194,6 +196,29 @@ TEST(HalfCarSeatLagsExample, StaticEquilibria) {
   EXPECT_NEAR(y(8), 0.0, 1e-13);
   EXPECT_NEAR(y(9), heave + kXp * pitch, 1e-12);
   EXPECT_LT(y.tail(2).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The file designs. With D12 = 0 the minimal gamma is an infimum of ever larger gains, which make
+// the lags arbitrarily fast: it is the optimum of the same car with instantaneous actuators
+// (x without f, u = f: B2 = the f columns of A, D12 = the f columns of C1, full column rank),
+// which the Riccati test (../synth/riccati_reference.h) gives exactly. No lagged gain does better
+// (its loop is a dynamic full-information controller of that car), so the certified gamma is
+// never below it, and the BRL reaches it within 0.1 %.
+TEST(HalfCarSeatLagsExample, BrlMinGammaIsTheOptimumWithoutLags) {
+  const test_support::TestTempDir dir;
+  const test_support::BrlMinGammaRun run =
+      test_support::RunBrlMinGamma(dir, std::string(TAUSYNTH_SOURCE_DIR) + "/data/examples/half_car_seat_lags.toml");
+  const Config& c = File();
+  const Eigen::MatrixXd& A = c.plant.dynamics.A;
+  const synth::Plant instant{A.topLeftCorner(10, 10), c.plant.dynamics.B1.topRows(10), A.topRightCorner(10, 2),
+                             c.plant.performance.C.leftCols(10), c.plant.performance.C.rightCols(2)};
+  ASSERT_EQ(Eigen::FullPivLU<Eigen::MatrixXd>(instant.D12).rank(), 2);
+  const double optimum = synth::testing::RiccatiOptimalGamma(instant, 1e-7);
+  EXPECT_EQ(run.code, 0);
+  EXPECT_TRUE(run.certified);
+  EXPECT_GT(run.certificate_margin, 0.0);
+  EXPECT_GE(run.gamma, optimum * (1 - 1e-6));
+  EXPECT_LT(run.gamma, optimum * (1 + 1e-3));
 }
 
 }  // namespace
