@@ -120,7 +120,7 @@ def full_car():
     xs = [p["a"], p["a"], -p["b"], -p["b"]]                 # FL, FR, RL, RR: ahead of the CoM
     ys = [p["t"] / 2, -p["t"] / 2, p["t"] / 2, -p["t"] / 2]  # left of the CoM
     d_s = [f.x(i) for i in range(4)]
-    h, q_th, q_ph = f.x(4), f.x(5), f.x(6)
+    h, d_th, d_ph = f.x(4), f.x(5), f.x(6)
     v_c, v_th, v_ph = f.x(7), f.x(8), f.x(9)
     v_u = [f.x(10 + i) for i in range(4)]
     act = [f.x(14 + i) for i in range(4)]
@@ -136,7 +136,7 @@ def full_car():
     for i in range(4):
         rate_s = v_c + xs[i] * v_th + ys[i] * v_ph - v_u[i]
         F.append(-p["ks"] * d_s[i] - p["cs"] * rate_s + act[i])
-        d_t.append(h + xs[i] * q_th + ys[i] * q_ph - d_s[i])   # tyre deflection (road plane)
+        d_t.append(h + xs[i] * d_th + ys[i] * d_ph - d_s[i])   # tyre deflection (road plane)
     acc_c = sum(F) / p["M"]
     acc_th = sum(xs[i] * F[i] for i in range(4)) / p["Iy"]
     acc_ph = sum(ys[i] * F[i] for i in range(4)) / p["Ix"]
@@ -176,11 +176,13 @@ def poles_comment(A, modal, lags):
             continue
         energy = [(0.5 * m * abs(vec[i, k]) ** 2, name) for i, (name, m) in modal.items()]
         total = sum(e for e, _ in energy)
-        shares = sorted(((e / total, name) for e, name in energy), reverse=True) if total > 0 else []
+        # Largest share first; equal shares (symmetric modes) in the order of the states.
+        shares = sorted(((e / total, j, name) for j, (e, name) in enumerate(energy)),
+                        key=lambda t: (-round(t[0], 3), t[1])) if total > 0 else []
         if lags and np.linalg.norm(vec[lags, k]) > 1e-9 * np.linalg.norm(vec[:, k]):
             what = "actuator lag"
         else:
-            what = ", ".join("%s %.0f %%" % (name, 100 * s) for s, name in shares if s >= 0.05)
+            what = ", ".join("%s %.0f %%" % (name, 100 * s) for s, _, name in shares if s >= 0.05)
         if abs(lam.imag) > 1e-9 * max(1.0, wn):
             lines.append("#   %.6g +- %.6gj  (%.4g Hz, damping ratio %.4f): %s" %
                          (lam.real, lam.imag, wn / (2 * math.pi), -lam.real / wn, what))
@@ -318,8 +320,8 @@ FULL_HEADER = """\
 #     r_c' = (b w_front + a w_rear)/(a + b), r_th' = (w_front - w_rear)/(a + b),
 #     r_ph' = ((w_FL - w_FR) + (w_RL - w_RR)) / (2 t),
 #     with w_front = (w_FL + w_FR)/2, w_rear = (w_RL + w_RR)/2.
-#   Body over the road plane: h = z_c - r_c (m), q = th - r_th (rad), p = ph - r_ph (rad).
-#   Tyre deflection d_ti = z_i - r_i = h + x_i q + y_i p - d_si (extension positive).
+#   Body over the road plane: h = z_c - r_c (m), dth = th - r_th (rad), dph = ph - r_ph (rad).
+#   Tyre deflection d_ti = z_i - r_i = h + x_i dth + y_i dph - d_si (extension positive).
 #
 # Forces: corner i's suspension pushes the body up and its wheel down with
 #   F_i = -ks d_si - cs d_si' + f_i,   f_i = actuator force (positive: body up, wheel down),
@@ -328,14 +330,14 @@ FULL_HEADER = """\
 #   M z_c'' = sum F_i,   I_y th'' = sum x_i F_i,   I_x ph'' = sum y_i F_i,
 #   m_u z_i'' = -F_i - kt d_ti.
 #
-# x = [d_sFL, d_sFR, d_sRL, d_sRR, h, q, p, z_c', th', ph', z_FL', z_FR', z_RL', z_RR',
+# x = [d_sFL, d_sFR, d_sRL, d_sRR, h, dth, dph, z_c', th', ph', z_FL', z_FR', z_RL', z_RR',
 #      f_FL, f_FR, f_RL, f_RR]
 #     (m x4, m, rad, rad, m/s, rad/s, rad/s, m/s x4, N x4)
 # w = [w_FL, w_FR, w_RL, w_RR] = the road velocities r_i' under the four tyres (m/s)
 # u = [u_FL, u_FR, u_RL, u_RR] actuator commands (N), applied as u(t - tau)
 # x' = A x + B1 w + B2 u(t - tau):
 #   d_si' = z_c' + x_i th' + y_i ph' - z_i'      (rows 1-4)
-#   h' = z_c' - r_c',  q' = th' - r_th',  p' = ph' - r_ph'    (rows 5-7)
+#   h' = z_c' - r_c',  dth' = th' - r_th',  dph' = ph' - r_ph'    (rows 5-7)
 #   z_c'' = sum F_i / M,  th'' = sum x_i F_i / I_y,  ph'' = sum y_i F_i / I_x    (rows 8-10)
 #   z_i'' = (-F_i - kt d_ti) / m_u      (rows 11-14)
 #   f_i' = (-f_i + u_i) / T             (rows 15-18)

@@ -41,7 +41,7 @@ Eigen::Matrix<double, 4, 3> Corners() {
 const Eigen::Vector4d kWarp(1, -1, -1, 1);  // the road twist no rigid body follows
 
 // q = [z_c, th, ph, z_FL, z_FR, z_RL, z_RR]. Position states s: with road_plane, the file's
-// [d_s (4), h, q, p] (body over the road plane fitted by least squares); without, the model
+// [d_s (4), h, dth, dph] (body over the road plane fitted by least squares); without, the model
 // that keeps the warp: s = [d_s (4), d_t (4)], each tyre on its own road velocity. Order
 // [s; q'; f], the file's order for the road-plane model.
 LagrangePlant FullCar(bool road_plane) {
@@ -58,9 +58,9 @@ LagrangePlant FullCar(bool road_plane) {
   p.E = Eigen::MatrixXd::Zero(8, ns);  // elongations [d_s; d_t]
   p.E.topLeftCorner(4, 4).setIdentity();
   if (road_plane) {
-    p.J.block(4, 0, 3, 3).setIdentity();  // h' = z_c' - (road), q' = th' - ..., p' = ph' - ...
+    p.J.block(4, 0, 3, 3).setIdentity();  // h' = z_c' - (road), dth' = th' - ..., dph' = ph' - ...
     p.R.bottomRows(3) = -(G.transpose() * G).inverse() * G.transpose();  // least-squares plane
-    p.E.block(4, 0, 4, 4) = -Eigen::Matrix4d::Identity();                  // d_t = G [h q p] - d_s
+    p.E.block(4, 0, 4, 4) = -Eigen::Matrix4d::Identity();                  // d_t = G [h dth dph] - d_s
     p.E.block(4, 4, 4, 3) = G;
   } else {
     p.J.block(4, 3, 4, 4).setIdentity();  // d_ti' = z_i' - w_i
@@ -195,7 +195,7 @@ TEST(FullCarLagsExample, RoadPlaneIsExactForUntwistedRoads) {
   }
 }
 
-// Energy ½ xᵀ P x with the potential ½ ks |d_s|² + ½ kt |d_t|² (d_t = G [h q p] - d_s), the
+// Energy ½ xᵀ P x with the potential ½ ks |d_s|² + ½ kt |d_t|² (d_t = G [h dth dph] - d_s), the
 // kinetic energy and mu |f|²/2: P A + Aᵀ P is -2 cs Σ r_iᵀ r_i on the mechanics (r_i the
 // suspension rate of corner i), rᵀ between mechanics and forces, -2 mu/T on the forces; it is
 // negative semidefinite iff mu >= T/(4 cs).
