@@ -13,6 +13,9 @@ forms. The derivation is repeated in the comment at the top of each file. The te
 matrices and a change of coordinates) and compare.
 
 Usage: scripts/make_vehicle_plants.py [OUTDIR]   (default: data/examples next to this script)
+       scripts/make_vehicle_plants.py --check    exit 1 if a file in data/examples differs from
+                                                 what this script writes (the open-loop pole
+                                                 lines aside: they come from LAPACK)
 Needs numpy (Debian: python3-numpy), used for the open-loop poles printed in the comments.
 """
 
@@ -191,15 +194,27 @@ def poles_comment(A, modal, lags):
     return "\n".join(lines) + "\n"
 
 
-def write(path, header, plant, modal, lags):
+def render(header, plant, modal, lags):
     body = "[plant]\ntype = \"matrices\"\n"
     for key in ("A", "B1", "B2", "C1", "D12"):
         body += matrix(key, plant[key])
     text = header.rstrip("\n") + "\n#\n# Open-loop poles (eigenvalues of A, 1/s; computed when the file was written) and the share\n"
     text += "# of each mode's kinetic energy held by each mass:\n"
     text += poles_comment(plant["A"], modal, lags) + "\n" + body
-    with open(path, "w") as out:
-        out.write(text)
+    return text
+
+
+def without_poles(text):
+    """The text without the pole lines, which follow 'Open-loop poles' up to the blank line."""
+    out, in_poles = [], False
+    for line in text.splitlines():
+        if line.startswith("# Open-loop poles"):
+            in_poles = True
+        elif in_poles and not line.startswith("#"):
+            in_poles = False
+        if not in_poles:
+            out.append(line)
+    return "\n".join(out)
 
 
 HALF_HEADER = """\
@@ -347,21 +362,47 @@ FULL_HEADER = """\
 """
 
 
-def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    out = sys.argv[1] if len(sys.argv) > 1 else os.path.join(here, "..", "data", "examples")
+def plants():
+    """(file name, text) of every plant."""
     h = HALF
     half_modal = {4: ("heave", h["M"]), 5: ("pitch", h["I"]), 6: ("front wheel", h["mf"]), 7: ("rear wheel", h["mr"])}
-    write(os.path.join(out, "half_car.toml"), HALF_HEADER, half_car(False), half_modal, [])
     seat_modal = dict(half_modal)
     seat_modal[9] = ("seat", SEAT["mp"])
-    write(os.path.join(out, "half_car_seat_lags.toml"), SEAT_HEADER, half_car(True), seat_modal, [10, 11])
     f = FULL
     full_modal = {7: ("heave", f["M"]), 8: ("pitch", f["Iy"]), 9: ("roll", f["Ix"])}
     for i, corner in enumerate(("FL", "FR", "RL", "RR")):
         full_modal[10 + i] = (corner + " wheel", f["mu"])
-    write(os.path.join(out, "full_car_lags.toml"), FULL_HEADER, full_car(), full_modal, [14, 15, 16, 17])
+    return [
+        ("half_car.toml", render(HALF_HEADER, half_car(False), half_modal, [])),
+        ("half_car_seat_lags.toml", render(SEAT_HEADER, half_car(True), seat_modal, [10, 11])),
+        ("full_car_lags.toml", render(FULL_HEADER, full_car(), full_modal, [14, 15, 16, 17])),
+    ]
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    examples = os.path.join(here, "..", "data", "examples")
+    if sys.argv[1:] == ["--check"]:
+        stale = []
+        for name, text in plants():
+            path = os.path.join(examples, name)
+            try:
+                with open(path) as f:
+                    on_disk = f.read()
+            except OSError as e:
+                stale.append("%s: %s" % (path, e))
+                continue
+            if without_poles(on_disk) != without_poles(text):
+                stale.append("%s: differs from what scripts/make_vehicle_plants.py writes" % path)
+        for line in stale:
+            print("make_vehicle_plants: " + line, file=sys.stderr)
+        return 1 if stale else 0
+    out = sys.argv[1] if len(sys.argv) > 1 else examples
+    for name, text in plants():
+        with open(os.path.join(out, name), "w") as f:
+            f.write(text)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

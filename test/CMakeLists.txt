@@ -62,3 +62,9 @@ endif()
 add_test(NAME ci_examples
   COMMAND ${_tausynth_python3} ${CMAKE_CURRENT_SOURCE_DIR}/ci/ci_examples_test.py $<TARGET_FILE:tausynth> ${PROJECT_SOURCE_DIR})
 set_tests_properties(ci_examples PROPERTIES TIMEOUT 300)
+
+# The vehicle example plants of data/examples/ are what scripts/make_vehicle_plants.py writes
+# (numpy: Debian's python3-numpy, in scripts/setup).
+add_test(NAME vehicle_plants_up_to_date
+  COMMAND ${_tausynth_python3} ${PROJECT_SOURCE_DIR}/scripts/make_vehicle_plants.py --check)
+set_tests_properties(vehicle_plants_up_to_date PROPERTIES TIMEOUT 60)
