@@ -231,10 +231,10 @@ HALF_HEADER = """\
 #   z_c        heave of the CoM, up positive                                   (m)
 #   th         pitch, NOSE UP positive: the body over the front axle is at z_c + a th, over the
 #              rear axle at z_c - b th                                        (rad)
-#   z_f, z_r   front and rear wheel (unsprung mass) heights, up positive      (m)
+#   z_uf, z_ur front and rear wheel (unsprung mass) heights, up positive      (m)
 #   r_f, r_r   road heights under the front and rear tyres, up positive       (m)
-#   suspension deflections  d_sf = z_c + a th - z_f,  d_sr = z_c - b th - z_r (extension positive)
-#   tyre deflections        d_tf = z_f - r_f,         d_tr = z_r - r_r        (extension positive)
+#   suspension deflections  d_sf = z_c + a th - z_uf,  d_sr = z_c - b th - z_ur  (extension
+#   tyre deflections        d_tf = z_uf - r_f,         d_tr = z_ur - r_r         positive)
 # the quarter car's conventions (Eq. 2: x1 = z_s - z_u, x2 = z_u - z_r).
 #
 # Forces: each suspension pushes the body up and its wheel down with
@@ -243,10 +243,10 @@ HALF_HEADER = """\
 # Newton and Euler:
 #   M z_c''   = F_f + F_r
 #   I th''    = a F_f - b F_r
-#   m_f z_f'' = -F_f - kt d_tf
-#   m_r z_r'' = -F_r - kt d_tr
+#   m_f z_uf'' = -F_f - kt d_tf
+#   m_r z_ur'' = -F_r - kt d_tr
 #
-# x = [d_sf, d_sr, d_tf, d_tr, z_c', th', z_f', z_r']    (m, m, m, m, m/s, rad/s, m/s, m/s)
+# x = [d_sf, d_sr, d_tf, d_tr, z_c', th', z_uf', z_ur']   (m, m, m, m, m/s, rad/s, m/s, m/s)
 # w = [r_f', r_r']    the road VELOCITIES under the front and rear tyres (m/s), as w = z_r' of
 #                     Eq. (3); two independent disturbances (no wheelbase preview)
 # u = [u_f, u_r]      actuator forces (N), front and rear
@@ -281,10 +281,10 @@ SEAT_HEADER = """\
 # Newton and Euler:
 #   M z_c''   = F_f + F_r + F_p
 #   I th''    = a F_f - b F_r + x_p F_p
-#   m_f z_f'' = -F_f - kt d_tf,   m_r z_r'' = -F_r - kt d_tr
+#   m_f z_uf'' = -F_f - kt d_tf,   m_r z_ur'' = -F_r - kt d_tr
 #   m_p z_p'' = -F_p
 #
-# x = [d_sf, d_sr, d_tf, d_tr, z_c', th', z_f', z_r', d_p, z_p', f_f, f_r]
+# x = [d_sf, d_sr, d_tf, d_tr, z_c', th', z_uf', z_ur', d_p, z_p', f_f, f_r]
 #     (m, m, m, m, m/s, rad/s, m/s, m/s, m, m/s, N, N): the first 8 are half_car.toml's x
 # w = [r_f', r_r']    road velocities under the front and rear tyres (m/s), independent
 # u = [u_f, u_r]      actuator commands (N), applied as u(t - tau)

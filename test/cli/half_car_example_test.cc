@@ -28,15 +28,15 @@ const Config& File() {
   return c;
 }
 
-// q = [z_c, th, z_f, z_r] (th nose up); s = [d_sf, d_sr, d_tf, d_tr]: the file's x is [s; q'].
+// q = [z_c, th, z_uf, z_ur] (th nose up); s = [d_sf, d_sr, d_tf, d_tr]: the file's x is [s; q'].
 LagrangePlant HalfCar() {
   LagrangePlant p;
   p.mass = Eigen::Vector4d(kM, kI, kMf, kMr).asDiagonal();
   p.J.resize(4, 4);
-  p.J << 1, kA, -1, 0,   // d_sf = z_c + a th - z_f
-         1, -kB, 0, -1,  // d_sr = z_c - b th - z_r
-         0, 0, 1, 0,     // d_tf = z_f - r_f
-         0, 0, 0, 1;     // d_tr = z_r - r_r
+  p.J << 1, kA, -1, 0,   // d_sf = z_c + a th - z_uf
+         1, -kB, 0, -1,  // d_sr = z_c - b th - z_ur
+         0, 0, 1, 0,     // d_tf = z_uf - r_f
+         0, 0, 0, 1;     // d_tr = z_ur - r_r
   p.R = Eigen::MatrixXd::Zero(4, 2);
   p.R(2, 0) = -1.0;
   p.R(3, 1) = -1.0;
@@ -90,7 +90,7 @@ TEST(HalfCarExample, EqualsTheLagrangeAssembly) {
   EXPECT_EQ(Eigen::FullPivLU<Eigen::MatrixXd>(c.plant.performance.D).rank(), 2);
 }
 
-// The textbook half car in absolute coordinates q = [z_c, th, z_f, z_r] (road fixed):
+// The textbook half car in absolute coordinates q = [z_c, th, z_uf, z_ur] (road fixed):
 // M q'' + C q' + K q = 0 has the eigenvalues of the file's A.
 TEST(HalfCarExample, PolesAreThoseOfTheTextbookMassDampingStiffness) {
   Eigen::Matrix4d M = Eigen::Vector4d(kM, kI, kMf, kMr).asDiagonal(), K, C;

@@ -32,8 +32,8 @@ const Config& File() {
   return c;
 }
 
-// q = [z_c, th, z_f, z_r, z_p]; s = [d_sf, d_sr, d_tf, d_tr, d_p]; the assembly's order is
-// [s; q'; f]. The file's x = [d_sf, d_sr, d_tf, d_tr, z_c', th', z_f', z_r', d_p, z_p', f_f, f_r]
+// q = [z_c, th, z_uf, z_ur, z_p]; s = [d_sf, d_sr, d_tf, d_tr, d_p]; the assembly's order is
+// [s; q'; f]. The file's x = [d_sf, d_sr, d_tf, d_tr, z_c', th', z_uf', z_ur', d_p, z_p', f_f, f_r]
 // is that order permuted: x_i = assembly state kPerm[i].
 const std::vector<int> kPerm = {0, 1, 2, 3, 5, 6, 7, 8, 4, 9, 10, 11};
 
@@ -43,10 +43,10 @@ LagrangePlant SeatCar() {
   mass << kM, kI, kMf, kMr, kMp;
   p.mass = mass.asDiagonal();
   p.J.resize(5, 5);
-  p.J << 1, kA, -1, 0, 0,    // d_sf = z_c + a th - z_f
-         1, -kB, 0, -1, 0,   // d_sr = z_c - b th - z_r
-         0, 0, 1, 0, 0,      // d_tf = z_f - r_f
-         0, 0, 0, 1, 0,      // d_tr = z_r - r_r
+  p.J << 1, kA, -1, 0, 0,    // d_sf = z_c + a th - z_uf
+         1, -kB, 0, -1, 0,   // d_sr = z_c - b th - z_ur
+         0, 0, 1, 0, 0,      // d_tf = z_uf - r_f
+         0, 0, 0, 1, 0,      // d_tr = z_ur - r_r
          -1, -kXp, 0, 0, 1;  // d_p = z_p - z_c - x_p th
   p.R = Eigen::MatrixXd::Zero(5, 2);
   p.R(2, 0) = -1.0;
@@ -114,7 +114,7 @@ TEST(HalfCarSeatLagsExample, ActuatorLagsAreFirstOrderAndOneWay) {
   EXPECT_LT((g.A.block(0, 10, 8, 2) - half.plant.dynamics.B2).cwiseAbs().maxCoeff(), 1e-15);
 }
 
-// Absolute coordinates q = [z_c, th, z_f, z_r, z_p], road fixed: the textbook M, C, K (the half
+// Absolute coordinates q = [z_c, th, z_uf, z_ur, z_p], road fixed: the textbook M, C, K (the half
 // car plus the seat's spring and damper between z_p and the body point z_c + x_p th); the file's
 // poles are theirs and the two lag poles -1/T.
 TEST(HalfCarSeatLagsExample, PolesAreTheTextbookOnesAndTheLags) {
