@@ -186,9 +186,9 @@ void AddAnalyzeCommand(CLI::App& app, CommandRunner* run) {
   sub->add_option("--tau-bar", o->tau_bar_s, "delay bound for --certify, s, > 0 (default: [design] tau_bar)");
   sub->add_option("--gamma", o->gamma, "H-inf level for --certify, > 0 (default: [design] gamma)");
   sub->add_option("--method", o->method,
-                  "condition of --certify: theorem1 (Eqs. 27, 19 with K fixed; the default unless [design] method\n"
-                  "is bessel_legendre) or bessel_legendre"
-                  " (the Bessel-Legendre hierarchy of --order N over --pieces P pieces of [0, tau_bar])");
+                  "the certificate of --certify (default: [design] method where it certifies a given gain, else\n"
+                  "theorem1, whose certificate for a given K is Theorem 1 with K fixed, Eqs. 27, 19):\n" +
+                      MethodHelp(MethodRole::kCertify));
   sub->add_option("--order", o->solver.order, "bessel_legendre: order N (default: [design] order, else 3)");
   sub->add_option("--pieces", o->solver.pieces, "bessel_legendre: pieces, 0 = automatic (default: [design] pieces, else 0)");
   sub->callback([run, o]() { *run = [o]() { return RunAnalyze(*o); }; });

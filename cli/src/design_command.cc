@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "app.h"
+#include "progress_reporter.h"
 #include "command_support.h"
 #include "design_flags.h"
 #include "tausynth/contract/design_file.h"
@@ -61,26 +62,24 @@ int RunDesign(DesignCommandOptions o) {
   const synth::Plant plant = ToSynthPlant(config.plant);
   synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
   if (!o.common.quiet) {
-    // Progress of long solves: one line per start for the first 12, then a count every 25th (a
-    // min-γ or bessel_legendre design runs hundreds of solves).
+    // The first starts, one line each; after that the heartbeat below says what runs.
     auto count = std::make_shared<int>(0);
     opts.on_start = [count](const std::string& start, const synth::DesignResult& r) {
-      const int k = ++*count;
-      if (k <= 12) {
-        std::fprintf(stderr, "  start %s: %s (solver margin %.3g, %s, %.2f s)\n", start.c_str(),
-                     r.certified ? "certified" : "not certified", r.margin.relative,
-                     synth::ToString(r.summary.termination).c_str(), r.summary.wall_time_s);
-      } else if (k % 25 == 0) {
-        std::fprintf(stderr, "  ... %d solves so far (the last: %s)\n", k, r.certified ? "certified" : "not certified");
-      }
+      if (++*count > 12) return;
+      std::fprintf(stderr, "  start %s: %s (solver margin %.3g, %s, %.2f s)\n", start.c_str(),
+                   r.certified ? "certified" : "not certified", r.margin.relative,
+                   synth::ToString(r.summary.termination).c_str(), r.summary.wall_time_s);
     };
-  }
-  if (!o.common.quiet)
     std::fprintf(stderr, "design: %s, %s at %s ...\n", method.c_str(),
                  o.min_gamma ? "minimising gamma" : ("gamma = " + std::to_string(gamma)).c_str(),
                  delay_free ? "no delay" : ("tau_bar = " + Ms(tau_bar, 3)).c_str());
+  }
+  // Progress at least every 5 s, its solve count the summary's.
+  ProgressReporter progress("design", o.common.quiet);
+  opts.progress = progress.Sink();
   const synth::DesignResult r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
                                             : synth::Design(plant, method, gamma, tau_bar, opts);
+  progress.Finish();
   nlohmann::json j = Envelope("design", config, {o.solver.seed});
   j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
   nlohmann::json d = DesignToJson(r);
@@ -129,7 +128,7 @@ void AddDesignCommand(CLI::App& app, CommandRunner* run) {
       "simulator. Exit 0 only when certified.\n"
       "Example: tausynth design -c data/quarter_car.toml -o design.json");
   AddCommonOptions(sub, &o->common, false);
-  sub->add_option("--method", o->method, "theorem1, brl or bessel_legendre (default: [design] method)");
+  sub->add_option("--method", o->method, "the method (default: [design] method):\n" + MethodHelp(MethodRole::kDesign));
   sub->add_option("--gamma", o->gamma, "H-inf level (default: [design] gamma)");
   sub->add_option("--tau-bar", o->tau_bar_s,
                   "delay bound, s, in [0, 10]: > 0 for theorem1 and bessel_legendre, 0 for brl (default: [design] tau_bar)");

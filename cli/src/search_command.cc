@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app.h"
+#include "progress_reporter.h"
 #include "command_support.h"
 #include "design_flags.h"
 #include "tausynth/contract/design_file.h"
@@ -102,6 +103,9 @@ int RunSearch(SearchCommandOptions o) {
 
   nlohmann::json j = Envelope("search", config, {o.solver.seed});
   int code = kExitOk;
+  // Progress at least every 5 s (what runs, counts, the best so far); the probes' own lines above.
+  ProgressReporter progress("search", o.common.quiet);
+  req.progress = progress.Sink();
   if (o.max_tau_bar || o.min_gamma) {
     const nlohmann::json r = o.max_tau_bar ? SearchMaxTauBar(config, req) : SearchMinGamma(config, req);
     j.update(r);
@@ -119,14 +123,12 @@ int RunSearch(SearchCommandOptions o) {
                          "--frontier: the range [0, 2 x tau_bar] is empty (tau_bar = " + Fmt(config.design.tau_bar_s) +
                              " s); give --tau-bar-max");
     }
-    auto progress = ProgressPrinter("frontier", o.common.quiet);
-    const nlohmann::json r = Frontier(config, req, [&](int done, int total) {
-      if (progress) progress(done, total);
-    });
+    const nlohmann::json r = Frontier(config, req);
     j.update(r);
     if (!o.csv_path.empty()) WriteFileAtomic(o.csv_path, FrontierCsv(r));
     code = r["certified_points"].get<int>() == static_cast<int>(r["points"].size()) ? kExitOk : kExitNotCertified;
   }
+  progress.Finish();
   EmitJson(j, o.common.output_path, o.common.json);
   if (!o.common.json) PrintSearch(j);
   return code;
@@ -168,9 +170,8 @@ void AddSearchCommand(CLI::App& app, CommandRunner* run) {
   sub->add_option("--rel-tol", o->rel_tol, "--min-gamma: relative bracket width for gamma, in (0, 1] (default 1e-3)");
   sub->add_option("--algorithm", o->algorithm, "nlopt (default) or bisection (the baseline: independent probes)");
   sub->add_option("--method", o->method,
-                  "theorem1 (the paper's; default unless [design] method is bessel_legendre) or bessel_legendre:\n"
-                  "with K free the gain minimising the true worst-case norm, certified by the hierarchy of\n"
-                  "--order N over --pieces; with --fixed-gain the hierarchy for that K");
+                  "the method (default: [design] method); with --fixed-gain its certificate for that K:\n" +
+                      MethodHelp(MethodRole::kSearch));
   sub->add_option("--csv", o->csv_path, "frontier: also write CSV here");
   AddSolverFlags(sub, &o->solver, &o->no_paper_seeds);
   sub->callback([run, o]() { *run = [o]() { return RunSearch(*o); }; });

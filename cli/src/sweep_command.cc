@@ -203,7 +203,8 @@ void AddSweepCommand(CLI::App& app, CommandRunner* run) {
       "scripts/sweep_slurm.sh); `tausynth merge` joins shards; `tausynth check -c` gates on them.\n"
       "Example: tausynth sweep -c data/examples/sweep.toml -o sweep.jsonl --jobs 2");
   AddCommonOptions(sub, &o->common, true);
-  sub->add_option("--method", o->method, "theorem1, brl or bessel_legendre (default: [sweep] method, else [design] method)");
+  sub->add_option("--method", o->method,
+                  "the method (default: [sweep] method, else [design] method):\n" + MethodHelp(MethodRole::kDesign));
   sub->add_option("--shard", o->shard, "I/N: run the points with index % N == I (default 0/1)");
   sub->add_option("--jobs", o->jobs, "points solved at once, on as many threads (default: all cores)")
       ->check(CLI::Validator(

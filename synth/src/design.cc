@@ -3,6 +3,7 @@
 
 #include "tausynth/synth/design.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -34,6 +35,14 @@ void CheckGain(const Plant& plant, const Eigen::MatrixXd& K) {
   if (K.rows() != plant.m() || K.cols() != plant.n() || !K.allFinite())
     throw std::invalid_argument("K must be m x n and finite");
 }
+// A state-feedback result names its controller (the K it certified).
+DesignResult Completed(DesignResult r, const Plant& plant) {
+  const Controller& c = r.controller;
+  if (c.type == ControllerType::kState && c.K.size() == 0 && r.K.rows() == plant.m() && r.K.cols() == plant.n())
+    r.controller = Controller::State(r.K);
+  return r;
+}
+
 const Method& DesignMethod(const std::string& name) {
   const Method& m = FindMethod(name);
   if (!m.info().designs_gain)
@@ -131,6 +140,116 @@ std::string DesignSummary::FullReport() const {
   return s.str();
 }
 
+bool Problem::IsPlainStateFeedback() const {
+  return set.vertices.size() == 1 && set.interior.empty() && controller.type == ControllerType::kState &&
+         controller.mask.size() == 0;
+}
+
+Problem Problem::Of(const Plant& plant) {
+  Problem p;
+  p.set.vertices = {plant};
+  p.set.vertex_labels = {"nominal"};
+  return p;
+}
+
+bool Problem::IsValid(std::string* why, const MethodInfo* m) const {
+  auto fail = [&](const std::string& msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  std::string sub;
+  if (!set.IsValid(&sub)) return fail(sub);
+  if (!controller.IsValid(nominal(), &sub)) return fail(sub);
+  if (!m) return true;
+  if (std::find(m->controllers.begin(), m->controllers.end(), controller.type) == m->controllers.end())
+    return fail("method " + m->name + " does not take " + ToString(controller.type) +
+                " controllers (it designs state feedback for one plant)");
+  if ((set.vertices.size() > 1 || !set.interior.empty()) && !m->plant_sets)
+    return fail("method " + m->name + " takes one plant, not a plant set");
+  const bool masked = controller.mask.size() || controller.mask_Ac.size() || controller.mask_Bc.size() ||
+                      controller.mask_Cc.size();
+  if (masked && !m->structure) return fail("method " + m->name + " takes no structure mask");
+  return true;
+}
+
+namespace {
+
+void CheckProblem(const Problem& problem, const MethodInfo& m) {
+  std::string why;
+  if (!problem.IsValid(&why, &m)) throw std::invalid_argument(why);
+}
+
+MethodCall CallOf(const Problem& problem, const DesignOptions& options, const DesignResult* warm) {
+  MethodCall c;
+  c.plant = &problem.nominal();
+  c.problem = &problem;
+  c.options = &options;
+  c.stop = CallStop(options);
+  c.warm = warm;
+  return c;
+}
+
+}  // namespace
+
+DesignResult Design(const Problem& problem, const std::string& method, double gamma, double tau_bar_s,
+                    const DesignOptions& options, const DesignResult* warm_start) {
+  CheckCommon(problem.nominal(), options);
+  const Method& m = DesignMethod(method);
+  CheckProblem(problem, m.info());
+  CheckGamma(problem.nominal(), gamma);
+  MethodCall c = CallOf(problem, options, warm_start);
+  c.gamma = gamma;
+  c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
+  return Completed(m.MaxMargin(c), *c.plant);
+}
+
+DesignResult DesignMinGamma(const Problem& problem, const std::string& method, double tau_bar_s,
+                            const DesignOptions& options, const DesignResult* warm_start) {
+  CheckCommon(problem.nominal(), options);
+  const Method& m = DesignMethod(method);
+  CheckProblem(problem, m.info());
+  if (problem.nominal().IsPureStability())
+    throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
+  MethodCall c = CallOf(problem, options, warm_start);
+  c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
+  return Completed(m.MinGamma(c), *c.plant);
+}
+
+DesignResult Certify(const Problem& problem, const std::string& method, const Controller& controller, double gamma,
+                     double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start) {
+  CheckCommon(problem.nominal(), options);
+  const Method& m = FindGivenGainMethod(method);
+  CheckProblem(problem, m.info());
+  std::string why;
+  if (!controller.IsValid(problem.nominal(), &why, &problem.controller)) throw std::invalid_argument(why);
+  CheckGamma(problem.nominal(), gamma);
+  MethodCall c = CallOf(problem, options, warm_start);
+  c.gamma = gamma;
+  c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
+  c.controller = &controller;
+  if (controller.type == ControllerType::kState) c.gain = &controller.K;
+  return Completed(m.MaxMargin(c), *c.plant);
+}
+
+DesignResult CertifyMinGamma(const Problem& problem, const std::string& method, const Controller& controller,
+                             double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start,
+                             double gamma_floor) {
+  CheckCommon(problem.nominal(), options);
+  const Method& m = FindGivenGainMethod(method);
+  CheckProblem(problem, m.info());
+  std::string why;
+  if (!controller.IsValid(problem.nominal(), &why, &problem.controller)) throw std::invalid_argument(why);
+  if (problem.nominal().IsPureStability())
+    throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
+  if (!(gamma_floor >= 0.0) || !std::isfinite(gamma_floor)) throw std::invalid_argument("gamma_floor must be >= 0");
+  MethodCall c = CallOf(problem, options, warm_start);
+  c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
+  c.controller = &controller;
+  if (controller.type == ControllerType::kState) c.gain = &controller.K;
+  c.gamma_floor = gamma_floor;
+  return Completed(m.MinGamma(c), *c.plant);
+}
+
 DesignResult Design(const Plant& plant, const std::string& method, double gamma, double tau_bar_s,
                     const DesignOptions& options, const DesignResult* warm_start) {
   CheckCommon(plant, options);
@@ -143,7 +262,7 @@ DesignResult Design(const Plant& plant, const std::string& method, double gamma,
   c.options = &options;
   c.stop = CallStop(options);
   c.warm = warm_start;
-  return m.MaxMargin(c);
+  return Completed(m.MaxMargin(c), *c.plant);
 }
 
 DesignResult DesignMinGamma(const Plant& plant, const std::string& method, double tau_bar_s,
@@ -158,7 +277,7 @@ DesignResult DesignMinGamma(const Plant& plant, const std::string& method, doubl
   c.options = &options;
   c.stop = CallStop(options);
   c.warm = warm_start;
-  return m.MinGamma(c);
+  return Completed(m.MinGamma(c), *c.plant);
 }
 
 DesignResult Certify(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K, double gamma,
@@ -175,7 +294,7 @@ DesignResult Certify(const Plant& plant, const std::string& method, const Eigen:
   c.options = &options;
   c.stop = CallStop(options);
   c.warm = warm_start;
-  return m.MaxMargin(c);
+  return Completed(m.MaxMargin(c), *c.plant);
 }
 
 DesignResult CertifyMinGamma(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K,
@@ -195,7 +314,7 @@ DesignResult CertifyMinGamma(const Plant& plant, const std::string& method, cons
   c.stop = CallStop(options);
   c.warm = warm_start;
   c.gamma_floor = gamma_floor;
-  return m.MinGamma(c);
+  return Completed(m.MinGamma(c), *c.plant);
 }
 
 }  // namespace tausynth::synth

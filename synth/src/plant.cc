@@ -1,6 +1,11 @@
 #include "tausynth/synth/plant.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
+
+#include <Eigen/Eigenvalues>
 
 namespace tausynth::synth {
 namespace {
@@ -27,6 +32,8 @@ bool Plant::IsValid(std::string* why) const {
   if (!B2.allFinite()) return Fail(why, "plant.B2 has a non-finite entry");
   if (!C1.allFinite()) return Fail(why, "plant.C1 has a non-finite entry");
   if (!D12.allFinite()) return Fail(why, "plant.D12 has a non-finite entry");
+  if (C2.size() > 0 && (C2.cols() != n_ || C2.rows() < 1)) return Fail(why, "plant.C2 must be py x n with py >= 1");
+  if (!C2.allFinite()) return Fail(why, "plant.C2 has a non-finite entry");
   return true;
 }
 
@@ -34,6 +41,80 @@ bool Plant::IsPureStability() const {
   const bool no_w = B1.size() == 0 || B1.isZero(0.0);
   const bool no_z = (C1.size() == 0 || C1.isZero(0.0)) && (D12.size() == 0 || D12.isZero(0.0));
   return no_w && no_z;
+}
+
+namespace {
+
+// σ_min of [A − λI, B] (right = true) or [A − λI; C] (false), complex.
+double SmallestSingular(const Eigen::MatrixXd& A, std::complex<double> lambda, const Eigen::MatrixXd& BC, bool right) {
+  using Cd = std::complex<double>;
+  const int n = static_cast<int>(A.rows());
+  Eigen::MatrixXcd M0 = A.cast<Cd>() - lambda * Eigen::MatrixXcd::Identity(n, n);
+  Eigen::MatrixXcd M;
+  if (right) {
+    M.resize(n, n + BC.cols());
+    M << M0, BC.cast<Cd>();
+  } else {
+    M.resize(n + BC.rows(), n);
+    M << M0, BC.cast<Cd>();
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M);
+  return svd.singularValues().minCoeff();
+}
+
+}  // namespace
+
+std::vector<FixedMode> UnstabilisableModes(const Plant& plant, double tol) {
+  ThrowIfInvalid(plant);
+  std::vector<FixedMode> out;
+  const int n = plant.n();
+  Eigen::EigenSolver<Eigen::MatrixXd> es(plant.A, false);
+  const double scale = std::max({1.0, plant.A.norm(), plant.B2.norm()});
+  const double axis = 1e-9 * std::max(1.0, plant.A.norm());
+  std::vector<std::complex<double>> seen;
+  for (int i = 0; i < n; ++i) {
+    const std::complex<double> lambda = es.eigenvalues()[i];
+    if (lambda.imag() < 0.0) continue;  // one of each conjugate pair
+    bool repeat = false;
+    for (const auto& s : seen) repeat = repeat || std::abs(s - lambda) <= 1e-12 * std::max(1.0, std::abs(lambda));
+    if (repeat) continue;
+    seen.push_back(lambda);
+    if (lambda.real() < -axis) continue;  // stable modes need no feedback
+    const double c = SmallestSingular(plant.A, lambda, plant.B2, true) / scale;
+    if (c > tol) continue;
+    FixedMode f;
+    f.eigenvalue = lambda;
+    f.controllability = c;
+    f.unstable = true;
+    if (std::abs(lambda.real()) <= axis && plant.B1.size() && plant.C1.size()) {
+      const double sw = SmallestSingular(plant.A, lambda, plant.B1, true) / std::max({1.0, plant.A.norm(), plant.B1.norm()});
+      const double sz = SmallestSingular(plant.A, lambda, plant.C1, false) / std::max({1.0, plant.A.norm(), plant.C1.norm()});
+      f.infinite_norm = sw > tol && sz > tol;
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+std::string DescribeUnstabilisable(const std::vector<FixedMode>& modes) {
+  std::string s;
+  for (const FixedMode& m : modes) {
+    char b[320];
+    char lam[96];
+    if (m.eigenvalue.imag() == 0.0)
+      std::snprintf(lam, sizeof lam, "%.6g", m.eigenvalue.real());
+    else
+      std::snprintf(lam, sizeof lam, "%.6g +/- %.6gj", m.eigenvalue.real(), m.eigenvalue.imag());
+    std::snprintf(b, sizeof b,
+                  "mode lambda = %s (Re >= 0) is uncontrollable from u (sigma_min[A - lambda I, B2] = %.2g relative): "
+                  "no gain stabilises it%s",
+                  lam, m.controllability,
+                  m.infinite_norm ? "; on the imaginary axis, excited by w and seen by z, it makes every H-inf norm "
+                                    "infinite"
+                                  : "");
+    s += (s.empty() ? "" : "; ") + std::string(b);
+  }
+  return s;
 }
 
 void ThrowIfInvalid(const Plant& plant) {

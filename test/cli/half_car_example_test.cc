@@ -11,9 +11,9 @@
 #include "../common/brl_min_gamma_run.h"
 #include "../common/lagrange_plant.h"
 #include "../synth/riccati_reference.h"
-#include "config.h"
+#include "tausynth/contract/config.h"
 
-namespace tausynth::cli {
+namespace tausynth::contract {
 namespace {
 
 using test_support::LagrangePlant;
@@ -190,4 +190,4 @@ TEST(HalfCarExample, BrlMinGammaIsTheRiccatiOptimum) {
 }
 
 }  // namespace
-}  // namespace tausynth::cli
+}  // namespace tausynth::contract

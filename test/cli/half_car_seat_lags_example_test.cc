@@ -13,9 +13,9 @@
 #include "../common/brl_min_gamma_run.h"
 #include "../common/lagrange_plant.h"
 #include "../synth/riccati_reference.h"
-#include "config.h"
+#include "tausynth/contract/config.h"
 
-namespace tausynth::cli {
+namespace tausynth::contract {
 namespace {
 
 using test_support::LagrangePlant;
@@ -222,4 +222,4 @@ TEST(HalfCarSeatLagsExample, BrlMinGammaIsTheOptimumWithoutLags) {
 }
 
 }  // namespace
-}  // namespace tausynth::cli
+}  // namespace tausynth::contract

@@ -93,10 +93,23 @@ TEST(Search, FrontierIsMonotoneAndStartsAtTheBrl) {
   }
 }
 
+TEST(Search, MinGammaAtZeroIsTheDelayFreeOptimum) {
+  // τ̄ = 0: the frontier's own point, the BRL optimum (one convex solve, one probe), not a bracket.
+  const SearchSummary s = SearchMinGamma(testing::QuarterCarPlant(), 0.0, SearchOptions());
+  const DesignResult brl = DesignMinGamma(testing::QuarterCarPlant(), "brl", 0.0, DesignOptions());
+  ASSERT_TRUE(s.has_certified) << s.FullReport();
+  ASSERT_TRUE(brl.certified);
+  EXPECT_EQ(s.condition, "brl");
+  EXPECT_EQ(s.probe_count(), 1);
+  EXPECT_NEAR(s.best_certified, brl.gamma, 1e-9 * brl.gamma);
+  ASSERT_TRUE(s.design.has_value());
+  EXPECT_EQ(s.design->tau_bar_s, 0.0);
+}
+
 TEST(Search, InvalidCallsThrow) {
   SearchOptions o;
   EXPECT_THROW(SearchMaxTauBar(testing::QuarterCarPlant(), -1.0, o), std::invalid_argument);
-  EXPECT_THROW(SearchMinGamma(testing::QuarterCarPlant(), 0.0, o), std::invalid_argument);
+  EXPECT_THROW(SearchMinGamma(testing::QuarterCarPlant(), -0.01, o), std::invalid_argument);
   EXPECT_THROW(SearchMinGamma(ScalarUnstable(), 0.1, o), std::invalid_argument);  // no H∞ channel
   SearchOptions bad = o;
   bad.tau_tolerance_s = 0.0;

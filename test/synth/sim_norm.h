@@ -4,26 +4,14 @@
 #include <string>
 
 #include "tausynth/sim/hinf_norm.h"
+#include "methods/true_norm/sim_plant.h"
 #include "tausynth/synth/plant.h"
 
 namespace tausynth::synth::testing {
 
-// The plant and its output z = C1 x + D12 u as sim sees them.
-inline sim::DelayedPlant SimPlant(const Plant& p) {
-  sim::DelayedPlant g;
-  g.A = p.A;
-  g.B1 = p.B1;
-  g.B2 = p.B2;
-  return g;
-}
-inline sim::PlantOutputs SimOutputs(const Plant& p) {
-  sim::PlantOutputs z;
-  z.C = p.C1;
-  z.D = p.D12;
-  z.E = Eigen::MatrixXd::Zero(p.C1.rows(), p.B1.cols());
-  for (int i = 0; i < p.C1.rows(); ++i) z.names.push_back("z" + std::to_string(i)), z.units.push_back("1");
-  return z;
-}
+// The plant and its output z = C1 x + D12 u as sim sees them: synth's one conversion.
+inline sim::DelayedPlant SimPlant(const Plant& p) { return ToSim(p).g; }
+inline sim::PlantOutputs SimOutputs(const Plant& p) { return ToSim(p).z; }
 
 inline sim::HinfNormResult SimHinfNorm(const Plant& p, const Eigen::MatrixXd& K, double tau_s) {
   return sim::DelayedHinfNorm(SimPlant(p), SimOutputs(p), K, tau_s);

@@ -33,4 +33,11 @@ std::string MethodList(MethodRole role, bool quoted) {
   return s;
 }
 
+std::string MethodHelp(MethodRole role) {
+  std::string s;
+  for (const std::string& n : synth::MethodNames())
+    if (MethodHasRole(n, role)) s += (s.empty() ? "" : "\n") + std::string("  ") + n + ": " + synth::GetMethodInfo(n).summary;
+  return s;
+}
+
 }  // namespace tausynth::contract

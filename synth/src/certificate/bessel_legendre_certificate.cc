@@ -43,7 +43,8 @@ namespace {
 // Φ(τ) and the output block, assembled with the rounding bound of every entry
 // (bounded_matrix.h). The selection matrices E, Γ_k are exact (integer entries).
 BoundedMatrix BesselLegendreLmiBounded(const Plant& pl, const MatrixXd& K, double gamma, int N, double h,
-                                       const MatrixXd& P_in, const MatrixXd& S_in, const MatrixXd& R_in) {
+                                       const MatrixXd& P_in, const MatrixXd& S_in, const MatrixXd& R_in,
+                                       bool schur = false) {
   using B = BoundedMatrix;
   const int n = pl.n(), nu = pl.m();
   const int p = HasDisturbanceBlock(pl) ? pl.p() : 0;
@@ -86,19 +87,27 @@ BoundedMatrix BesselLegendreLmiBounded(const Plant& pl, const MatrixXd& K, doubl
   const B GPH = G.transpose() * P * H;
   B Phi = GPH + GPH.transpose();
   Phi += B(MatrixXd(ex.transpose())) * S * B(ex) - B(MatrixXd(exh.transpose())) * S * B(exh);
-  Phi += (h * h) * (F.transpose() * R * F);
+  // τ² Fᵀ R F, or in the Schur form its own block row [·, τ Fᵀ R; τ R F, −R] (affine in F).
+  if (!schur) Phi += (h * h) * (F.transpose() * R * F);
   for (int k = 0; k <= N; ++k) {
     const B g = Gamma(k);
     Phi -= (2.0 * k + 1.0) * (g.transpose() * R * g);
   }
   if (p > 0) Phi -= (gamma * gamma) * B(MatrixXd(ew.transpose() * ew));
-  B out = B::Zero(d + q, d + q);
+  const int r = schur ? n : 0;
+  B out = B::Zero(d + r + q, d + r + q);
   out.SetBlock(0, 0, Sym(Phi));
+  if (schur) {
+    const B RF = h * (R * F);
+    out.SetBlock(d, 0, RF);
+    out.SetBlock(0, d, RF.transpose());
+    out.SetBlock(d, d, -R);
+  }
   if (q > 0) {
     const B Cz = B(pl.C1) * B(ex) + (B(pl.D12) * B(K)) * B(exh);
-    out.SetBlock(d, 0, Cz);
-    out.SetBlock(0, d, Cz.transpose());
-    out.SetBlock(d, d, -B::Identity(q));
+    out.SetBlock(d + r, 0, Cz);
+    out.SetBlock(0, d + r, Cz.transpose());
+    out.SetBlock(d + r, d + r, -B::Identity(q));
   }
   return out;
 }
@@ -106,16 +115,31 @@ BoundedMatrix BesselLegendreLmiBounded(const Plant& pl, const MatrixXd& K, doubl
 }  // namespace
 
 MatrixXd BesselLegendreLmi(const Plant& pl, const MatrixXd& K, double gamma, int N, double h, const MatrixXd& P,
-                           const MatrixXd& S, const MatrixXd& R) {
-  return BesselLegendreLmiBounded(pl, K, gamma, N, h, P, S, R).value();
+                           const MatrixXd& S, const MatrixXd& R, bool schur) {
+  return BesselLegendreLmiBounded(pl, K, gamma, N, h, P, S, R, schur).value();
 }
 
 CertificateReport CheckBesselLegendre(const Plant& plant, const MatrixXd& K, double gamma, int order,
                                       const std::vector<double>& bp, const MatrixMap& m,
                                       const CertificateOptions& o) {
+  return CheckBesselLegendre(std::vector<ClosedLoop>{{plant, K}}, gamma, order, bp, m, o);
+}
+
+CertificateReport CheckBesselLegendre(const std::vector<ClosedLoop>& loops, double gamma, int order,
+                                      const std::vector<double>& bp, const MatrixMap& m,
+                                      const CertificateOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument(why);
-  ThrowIfInvalid(plant);
+  if (loops.empty()) throw std::invalid_argument("CheckBesselLegendre: no closed loop");
+  for (const ClosedLoop& l : loops) {
+    ThrowIfInvalid(l.plant);
+    if (l.plant.n() != loops.front().plant.n())
+      throw std::invalid_argument("CheckBesselLegendre: the closed loops of a set must have one state dimension");
+  }
+  const Plant& plant = loops.front().plant;
+  // One loop: the condition as stated; a set: the Schur form, affine in each loop's data, so
+  // that the vertices' certificates cover their hull (plant_set.h).
+  const bool set = loops.size() > 1;
   if (order < 0) throw std::invalid_argument("CheckBesselLegendre: order must be >= 0");
   if (bp.size() < 2 || !(bp.front() >= 0.0)) throw std::invalid_argument("CheckBesselLegendre: need >= 2 breakpoints, the first >= 0");
   for (size_t i = 0; i + 1 < bp.size(); ++i)
@@ -131,9 +155,11 @@ CertificateReport CheckBesselLegendre(const Plant& plant, const MatrixXd& K, dou
     const MatrixXd& S = Get(m, BesselLegendreMatrixName(pi, "S"), n, n);
     const MatrixXd& R = Get(m, BesselLegendreMatrixName(pi, "R"), n, n);
     const std::string tag = "piece" + std::to_string(i);
-    for (double h : {bp[i], bp[i + 1]})
-      r.checks.push_back(CheckNegativeDefiniteBounded(tag + " Phi(" + Ms(h) + ")",
-                                                      BesselLegendreLmiBounded(plant, K, gamma, order, h, P, S, R), o));
+    for (size_t v = 0; v < loops.size(); ++v)
+      for (double h : {bp[i], bp[i + 1]})
+        r.checks.push_back(CheckNegativeDefiniteBounded(
+            tag + " Phi(" + Ms(h) + ")" + (set ? " at vertex " + std::to_string(v) : ""),
+            BesselLegendreLmiBounded(loops[v].plant, loops[v].K, gamma, order, h, P, S, R, set), o));
     r.checks.push_back(CheckNegativeDefinite(tag + " -P", -P, o));
     r.checks.push_back(CheckNegativeDefinite(tag + " -S", -S, o));
     r.checks.push_back(CheckNegativeDefinite(tag + " -R", -R, o));

@@ -257,12 +257,12 @@ B BrlLmiBounded(const Plant& pl, double gamma, const MatrixMap& m) {
 
 }  // namespace
 
-MatrixXd Lmi27(const Plant& pl, const MatrixXd& K, double gamma, double tau, const MatrixMap& m) {
+MatrixXd AnalysisLmi27(const Plant& pl, const MatrixXd& K, double gamma, double tau, const MatrixMap& m) {
   return Lmi27Bounded(pl, K, gamma, tau, m).value();
 }
-MatrixXd Lmi19(const MatrixMap& m) { return Lmi19Bounded(m).value(); }
-MatrixXd Lmi7(const Plant& pl, double gamma, double tau, const MatrixMap& m) { return Lmi7Bounded(pl, gamma, tau, m).value(); }
-MatrixXd Lmi8(const MatrixMap& m) { return Lmi8Bounded(m).value(); }
+MatrixXd FreeWeightingLmi19(const MatrixMap& m) { return Lmi19Bounded(m).value(); }
+MatrixXd SynthesisLmi7(const Plant& pl, double gamma, double tau, const MatrixMap& m) { return Lmi7Bounded(pl, gamma, tau, m).value(); }
+MatrixXd SynthesisLmi8(const MatrixMap& m) { return Lmi8Bounded(m).value(); }
 MatrixXd BrlLmi(const Plant& pl, double gamma, const MatrixMap& m) { return BrlLmiBounded(pl, gamma, m).value(); }
 
 void AddTheorem1LForm(const MatrixXd& K, MatrixMap* m) {

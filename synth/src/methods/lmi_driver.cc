@@ -73,6 +73,7 @@ BackendSummary RunSolve(const LmiProblem& lmi, const Eigen::VectorXd& x0, const 
   SolveRequest req;
   req.stop = stop;
   req.warm = t.warm;
+  req.progress = o.progress;
   if (caps.accept) {
     req.accept = t.accept;
     req.stop_when_infeasible = t.stop_when_infeasible;

@@ -32,10 +32,13 @@ namespace tausynth::synth {
 
 // One call of a method at a point.
 struct MethodCall {
-  const Plant* plant = nullptr;
+  const Plant* plant = nullptr;      // the nominal plant (the problem's first vertex)
+  const Problem* problem = nullptr;  // the set and the controller's shape (may be null: plant alone,
+                                     // state feedback)
   double gamma = std::numeric_limits<double>::quiet_NaN();      // max margin: the γ; min γ: unused
   double tau_bar_s = std::numeric_limits<double>::quiet_NaN();  // s
-  const Eigen::MatrixXd* gain = nullptr;  // a given gain (certify it), or null (design one)
+  const Eigen::MatrixXd* gain = nullptr;  // a given state-feedback gain (certify it), or null
+  const Controller* controller = nullptr;  // a given controller of any type (certify it), or null
   const DesignOptions* options = nullptr;
   StopToken stop;                      // the call's deadline and cancellation
   const DesignResult* warm = nullptr;  // a previous result to start from (may be null)
@@ -43,6 +46,8 @@ struct MethodCall {
   double gamma_floor = 0.0;
 
   const Plant& P() const { return *plant; }
+  // The given controller: *controller, or state feedback by *gain; false if none was given.
+  bool Given(Controller* c) const;
   const DesignOptions& O() const { return *options; }
 };
 
@@ -59,9 +64,9 @@ class Method {
   // The largest certified τ̄ at γ and the smallest certified γ at τ̄ (search.h). The defaults
   // bracket the quantity with MaxMargin probes (search/design_search.cc), continued from the
   // nearest certified design, with full multi-start rounds for non-convex methods.
-  virtual SearchSummary MaxTauBar(const Plant& plant, double gamma, const SearchOptions& options,
+  virtual SearchSummary MaxTauBar(const Problem& problem, double gamma, const SearchOptions& options,
                                   const StopToken& stop) const;
-  virtual SearchSummary MinGammaSearch(const Plant& plant, double tau_bar_s, const SearchOptions& options,
+  virtual SearchSummary MinGammaSearch(const Problem& problem, double tau_bar_s, const SearchOptions& options,
                                        const StopToken& stop) const;
   // One point of the frontier at τ̄ > 0 from the last certified point (may be null). Default:
   // MinGamma, then γ backed off a little by MaxMargin while not certified (up to 3 times).

@@ -36,9 +36,11 @@ std::vector<std::string> MethodNames() {
 const Method& FindMethod(const std::string& name) {
   for (const Method* m : Registry())
     if (m->info().name == name) return *m;
+  const auto& all = Registry();
   std::string known;
-  for (const Method* m : Registry()) known += (known.empty() ? "" : ", ") + m->info().name;
-  throw std::invalid_argument("unknown method '" + name + "' (expected one of " + known + ")");
+  for (size_t i = 0; i < all.size(); ++i)
+    known += (i == 0 ? "" : i + 1 == all.size() ? " or " : ", ") + all[i]->info().name;
+  throw std::invalid_argument("'" + name + "' is not a method (expected " + known + ")");
 }
 
 const MethodInfo& GetMethodInfo(const std::string& name) { return FindMethod(name).info(); }
@@ -48,6 +50,18 @@ const Method& FindGivenGainMethod(const std::string& name) {
   if (m.info().given_gain_method.empty())
     throw std::invalid_argument("method " + name + " has no certificate for a given gain (use fixed_gain or bessel_legendre)");
   return FindMethod(m.info().given_gain_method);
+}
+
+bool MethodCall::Given(Controller* c) const {
+  if (controller) {
+    *c = *controller;
+    return true;
+  }
+  if (gain) {
+    *c = Controller::State(*gain);
+    return true;
+  }
+  return false;
 }
 
 }  // namespace tausynth::synth

@@ -94,6 +94,7 @@ Plant PlantScaling::ToScaled(const Plant& pl) const {
     r.B2 = Ti * pl.B2 * input.asDiagonal();
     r.C1 = pl.C1.size() ? Eigen::MatrixXd(pl.C1 * T) : pl.C1;
     r.D12 = pl.D12.size() ? Eigen::MatrixXd(pl.D12 * input.asDiagonal()) : pl.D12;
+    r.C2 = pl.C2.size() ? Eigen::MatrixXd(pl.C2 * T) : pl.C2;
     return r;
   }
   const Eigen::VectorXd Ti = state.cwiseInverse();
@@ -103,6 +104,7 @@ Plant PlantScaling::ToScaled(const Plant& pl) const {
   r.B2 = Ti.asDiagonal() * pl.B2 * input.asDiagonal();
   r.C1 = pl.C1.size() ? Eigen::MatrixXd(pl.C1 * state.asDiagonal()) : pl.C1;
   r.D12 = pl.D12.size() ? Eigen::MatrixXd(pl.D12 * input.asDiagonal()) : pl.D12;
+  r.C2 = pl.C2.size() ? Eigen::MatrixXd(pl.C2 * state.asDiagonal()) : pl.C2;
   return r;
 }
 

@@ -46,18 +46,20 @@ DesignOptions WarmOnly(DesignOptions o) {
 // Probes of a design method: MaxMargin at one value of the searched quantity.
 class DesignProber {
  public:
-  DesignProber(const Method& m, const Plant& plant, const SearchOptions& o, SearchRun* run)
-      : m_(m), plant_(plant), o_(o), run_(run), full_(run->ProbeOptions(o.design)), warm_only_(WarmOnly(full_)) {}
+  DesignProber(const Method& m, const Problem& problem, const SearchOptions& o, SearchRun* run)
+      : m_(m), problem_(problem), o_(o), run_(run), full_(run->ProbeOptions(o.design)), warm_only_(WarmOnly(full_)) {}
 
   // A probe at `value` with the full multi-start (full) or the warm start alone, from `warm`.
   BracketProbe Probe(double value, bool full, const DesignResult* warm, const char* kind) {
     const auto t0 = Clock::now();
     MethodCall c;
-    c.plant = &plant_;
+    c.plant = &problem_.nominal();
+    c.problem = &problem_;
     const bool tau = run_->quantity() == SearchQuantity::kTauBar;
     c.gamma = tau ? run_->fixed_value() : value;
     c.tau_bar_s = tau ? value : run_->fixed_value();
     c.gain = o_.fixed_gain ? &*o_.fixed_gain : nullptr;
+    c.controller = o_.fixed_controller ? &*o_.fixed_controller : nullptr;
     c.options = full ? &full_ : &warm_only_;
     c.stop = run_->stop();
     c.warm = warm;
@@ -73,7 +75,7 @@ class DesignProber {
 
  private:
   const Method& m_;
-  const Plant& plant_;
+  const Problem& problem_;
   const SearchOptions& o_;
   SearchRun* run_;
   DesignOptions full_, warm_only_;
@@ -103,9 +105,9 @@ std::function<bool(const BracketSearchSummary&, BracketSearchOptions*)> Rounds(
 
 }  // namespace
 
-SearchSummary Method::MaxTauBar(const Plant& plant, double gamma, const SearchOptions& o, const StopToken& stop) const {
+SearchSummary Method::MaxTauBar(const Problem& problem, double gamma, const SearchOptions& o, const StopToken& stop) const {
   SearchRun run(o, SearchQuantity::kTauBar, gamma, stop);
-  DesignProber prober(*this, plant, o, &run);
+  DesignProber prober(*this, problem, o, &run);
   const bool cold = o.algorithm == BracketAlgorithm::kBisection;
   // kNlopt: a continuation in τ̄ from the nearest certified design, the full multi-start until
   // there is one. kBisection: independent probes with the full multi-start.
@@ -151,16 +153,18 @@ SearchSummary Method::MaxTauBar(const Plant& plant, double gamma, const SearchOp
   return run.Finish(s, info().name);
 }
 
-SearchSummary Method::MinGammaSearch(const Plant& plant, double tau_bar_s, const SearchOptions& o,
+SearchSummary Method::MinGammaSearch(const Problem& problem, double tau_bar_s, const SearchOptions& o,
                                      const StopToken& stop) const {
   SearchRun run(o, SearchQuantity::kGamma, tau_bar_s, stop);
-  DesignProber prober(*this, plant, o, &run);
+  DesignProber prober(*this, problem, o, &run);
   // A first estimate from the min-γ solve (γ² as a variable), then a certified bracket.
   const DesignOptions estimate_options = run.ProbeOptions(o.design);
   MethodCall c;
-  c.plant = &plant;
+  c.plant = &problem.nominal();
+  c.problem = &problem;
   c.tau_bar_s = tau_bar_s;
   c.gain = o.fixed_gain ? &*o.fixed_gain : nullptr;
+  c.controller = o.fixed_controller ? &*o.fixed_controller : nullptr;
   c.options = &estimate_options;
   c.stop = stop;
   const DesignResult first = MinGamma(c);

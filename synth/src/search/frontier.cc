@@ -82,6 +82,19 @@ FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars
       ++out.certified_points;
       prev = std::make_shared<DesignResult>(r);
     }
+    if (o.design.progress) {
+      ProgressEvent ev;
+      ev.kind = "point";
+      char b[160];
+      std::snprintf(b, sizeof b, "frontier point %zu of %zu: tau_bar = %.6g s, gamma_min %.6g (%s)", i + 1,
+                    tau_bars_s.size(), tau, r.gamma, r.certified ? "certified" : "not certified");
+      ev.detail = b;
+      ev.done = static_cast<int>(i + 1);
+      ev.total = static_cast<int>(tau_bars_s.size());
+      ev.certified = r.certified;
+      ev.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      o.design.progress(ev);
+    }
     out.points.push_back({tau, std::move(r)});
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(tau_bars_s.size()));
   }

@@ -32,7 +32,24 @@ void CheckCommon(const Plant& plant, const SearchOptions& o) {
 
 // The method of a search: the options' method, or its certificate for a given gain.
 const Method& SearchMethod(const SearchOptions& o) {
-  return o.fixed_gain ? FindGivenGainMethod(o.method) : FindMethod(o.method);
+  return o.fixed_gain || o.fixed_controller ? FindGivenGainMethod(o.method) : FindMethod(o.method);
+}
+
+// The problem and a given controller must suit the method.
+void CheckSearchProblem(const Problem& problem, const SearchOptions& o, const MethodInfo& m) {
+  std::string why;
+  if (!problem.IsValid(&why, &m)) throw std::invalid_argument(why);
+  if (o.fixed_gain && o.fixed_controller) throw std::invalid_argument("options: fixed_gain and fixed_controller are exclusive");
+  if (o.fixed_controller && !o.fixed_controller->IsValid(problem.nominal(), &why, &problem.controller))
+    throw std::invalid_argument("options.fixed_controller: " + why);
+}
+
+// A state-feedback design names its controller too.
+void CompleteController(const Plant& plant, std::optional<DesignResult>& d) {
+  if (!d) return;
+  const Controller& c = d->controller;
+  if (c.type == ControllerType::kState && c.K.size() == 0 && d->K.rows() == plant.m() && d->K.cols() == plant.n())
+    d->controller = Controller::State(d->K);
 }
 
 // The search's stop: the options' own, narrowed by their time limit.
@@ -130,25 +147,59 @@ std::string SearchSummary::FullReport() const {
 }
 
 SearchSummary SearchMaxTauBar(const Plant& plant, double gamma, const SearchOptions& o) {
+  return SearchMaxTauBar(Problem::Of(plant), gamma, o);
+}
+
+SearchSummary SearchMinGamma(const Plant& plant, double tau_bar_s, const SearchOptions& o) {
+  return SearchMinGamma(Problem::Of(plant), tau_bar_s, o);
+}
+
+// A given state-feedback controller is a given gain (every certificate for a given gain takes it).
+SearchOptions Normalised(const SearchOptions& o) {
+  SearchOptions so = o;
+  if (so.fixed_controller && so.fixed_controller->type == ControllerType::kState && !so.fixed_gain) {
+    so.fixed_gain = so.fixed_controller->K;
+    so.fixed_controller.reset();
+  }
+  return so;
+}
+
+SearchSummary SearchMaxTauBar(const Problem& problem, double gamma, const SearchOptions& given) {
+  const SearchOptions o = Normalised(given);
+  const Plant& plant = problem.nominal();
   CheckCommon(plant, o);
   if (!plant.IsPureStability() && (!(gamma > 0.0) || !std::isfinite(gamma)))
     throw std::invalid_argument("gamma must be > 0 and finite");
   const Method& m = SearchMethod(o);
+  CheckSearchProblem(problem, o, m.info());
   if (!m.info().delay_dependent)
     throw std::invalid_argument("method " + m.info().name + " is delay-free: it has no tau_bar to search");
-  return m.MaxTauBar(plant, plant.IsPureStability() ? 1.0 : gamma, o, SearchStop(o));
+  SearchSummary s = m.MaxTauBar(problem, plant.IsPureStability() ? 1.0 : gamma, o, SearchStop(o));
+  CompleteController(plant, s.design);
+  return s;
 }
 
-SearchSummary SearchMinGamma(const Plant& plant, double tau_bar_s, const SearchOptions& o) {
+SearchSummary SearchMinGamma(const Problem& problem, double tau_bar_s, const SearchOptions& given) {
+  const SearchOptions o = Normalised(given);
+  const Plant& plant = problem.nominal();
   CheckCommon(plant, o);
   if (!(tau_bar_s >= 0.0) || !std::isfinite(tau_bar_s)) throw std::invalid_argument("tau_bar_s must be >= 0 and finite");
   if (plant.IsPureStability())
     throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
-  if (tau_bar_s == 0.0) return DelayFreeMinGamma(plant, o);
   const Method& m = SearchMethod(o);
-  if (!m.info().delay_dependent)
-    throw std::invalid_argument("method " + m.info().name + " is delay-free: its smallest gamma is at tau_bar = 0");
-  return m.MinGammaSearch(plant, tau_bar_s, o, SearchStop(o));
+  CheckSearchProblem(problem, o, m.info());
+  SearchSummary s;
+  if (tau_bar_s == 0.0) {
+    if (!problem.IsPlainStateFeedback())
+      throw std::invalid_argument("min gamma at tau_bar = 0 is the delay-free optimum of state feedback for one plant");
+    s = DelayFreeMinGamma(plant, o);
+  } else {
+    if (!m.info().delay_dependent)
+      throw std::invalid_argument("method " + m.info().name + " is delay-free: its smallest gamma is at tau_bar = 0");
+    s = m.MinGammaSearch(problem, tau_bar_s, o, SearchStop(o));
+  }
+  CompleteController(plant, s.design);
+  return s;
 }
 
 }  // namespace tausynth::synth

@@ -52,6 +52,7 @@
 #include <Eigen/Dense>
 
 #include "tausynth/synth/certificate.h"
+#include "tausynth/synth/controller.h"
 #include "tausynth/synth/plant.h"
 
 namespace tausynth::synth {
@@ -63,15 +64,27 @@ std::string BesselLegendreMatrixName(int piece, const std::string& name);
 /// K (m×n), [Φ(τ) − C_zᵀC_z, C_zᵀ; C_z, −I] (blocks w and z omitted when absent, see
 /// HasDisturbanceBlock), of size (N+2) n + p + q. P is (N+1)n square, S and R n×n. Throws
 /// std::invalid_argument for mis-sized arguments.
+/// schur: the Schur form of the term τ² Fᵀ R F, its own block row [Φ − τ²FᵀRF, τ Fᵀ R; τ R F,
+/// −R] (size (N+3) n + p + q; negative definite exactly when Φ is, given R ≻ 0), which is affine
+/// in the loop's data F = A e_x + A_d e_xτ + B1 e_w for fixed (P, S, R, τ): the form whose
+/// certificate at the vertices of a plant set covers their hull (plant_set.h).
 Eigen::MatrixXd BesselLegendreLmi(const Plant& plant, const Eigen::MatrixXd& K, double gamma, int order,
                                   double tau_s, const Eigen::MatrixXd& P, const Eigen::MatrixXd& S,
-                                  const Eigen::MatrixXd& R);
+                                  const Eigen::MatrixXd& R, bool schur = false);
 
 /// The certificate of the piecewise condition over [breakpoints_s.front(), breakpoints_s.back()]:
 /// for each piece i, "Phi(tau_i)" and "Phi(tau_i+1)" (named with the piece and the delay) and
 /// −P, −S, −R of "piece<i>.*" in m. breakpoints_s: ≥ 2 values, 0 ≤ τ_0 < τ_1 < … (s). Throws
 /// std::invalid_argument for a missing or mis-sized matrix, order < 0 or bad breakpoints.
 CertificateReport CheckBesselLegendre(const Plant& plant, const Eigen::MatrixXd& K, double gamma, int order,
+                                      const std::vector<double>& breakpoints_s, const MatrixMap& m,
+                                      const CertificateOptions& options);
+
+/// The same over a set of closed loops (controller.h: any controller as augmented state
+/// feedback; plant_set.h: its vertices) with one functional common to all: for each piece, Φ at
+/// both ends at every loop, in the Schur form when there is more than one loop (so that the
+/// certificate covers the loops' hull); −P, −S, −R once per piece.
+CertificateReport CheckBesselLegendre(const std::vector<ClosedLoop>& loops, double gamma, int order,
                                       const std::vector<double>& breakpoints_s, const MatrixMap& m,
                                       const CertificateOptions& options);
 

@@ -114,16 +114,16 @@ CertificateCheck CheckNegativeDefinite(const std::string& name, const Eigen::Mat
 bool HasDisturbanceBlock(const Plant& plant);
 bool HasOutputBlock(const Plant& plant);
 
-/// Eq. (27): the 5×5 block matrix in (P, X, Y, Z, Q) with K fixed (blocks w and z omitted when
+/// Eq. (27), Theorem 1's analysis form: the 5×5 block matrix in (P, X, Y, Z, Q) with K fixed (blocks w and z omitted when
 /// absent, see HasDisturbanceBlock). tau_bar_s > 0.
-Eigen::MatrixXd Lmi27(const Plant& plant, const Eigen::MatrixXd& K, double gamma,
+Eigen::MatrixXd AnalysisLmi27(const Plant& plant, const Eigen::MatrixXd& K, double gamma,
                       double tau_bar_s, const MatrixMap& m);
-/// Eq. (19): [X Y; Yᵀ Z].
-Eigen::MatrixXd Lmi19(const MatrixMap& m);
-/// Eq. (7) in (L, V, W, M, N, R).
-Eigen::MatrixXd Lmi7(const Plant& plant, double gamma, double tau_bar_s, const MatrixMap& m);
-/// Eq. (8): [M N; Nᵀ L R⁻¹ L].
-Eigen::MatrixXd Lmi8(const MatrixMap& m);
+/// Eq. (19), the bound of the free-weighting terms: [X Y; Yᵀ Z].
+Eigen::MatrixXd FreeWeightingLmi19(const MatrixMap& m);
+/// Eq. (7), Theorem 1's synthesis form in (L, V, W, M, N, R).
+Eigen::MatrixXd SynthesisLmi7(const Plant& plant, double gamma, double tau_bar_s, const MatrixMap& m);
+/// Eq. (8), the synthesis form of (19): [M N; Nᵀ L R⁻¹ L].
+Eigen::MatrixXd SynthesisLmi8(const MatrixMap& m);
 /// The state-feedback bounded real lemma in (L, V), K = V L⁻¹:
 /// [A L + L Aᵀ + B2 V + Vᵀ B2ᵀ, B1, (C1 L + D12 V)ᵀ; *, −γ² I, 0; *, *, −I].
 Eigen::MatrixXd BrlLmi(const Plant& plant, double gamma, const MatrixMap& m);

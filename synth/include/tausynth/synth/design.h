@@ -37,6 +37,8 @@
 
 #include "tausynth/synth/backend_options.h"
 #include "tausynth/synth/certificate.h"
+#include "tausynth/synth/controller.h"
+#include "tausynth/synth/plant_set.h"
 #include "tausynth/synth/plant.h"
 #include "tausynth/synth/solver_types.h"
 #include "tausynth/synth/stop_token.h"
@@ -67,6 +69,26 @@ struct MethodInfo {
   /// The backend capabilities the method's problems need: "convex LMI", or "bilinear" (Theorem 1
   /// with K free: the alternation, or Ipopt's NLP).
   std::string needs;
+  /// The controllers the method designs or certifies (controller.h), and whether it takes a set
+  /// of plants and structure masks (plant_set.h, ControllerSpec).
+  std::vector<ControllerType> controllers = {ControllerType::kState};
+  bool plant_sets = false;
+  bool structure = false;
+};
+
+/// What a design serves: one plant or a set of plants (plant_set.h; its first vertex is the
+/// nominal plant), and the controller's shape (controller.h). Problem::Of(plant) is the paper's:
+/// state feedback, every entry free, one plant.
+struct Problem {
+  PlantSet set;
+  ControllerSpec controller;
+
+  const Plant& nominal() const { return set.vertices.front(); }
+  /// One plant, state feedback without a structure mask.
+  bool IsPlainStateFeedback() const;
+  /// Plant set and controller spec valid together (and with `method`'s capabilities when given).
+  bool IsValid(std::string* why, const MethodInfo* method = nullptr) const;
+  static Problem Of(const Plant& plant);
 };
 
 /// The registered methods, in the registry's order.
@@ -253,6 +275,13 @@ struct DesignResult {
   /// What the gain truly does (sim's exact norm), when the method computed it (the
   /// bessel_legendre design); never part of the certificate.
   std::optional<TrueNormFigures> true_norm;
+  /// The controller (controller.h): for state feedback K itself; for output feedback F or
+  /// (A_c, B_c, C_c, D_c), with K the gain of its closed loop (F C2, or K̄ of the augmented loop).
+  Controller controller;
+  /// A plant set (plant_set.h): what the certificate proves ("hull" or "vertices"), and the
+  /// true worst case of the controller over the set's plants. Empty / none for one plant.
+  std::string set_claim;
+  std::optional<WorstCase> worst_case;
 };
 
 /// Designs K by `method` (a registered method that designs gains: "theorem1" with τ̄ > 0,
@@ -280,6 +309,20 @@ DesignResult Certify(const Plant& plant, const std::string& method, const Eigen:
 /// not to be certifiable, e.g. K's true worst-case norm on [0, τ̄], the lower end of the
 /// search; 0 = none.
 DesignResult CertifyMinGamma(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K,
+                             double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start = nullptr,
+                             double gamma_floor = 0.0);
+
+/// The same for a Problem: a set of plants, output feedback, structure masks (methods whose
+/// MethodInfo says they take them: "bessel_legendre"; Theorem 1 and the BRL stay state feedback
+/// on one plant, and refuse others with std::invalid_argument). result.controller holds the
+/// controller, result.set_claim and result.worst_case what the certificate proves over the set.
+DesignResult Design(const Problem& problem, const std::string& method, double gamma, double tau_bar_s,
+                    const DesignOptions& options, const DesignResult* warm_start = nullptr);
+DesignResult DesignMinGamma(const Problem& problem, const std::string& method, double tau_bar_s,
+                            const DesignOptions& options, const DesignResult* warm_start = nullptr);
+DesignResult Certify(const Problem& problem, const std::string& method, const Controller& controller, double gamma,
+                     double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start = nullptr);
+DesignResult CertifyMinGamma(const Problem& problem, const std::string& method, const Controller& controller,
                              double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start = nullptr,
                              double gamma_floor = 0.0);
 

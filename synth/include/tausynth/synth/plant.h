@@ -9,7 +9,9 @@
 /// and is turned into a Plant by the caller. Units are whatever the caller's model uses (SI for
 /// the quarter car: states in m and m/s, u in N, w = ż_r in m/s).
 
+#include <complex>
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -27,11 +29,18 @@ struct Plant {
   Eigen::MatrixXd B2;   ///< n×m (delayed) control input matrix
   Eigen::MatrixXd C1;   ///< q×n performance output matrix
   Eigen::MatrixXd D12;  ///< q×m feedthrough of the (delayed) control to z
+  /// py×n measured output y = C2 x of output-feedback controllers (controller.h); empty: every
+  /// state is measured (C2 = I, the paper's state feedback).
+  Eigen::MatrixXd C2;
 
   int n() const { return static_cast<int>(A.rows()); }   ///< number of states
   int m() const { return static_cast<int>(B2.cols()); }  ///< number of control inputs
   int p() const { return static_cast<int>(B1.cols()); }  ///< number of disturbances
   int q() const { return static_cast<int>(C1.rows()); }  ///< number of performance outputs
+  /// Number of measured outputs (n when C2 is empty).
+  int py() const { return C2.size() ? static_cast<int>(C2.rows()) : n(); }
+  /// C2, or I when every state is measured.
+  Eigen::MatrixXd MeasuredOutput() const { return C2.size() ? C2 : Eigen::MatrixXd::Identity(n(), n()); }
 
   /// True when the sizes are consistent (A square with n ≥ 1, m ≥ 1) and every entry is finite.
   /// On false, *why (if not null) names the offending matrix.
@@ -42,5 +51,25 @@ struct Plant {
 
 /// Throws std::invalid_argument naming the offending field if !plant.IsValid().
 void ThrowIfInvalid(const Plant& plant);
+
+/// A mode of A that no feedback moves (PBH test: rank [A − λI, B2] < n).
+struct FixedMode {
+  std::complex<double> eigenvalue;
+  /// σ_min([A − λI, B2]) / ‖[A, B2]‖: how far from controllable (≤ the test's tolerance).
+  double controllability = 0.0;
+  /// Re λ ≥ 0: no gain stabilises the loop.
+  bool unstable = false;
+  /// On the imaginary axis, excited by w (rank [A − λI, B1] = n) and seen by z (rank [A − λI; C1]
+  /// = n): no gain gives a finite H∞ norm.
+  bool infinite_norm = false;
+};
+
+/// What the plant allows any design before a solve: the modes that no gain u = K x(t − τ) moves
+/// and that make every design fail (unstable, or an infinite norm), by the PBH test with a
+/// relative tolerance tol on the smallest singular value. Empty when the plant is stabilisable.
+std::vector<FixedMode> UnstabilisableModes(const Plant& plant, double tol = 1e-9);
+/// "mode λ = 0.5 (Re ≥ 0) is uncontrollable from u (σ_min[A − λI, B2] = 0 relative): no gain
+/// stabilises it; …": one sentence per mode, or "" for none.
+std::string DescribeUnstabilisable(const std::vector<FixedMode>& modes);
 
 }  // namespace tausynth::synth

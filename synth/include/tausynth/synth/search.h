@@ -61,6 +61,9 @@ struct SearchOptions {
   /// Set: certify this gain (m×n) instead of designing K, by the method's certificate for a
   /// given gain (MethodInfo::given_gain_method: Theorem 1's (27), (19), or the hierarchy).
   std::optional<Eigen::MatrixXd> fixed_gain;
+  /// Set: certify this controller of any type (controller.h) instead of designing one (for
+  /// methods that take it: bessel_legendre). Not together with fixed_gain.
+  std::optional<Controller> fixed_controller;
   BracketAlgorithm algorithm = BracketAlgorithm::kNlopt;
   /// τ̄ search: stop when the bracket is this narrow, s. > 0.
   double tau_tolerance_s = 1e-4;
@@ -133,6 +136,11 @@ SearchSummary SearchMaxTauBar(const Plant& plant, double gamma, const SearchOpti
 /// convex solve and one probe "delay_free"). Throws std::invalid_argument as above, and for a plant
 /// without an H∞ channel.
 SearchSummary SearchMinGamma(const Plant& plant, double tau_bar_s, const SearchOptions& options);
+
+/// The same for a Problem (design.h: a plant set, output feedback, structure masks), for methods
+/// that take it.
+SearchSummary SearchMaxTauBar(const Problem& problem, double gamma, const SearchOptions& options);
+SearchSummary SearchMinGamma(const Problem& problem, double tau_bar_s, const SearchOptions& options);
 
 /// One point of the frontier.
 struct FrontierPoint {

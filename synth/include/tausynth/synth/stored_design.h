@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 
 #include "tausynth/synth/certificate.h"
+#include "tausynth/synth/controller.h"
 #include "tausynth/synth/plant.h"
 
 namespace tausynth::synth {
@@ -29,6 +30,13 @@ struct StoredDesign {
   MatrixMap matrices;  ///< the certificate's matrices by name
   std::optional<int> order;                    ///< Bessel–Legendre: the order N
   std::optional<std::vector<double>> breakpoints_s;  ///< Bessel–Legendre: the pieces' ends, s
+  /// The controller, when it is not state feedback by K (controller.h): the certificate is of its
+  /// closed loop. Methods that do not take it refuse it.
+  std::optional<Controller> controller;
+  /// A plant set (plant_set.h): the vertices the common certificate was imposed at (plant is then
+  /// the first), and what the design claims over them ("hull" or "vertices"). Empty: one plant.
+  std::vector<Plant> vertices;
+  std::string set_claim;
 };
 
 /// A stored design whose fields cannot make its method's certificate: field() names the field

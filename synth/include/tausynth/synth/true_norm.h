@@ -7,7 +7,9 @@
 
 #include <Eigen/Dense>
 
+#include "tausynth/synth/controller.h"
 #include "tausynth/synth/design.h"
+#include "tausynth/synth/plant_set.h"
 #include "tausynth/synth/plant.h"
 
 namespace tausynth::synth {
@@ -20,5 +22,13 @@ namespace tausynth::synth {
 /// H∞ channel or mis-sized K.
 TrueNormFigures EvaluateTrueNorm(const Plant& plant, const Eigen::MatrixXd& K, double gamma, double tau_bar_s,
                                  int points = 21);
+
+/// The same for any controller (controller.h): the figures of its closed loop.
+TrueNormFigures EvaluateTrueNorm(const Plant& plant, const Controller& controller, double gamma, double tau_bar_s,
+                                 int points = 21);
+
+/// The worst plant of a set (its vertices and interior) and its worst delay on [0, τ̄] for a
+/// controller, by EvaluateTrueNorm of each plant.
+WorstCase EvaluateWorstCase(const PlantSet& set, const Controller& controller, double tau_bar_s, int points = 21);
 
 }  // namespace tausynth::synth

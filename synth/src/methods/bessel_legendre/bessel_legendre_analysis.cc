@@ -30,8 +30,15 @@ std::vector<double> Uniform(double tau_bar, int pieces) {
 
 DesignResult AnalyzeBesselLegendre(const Plant& plant, const MatrixXd& K, double gamma, double tau_bar_s,
                                    const DesignOptions& o, const StopToken& stop) {
+  return AnalyzeBesselLegendre(std::vector<ClosedLoop>{{plant, K}}, gamma, tau_bar_s, o, stop);
+}
+
+DesignResult AnalyzeBesselLegendre(const std::vector<ClosedLoop>& loops, double gamma, double tau_bar_s,
+                                   const DesignOptions& o, const StopToken& stop) {
   const auto t0 = Clock::now();
-  const BesselLegendreSolver solver(plant, K, o, stop);
+  const BesselLegendreSolver solver(loops, o, stop);
+  const Plant& plant = solver.plant();
+  const MatrixXd& K = solver.gain();
   // A short [0, τ̄] is thin (R grows like 1/τ̄, see bessel_legendre_search.cc) and may fail where
   // a longer piece certifies; the longer piece's matrices also certify [0, τ̄] (Φ is convex in τ:
   // affine plus τ² FᵀRF, R ≻ 0). So one piece [0, f τ̄], f = 3, 9, 27, … up to 2/ρ (ρ the
@@ -110,13 +117,21 @@ DesignResult AnalyzeBesselLegendre(const Plant& plant, const MatrixXd& K, double
 DesignResult AnalyzeBesselLegendreMinGamma(const Plant& plant, const MatrixXd& K, double tau_bar_s,
                                            const DesignOptions& o, const StopToken& stop, double gamma_start,
                                            double relative_tolerance) {
+  return AnalyzeBesselLegendreMinGamma(std::vector<ClosedLoop>{{plant, K}}, tau_bar_s, o, stop, gamma_start,
+                                       relative_tolerance);
+}
+
+DesignResult AnalyzeBesselLegendreMinGamma(const std::vector<ClosedLoop>& loops, double tau_bar_s,
+                                           const DesignOptions& o, const StopToken& stop, double gamma_start,
+                                           double relative_tolerance) {
   const auto t0 = Clock::now();
+  const Plant& plant = loops.front().plant;
   if (plant.IsPureStability())
     throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
   if (!(gamma_start >= 0.0) || !std::isfinite(gamma_start)) throw std::invalid_argument("gamma_start must be >= 0");
   if (!(relative_tolerance > 0.0) || !std::isfinite(relative_tolerance))
     throw std::invalid_argument("relative_tolerance must be > 0");
-  const BesselLegendreSolver solver(plant, K, o, stop);
+  const BesselLegendreSolver solver(loops, o, stop);
   DesignSummary spent;
   // 1. One piece, min γ² (one barrier solve after a feasible one): an upper estimate, since
   //    pieces only lower it. Its point is on the margin floor; certified below by max margin.
@@ -133,7 +148,7 @@ DesignResult AnalyzeBesselLegendreMinGamma(const Plant& plant, const MatrixXd& K
   //    or automatic halving): between gamma_start (a lower bound when it is the true norm, which
   //    no certificate can beat) and the first γ that certifies above the single-piece minimum.
   auto analyze = [&](double g) {
-    DesignResult r = AnalyzeBesselLegendre(plant, K, g, tau_bar_s, o, stop);
+    DesignResult r = AnalyzeBesselLegendre(loops, g, tau_bar_s, o, stop);
     spent.Accumulate(r.summary);
     return r;
   };

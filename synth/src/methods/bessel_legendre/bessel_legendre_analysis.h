@@ -19,6 +19,9 @@
 
 #include <Eigen/Dense>
 
+#include <vector>
+
+#include "tausynth/synth/controller.h"
 #include "tausynth/synth/design.h"
 #include "tausynth/synth/stop_token.h"
 
@@ -36,6 +39,15 @@ DesignResult AnalyzeBesselLegendre(const Plant& plant, const Eigen::MatrixXd& K,
 /// end. result.summary.solver_min_gamma: the largest γ probed without a certificate. Throws as
 /// above, and for a plant without an H∞ channel.
 DesignResult AnalyzeBesselLegendreMinGamma(const Plant& plant, const Eigen::MatrixXd& K, double tau_bar_s,
+                                           const DesignOptions& options, const StopToken& stop,
+                                           double gamma_start = 0.0, double relative_tolerance = 1e-3);
+
+/// The same for a set of closed loops (controller.h, plant_set.h) with one functional per piece
+/// common to all of them (the Schur form for more than one loop: the certificate covers their
+/// hull). result.K is the first loop's gain.
+DesignResult AnalyzeBesselLegendre(const std::vector<ClosedLoop>& loops, double gamma, double tau_bar_s,
+                                   const DesignOptions& options, const StopToken& stop);
+DesignResult AnalyzeBesselLegendreMinGamma(const std::vector<ClosedLoop>& loops, double tau_bar_s,
                                            const DesignOptions& options, const StopToken& stop,
                                            double gamma_start = 0.0, double relative_tolerance = 1e-3);
 

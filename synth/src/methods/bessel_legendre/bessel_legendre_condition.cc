@@ -20,12 +20,28 @@ MatrixXd Sym(const MatrixXd& M) { return 0.5 * (M + M.transpose()); }
 }  // namespace
 
 BesselLegendreCondition::BesselLegendreCondition(const Plant& sp, const BesselLegendreSpec& spec)
-    : plant_(sp), spec_(spec) {
+    : loops_{{sp, spec.K}}, plant_(sp), spec_(spec) {
+  Build();
+}
+
+BesselLegendreCondition::BesselLegendreCondition(const std::vector<ClosedLoop>& loops, const BesselLegendreSpec& spec)
+    : loops_(loops), spec_(spec) {
+  if (loops.empty()) throw std::invalid_argument("Bessel-Legendre: no closed loop");
+  plant_ = loops.front().plant;
+  spec_.K = loops.front().K;
+  Build();
+}
+
+void BesselLegendreCondition::Build() {
+  const Plant& sp = plant_;
+  const BesselLegendreSpec& spec = spec_;
   if (spec.order < 0) throw std::invalid_argument("Bessel-Legendre: order must be >= 0");
   if (!(spec.tau_lo >= 0.0) || !(spec.tau_hi > spec.tau_lo) || !std::isfinite(spec.tau_hi))
     throw std::invalid_argument("Bessel-Legendre: a piece needs 0 <= tau_lo < tau_hi < inf");
   n_ = sp.n();
-  if (spec.K.rows() != sp.m() || spec.K.cols() != n_) throw std::invalid_argument("Bessel-Legendre: K must be m x n");
+  for (const ClosedLoop& l : loops_)
+    if (l.K.rows() != l.plant.m() || l.K.cols() != n_ || l.plant.n() != n_)
+      throw std::invalid_argument("Bessel-Legendre: every loop must have n states and K m x n");
   p_ = HasDisturbanceBlock(sp) ? sp.p() : 0;
   q_ = HasOutputBlock(sp) ? sp.q() : 0;
   homogeneous_ = p_ == 0 && q_ == 0;
@@ -41,8 +57,11 @@ BesselLegendreCondition::BesselLegendreCondition(const Plant& sp, const BesselLe
   // Theorem 1 (condition.cc: Cholesky products let Ipopt stall at a zero factor).
   S_ = v.AddSymmetric("S", n_);
   R_ = v.AddSymmetric("R", n_);
-  lmi_.AddInequality("Phi(tau_lo)", Phi(spec.tau_lo));
-  lmi_.AddInequality("Phi(tau_hi)", Phi(spec.tau_hi));
+  for (size_t l = 0; l < loops_.size(); ++l) {
+    const std::string at = loops_.size() > 1 ? " at vertex " + std::to_string(l) : "";
+    lmi_.AddInequality("Phi(tau_lo)" + at, Phi(spec.tau_lo, loops_[l]));
+    lmi_.AddInequality("Phi(tau_hi)" + at, Phi(spec.tau_hi, loops_[l]));
+  }
   lmi_.AddInequality("-P", -v.Expression(P_));
   lmi_.AddInequality("-S", -v.Expression(S_));
   lmi_.AddInequality("-R", -v.Expression(R_));
@@ -68,7 +87,9 @@ BesselLegendreCondition::BesselLegendreCondition(const Plant& sp, const BesselLe
   lmi_.Finalize();
 }
 
-PolyMatrix BesselLegendreCondition::Phi(double h) const {
+PolyMatrix BesselLegendreCondition::Phi(double h, const ClosedLoop& loop) const {
+  const Plant& plant = loop.plant;
+  const bool schur = loops_.size() > 1;
   const VariableSet& v = lmi_.variables();
   const int N = spec_.order, n = n_, p = p_, q = q_;
   const int d = (N + 2) * n + p;
@@ -80,10 +101,10 @@ PolyMatrix BesselLegendreCondition::Phi(double h) const {
   const MatrixXd ex = E(0), exh = E(1);
   MatrixXd ew = MatrixXd::Zero(p, d);
   if (p > 0) ew.block(0, (N + 2) * n, p, p).setIdentity();
-  const MatrixXd Ad = plant_.B2 * spec_.K;
+  const MatrixXd Ad = plant.B2 * loop.K;
   // The disturbance row congruence-scaled by 1/γ_ref: w = γ_ref w̃.
-  MatrixXd F = plant_.A * ex + Ad * exh;
-  if (p > 0) F += (plant_.B1 / spec_.gamma_ref) * ew;
+  MatrixXd F = plant.A * ex + Ad * exh;
+  if (p > 0) F += (plant.B1 / spec_.gamma_ref) * ew;
   auto Gamma = [&](int k) {
     MatrixXd g = ex - (k % 2 == 0 ? 1.0 : -1.0) * exh;
     for (int j = k - 1; j >= 0; j -= 2) g -= 2.0 * (2 * j + 1) * E(2 + j);
@@ -103,12 +124,14 @@ PolyMatrix BesselLegendreCondition::Phi(double h) const {
   PolyMatrix Phi = GPH + GPH.Transpose();
   Phi += MatrixXd(ex.transpose()) * S * ex;
   Phi -= MatrixXd(exh.transpose()) * S * exh;
-  Phi += (h * h) * (MatrixXd(F.transpose()) * R * F);
+  // τ² Fᵀ R F, or for a set its Schur form: the block row [·, τ Fᵀ R; τ R F, −R], affine in the
+  // loop's data (bessel_legendre_certificate.h).
+  if (!schur) Phi += (h * h) * (MatrixXd(F.transpose()) * R * F);
   for (int k = 0; k <= N; ++k) {
     const MatrixXd g = Gamma(k);
     Phi -= (2.0 * k + 1.0) * (MatrixXd(g.transpose()) * R * g);
   }
-  SymmetricBlockBuilder b({d, q});
+  SymmetricBlockBuilder b({d, schur ? n : 0, q});
   b.Add(0, 0, Phi);
   if (p > 0) {
     PolyMatrix W(d, d);
@@ -119,10 +142,14 @@ PolyMatrix BesselLegendreCondition::Phi(double h) const {
                               : Polynomial(-spec_.gamma * spec_.gamma / (spec_.gamma_ref * spec_.gamma_ref));
     b.Add(0, 0, W);
   }
+  if (schur) {
+    b.Add(0, 1, h * (MatrixXd(F.transpose()) * R));
+    b.Add(1, 1, -R);
+  }
   if (q > 0) {
-    const MatrixXd Cz = plant_.C1 * ex + plant_.D12 * spec_.K * exh;
-    b.Add(0, 1, PolyMatrix::Constant(Cz.transpose()));
-    b.Add(1, 1, PolyMatrix::Identity(q, -1.0));
+    const MatrixXd Cz = plant.C1 * ex + plant.D12 * loop.K * exh;
+    b.Add(0, 2, PolyMatrix::Constant(Cz.transpose()));
+    b.Add(2, 2, PolyMatrix::Identity(q, -1.0));
   }
   return b.Build();
 }

@@ -6,10 +6,12 @@
 // backend takes the same problem as its slack-factor NLP (P free symmetric there too).
 
 #include <limits>
+#include <vector>
 
 #include <Eigen/Dense>
 
 #include "modelling/lmi_problem.h"
+#include "tausynth/synth/controller.h"
 #include "tausynth/synth/plant.h"
 
 namespace tausynth::synth {
@@ -18,7 +20,7 @@ struct BesselLegendreSpec {
   int order = 3;
   double tau_lo = 0.0;  // s, ≥ 0
   double tau_hi = 0.0;  // s, > tau_lo
-  Eigen::MatrixXd K;    // balanced coordinates
+  Eigen::MatrixXd K;    // balanced coordinates (one loop; for a set, the loops of the constructor)
   bool min_gamma = false;
   double gamma = std::numeric_limits<double>::quiet_NaN();  // max-margin mode
   double gamma_ref = 1.0;  // the disturbance row is congruence-scaled by 1/γ_ref
@@ -33,8 +35,12 @@ struct BesselLegendrePoint {
 
 class BesselLegendreCondition {
  public:
-  // sp: the plant in balanced coordinates. Throws std::invalid_argument for a bad spec.
+  // sp: the plant in balanced coordinates, with spec.K. Throws std::invalid_argument for a bad spec.
   BesselLegendreCondition(const Plant& sp, const BesselLegendreSpec& spec);
+  // A set of closed loops (balanced, one state dimension) with one common functional: Φ at
+  // every loop, in the Schur form (bessel_legendre_certificate.h) when there is more than one;
+  // spec.K is ignored.
+  BesselLegendreCondition(const std::vector<ClosedLoop>& loops, const BesselLegendreSpec& spec);
 
   const LmiProblem& lmi() const { return lmi_; }
   const BesselLegendreSpec& spec() const { return spec_; }
@@ -50,11 +56,13 @@ class BesselLegendreCondition {
   BesselLegendrePoint DefaultStart() const { return default_start_; }
 
  private:
-  PolyMatrix Phi(double tau) const;
+  void Build();
+  PolyMatrix Phi(double tau, const ClosedLoop& loop) const;
   BesselLegendrePoint MakeDefaultStart() const;
   void SetVariables(const BesselLegendrePoint& s, Eigen::VectorXd* x) const;
 
-  Plant plant_;
+  std::vector<ClosedLoop> loops_;
+  Plant plant_;  // the first loop's plant
   BesselLegendreSpec spec_;
   LmiProblem lmi_;
   int n_ = 0, p_ = 0, q_ = 0;

@@ -160,6 +160,11 @@ CoverResult FromCover(const Cover& c, const BesselLegendreSolver& solver, double
 
 CoverResult CoverMaxTauBar(const Plant& plant, const MatrixXd& K, double gamma, const SearchOptions& o, double target,
                            SearchRun* run) {
+  return CoverMaxTauBar(std::vector<ClosedLoop>{{plant, K}}, gamma, o, target, run);
+}
+
+CoverResult CoverMaxTauBar(const std::vector<ClosedLoop>& loops, double gamma, const SearchOptions& o, double target,
+                           SearchRun* run) {
   CoverResult best;
   bool have = false;
   const DesignOptions& d = o.design;
@@ -168,7 +173,7 @@ CoverResult CoverMaxTauBar(const Plant& plant, const MatrixXd& K, double gamma, 
     if (have && run->stop().StopRequested()) break;
     SearchOptions on = o;
     on.design.order = N;
-    const BesselLegendreSolver solver(plant, K, run->ProbeOptions(on.design), run->stop());
+    const BesselLegendreSolver solver(loops, run->ProbeOptions(on.design), run->stop());
     CoverResult s = FromCover(GreedyCover(solver, gamma, on, run), solver, gamma);
     if (!have || (s.certified && (!best.certified || s.reach > best.reach))) {
       best = s;

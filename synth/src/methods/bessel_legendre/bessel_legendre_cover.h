@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include "search/search_engine.h"
+#include "tausynth/synth/controller.h"
 #include "tausynth/synth/search.h"
 
 namespace tausynth::synth {
@@ -28,6 +29,10 @@ struct CoverResult {
 // true_norm.max_order until the certified τ̄ is within true_norm.tau_tolerance of `target` (the
 // gain's true limit; NaN: the options' order only). The best cover (furthest certified).
 CoverResult CoverMaxTauBar(const Plant& plant, const Eigen::MatrixXd& K, double gamma, const SearchOptions& options,
+                           double target, SearchRun* run);
+
+// The same for a set of closed loops with one functional per piece common to all.
+CoverResult CoverMaxTauBar(const std::vector<ClosedLoop>& loops, double gamma, const SearchOptions& options,
                            double target, SearchRun* run);
 
 // The search summary of a cover: the run's probes and counts, the cover's bracket and design.

@@ -19,11 +19,33 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The gain's true worst-case norm on [0, τ̄]: no certificate can go below it (a floor of the
-// min-γ bisection), 0 when it is not finite.
-double NormFloor(const Plant& plant, const Eigen::MatrixXd& K, double tau_bar_s) {
-  const double f = EvaluateTrueNorm(plant, K, kNaN, tau_bar_s, 5).max_norm;
+// The problem of a call: its own, or the plant alone with state feedback.
+const Problem& Of(const MethodCall& c, Problem* tmp) {
+  if (c.problem) return *c.problem;
+  *tmp = Problem::Of(c.P());
+  return *tmp;
+}
+
+bool IsSet(const Problem& p) { return p.set.vertices.size() > 1 || !p.set.interior.empty(); }
+
+// The controller's true worst-case norm on [0, τ̄] over the set: no certificate can go below it
+// (a floor of the min-γ bisection), 0 when it is not finite.
+double NormFloor(const Problem& problem, const Controller& c, double tau_bar_s) {
+  const double f = IsSet(problem) ? EvaluateWorstCase(problem.set, c, tau_bar_s, 5).norm
+                                  : EvaluateTrueNorm(problem.nominal(), c, kNaN, tau_bar_s, 5).max_norm;
   return std::isfinite(f) ? f : 0.0;
+}
+
+// A given controller's certificate: its controller, state gain, and over a set the worst case
+// and the claim.
+DesignResult Finish(const Problem& problem, const Controller& c, double tau_bar_s, DesignResult r) {
+  r.controller = c;
+  r.K = c.type == ControllerType::kDynamicOutput ? Eigen::MatrixXd() : c.StateGain(problem.nominal());
+  if (IsSet(problem)) {
+    r.worst_case = EvaluateWorstCase(problem.set, c, tau_bar_s);
+    r.set_claim = r.certified ? ToString(problem.set.claim) : "";
+  }
+  return r;
 }
 
 class BesselLegendreMethod final : public Method {
@@ -41,48 +63,76 @@ class BesselLegendreMethod final : public Method {
       i.delay_free_method = "brl";
       i.matrices = {"piece<i>.P", "piece<i>.S", "piece<i>.R"};
       i.needs = "convex LMI";
+      i.controllers = {ControllerType::kState, ControllerType::kStaticOutput, ControllerType::kDynamicOutput};
+      i.plant_sets = true;
+      i.structure = true;
       return i;
     }();
     return kInfo;
   }
 
   DesignResult MaxMargin(const MethodCall& c) const override {
-    if (c.gain) return AnalyzeBesselLegendre(c.P(), *c.gain, c.gamma, c.tau_bar_s, c.O(), c.stop);
-    return DesignTrueNorm(c.P(), c.gamma, c.tau_bar_s, c.O(), c.stop);
+    Problem tmp;
+    const Problem& pb = Of(c, &tmp);
+    Controller given;
+    if (c.Given(&given))
+      return Finish(pb, given, c.tau_bar_s,
+                    AnalyzeBesselLegendre(CloseLoops(pb.set.vertices, given), c.gamma, c.tau_bar_s, c.O(), c.stop));
+    return DesignTrueNorm(pb, c.gamma, c.tau_bar_s, c.O(), c.stop);
   }
 
   DesignResult MinGamma(const MethodCall& c) const override {
-    if (c.gain) return AnalyzeBesselLegendreMinGamma(c.P(), *c.gain, c.tau_bar_s, c.O(), c.stop, c.gamma_floor);
-    if (c.warm && c.warm->K.size() && c.warm->K.allFinite()) {
-      // A continuation (the frontier): the last point's gain starts the gain search.
-      const std::vector<TrueNormStart> warm = {{"warm", c.warm->K}};
-      return DesignTrueNormMinGamma(c.P(), c.tau_bar_s, c.O(), c.stop, &warm);
+    Problem tmp;
+    const Problem& pb = Of(c, &tmp);
+    Controller given;
+    if (c.Given(&given))
+      return Finish(pb, given, c.tau_bar_s,
+                    AnalyzeBesselLegendreMinGamma(CloseLoops(pb.set.vertices, given), c.tau_bar_s, c.O(), c.stop,
+                                                  c.gamma_floor));
+    if (c.warm && (c.warm->K.size() || c.warm->controller.type != ControllerType::kState)) {
+      // A continuation (the frontier): the last point's controller starts the gain search.
+      TrueNormStart w;
+      w.label = "warm";
+      w.K = c.warm->K;
+      if (c.warm->controller.type == pb.controller.type &&
+          (c.warm->controller.type != ControllerType::kState || c.warm->controller.K.size()))
+        w.controller = c.warm->controller;
+      if (w.Of().IsValid(pb.nominal(), nullptr) && w.Of().type == pb.controller.type) {
+        const std::vector<TrueNormStart> warm = {w};
+        return DesignTrueNormMinGamma(pb, c.tau_bar_s, c.O(), c.stop, &warm);
+      }
     }
-    return DesignTrueNormMinGamma(c.P(), c.tau_bar_s, c.O(), c.stop);
+    return DesignTrueNormMinGamma(pb, c.tau_bar_s, c.O(), c.stop);
   }
 
-  SearchSummary MaxTauBar(const Plant& plant, double gamma, const SearchOptions& o,
+  SearchSummary MaxTauBar(const Problem& problem, double gamma, const SearchOptions& o,
                           const StopToken& stop) const override {
-    if (!o.fixed_gain) return TrueNormMaxTauBar(plant, gamma, o, stop);
-    // A given gain: the greedy cover of pieces, the certificate's own way to certify [0, τ̄].
+    if (!o.fixed_gain && !o.fixed_controller) return TrueNormMaxTauBar(problem, gamma, o, stop);
+    // A given controller: the greedy cover of pieces, the certificate's own way to certify [0, τ̄].
+    const Controller c = o.fixed_controller ? *o.fixed_controller : Controller::State(*o.fixed_gain);
     SearchRun run(o, SearchQuantity::kTauBar, gamma, stop);
-    const CoverResult cover = CoverMaxTauBar(plant, *o.fixed_gain, gamma, o, kNaN, &run);
-    return CoverSummary(cover, run);
+    const CoverResult cover = CoverMaxTauBar(CloseLoops(problem.set.vertices, c), gamma, o, kNaN, &run);
+    SearchSummary s = CoverSummary(cover, run);
+    if (s.design) *s.design = Finish(problem, c, s.design->tau_bar_s, *s.design);
+    return s;
   }
 
-  SearchSummary MinGammaSearch(const Plant& plant, double tau_bar_s, const SearchOptions& o,
+  SearchSummary MinGammaSearch(const Problem& problem, double tau_bar_s, const SearchOptions& o,
                                const StopToken& stop) const override {
     // The hierarchy's min γ is itself a certified bisection (bessel_legendre_analysis.h): one
     // probe, recorded by the engine.
     SearchRun run(o, SearchQuantity::kGamma, tau_bar_s, stop);
     const DesignOptions d = run.ProbeOptions(o.design);
     MethodCall c;
-    c.plant = &plant;
+    c.plant = &problem.nominal();
+    c.problem = &problem;
     c.tau_bar_s = tau_bar_s;
     c.gain = o.fixed_gain ? &*o.fixed_gain : nullptr;
+    c.controller = o.fixed_controller ? &*o.fixed_controller : nullptr;
     c.options = &d;
     c.stop = stop;
-    if (c.gain) c.gamma_floor = NormFloor(plant, *c.gain, tau_bar_s);
+    Controller given;
+    if (c.Given(&given)) c.gamma_floor = NormFloor(problem, given, tau_bar_s);
     const auto t0 = SearchRun::Clock::now();
     auto r = std::make_shared<DesignResult>(MinGamma(c));
     ProbeOutcome out;
@@ -110,9 +160,11 @@ class BesselLegendreMethod final : public Method {
 
   DesignResult FrontierPoint(const MethodCall& c, int* solves) const override {
     MethodCall call = c;
-    if (c.gain) {
+    Controller given;
+    if (c.Given(&given)) {
       // The delay-free point is taken at a tiny τ̄ without a floor; elsewhere the true norm is one.
-      if (c.tau_bar_s > 1e-6) call.gamma_floor = NormFloor(c.P(), *c.gain, c.tau_bar_s);
+      Problem tmp;
+      if (c.tau_bar_s > 1e-6) call.gamma_floor = NormFloor(Of(c, &tmp), given, c.tau_bar_s);
       DesignResult r = MinGamma(call);
       *solves += r.summary.solves;
       return r;
@@ -140,9 +192,13 @@ class BesselLegendreMethod final : public Method {
     const double tau_bar = *d.tau_bar_s;
     const std::vector<double>& b = *d.breakpoints_s;
     const bool has_io = HasDisturbanceBlock(d.plant) || HasOutputBlock(d.plant);
+    // The closed loops the certificate is of: the controller's (state feedback by K unless the
+    // design names another controller) at the plant, or at every vertex of its set.
+    const Controller c = d.controller ? *d.controller : Controller::State(d.K);
+    const std::vector<Plant> plants = d.vertices.empty() ? std::vector<Plant>{d.plant} : d.vertices;
     CertificateReport rep;
     try {
-      rep = CheckBesselLegendre(d.plant, d.K, has_io ? d.gamma : 1.0, *d.order, b, d.matrices, co);
+      rep = CheckBesselLegendre(CloseLoops(plants, c), has_io ? d.gamma : 1.0, *d.order, b, d.matrices, co);
     } catch (const std::invalid_argument& e) {
       throw StoredDesignError("certificate", e.what());
     }

@@ -45,11 +45,23 @@ void AccumulatePieces(const std::vector<BesselLegendrePiece>& pieces, DesignSumm
 
 BesselLegendreSolver::BesselLegendreSolver(const Plant& plant, const MatrixXd& K, const DesignOptions& o,
                                            StopToken stop)
-    : plant_(plant), K_(K), o_(o), stop_(std::move(stop)) {
-  CheckArgs(plant, K, o);
-  sc_ = o.balance ? PlantScaling::Balance(plant) : PlantScaling::Identity(plant.n(), plant.m());
-  sp_ = sc_.ToScaled(plant);
-  Kt_ = sc_.GainToScaled(K);
+    : BesselLegendreSolver(std::vector<ClosedLoop>{{plant, K}}, o, std::move(stop)) {}
+
+BesselLegendreSolver::BesselLegendreSolver(const std::vector<ClosedLoop>& loops, const DesignOptions& o, StopToken stop)
+    : loops_(loops), o_(o), stop_(std::move(stop)) {
+  if (loops.empty()) throw std::invalid_argument("Bessel-Legendre: no closed loop");
+  for (const ClosedLoop& l : loops) {
+    CheckArgs(l.plant, l.K, o);
+    if (l.plant.n() != loops.front().plant.n() || l.plant.m() != loops.front().plant.m())
+      throw std::invalid_argument("Bessel-Legendre: the loops of a set must have one size");
+  }
+  plant_ = loops.front().plant;
+  K_ = loops.front().K;
+  // One balancing for every loop: the functional is common, so are its coordinates.
+  sc_ = o.balance ? PlantScaling::Balance(plant_) : PlantScaling::Identity(plant_.n(), plant_.m());
+  for (const ClosedLoop& l : loops) scaled_.push_back({sc_.ToScaled(l.plant), sc_.GainToScaled(l.K)});
+  sp_ = scaled_.front().plant;
+  Kt_ = scaled_.front().K;
 }
 
 BesselLegendreSpec BesselLegendreSolver::Spec(double lo, double hi) const {
@@ -120,7 +132,7 @@ BesselLegendrePiece BesselLegendreSolver::Finish(const BesselLegendreCondition& 
   m[BesselLegendreMatrixName(0, "S")] = r.S;
   m[BesselLegendreMatrixName(0, "R")] = r.R;
   const double g = plant_.IsPureStability() ? 1.0 : r.gamma;
-  const CertificateReport rep = CheckBesselLegendre(plant_, K_, g, o_.order, {r.lo, r.hi}, m, o_.certificate);
+  const CertificateReport rep = CheckBesselLegendre(loops_, g, o_.order, {r.lo, r.hi}, m, o_.certificate);
   r.certified = rep.certified;
   r.message = rep.message;
   if (!r.certified && std::isfinite(r.margin.raw) && r.margin.raw <= 0.0)
@@ -135,7 +147,7 @@ BesselLegendrePiece BesselLegendreSolver::MaxMargin(double lo, double hi, double
   const bool pure = plant_.IsPureStability();
   spec.gamma = pure ? 1.0 : gamma;
   spec.gamma_ref = spec.gamma;
-  const BesselLegendreCondition cond(sp_, spec);
+  const BesselLegendreCondition cond(scaled_, spec);
   const BesselLegendrePoint start = warm && warm->valid ? warm->scaled : cond.DefaultStart();
   Eigen::VectorXd x;
   const BackendSummary bs = Run(cond, cond.StartVector(start), &x);
@@ -175,7 +187,7 @@ BesselLegendrePiece BesselLegendreSolver::MinGamma(double lo, double hi, double 
     spec.min_gamma = true;
     spec.gamma_ref = ref;
     spec.min_gamma_margin = t_min;
-    const BesselLegendreCondition cond(sp_, spec);
+    const BesselLegendreCondition cond(scaled_, spec);
     BesselLegendrePoint s = last.scaled;
     // The balanced point is in units of the previous γ_ref: the disturbance row scales with
     // 1/γ_ref, which leaves P, S, R unchanged; γ² is the variable.
@@ -239,7 +251,7 @@ DesignResult BesselLegendreSolver::Assemble(const std::vector<BesselLegendrePiec
     return r;
   }
   const double g = plant_.IsPureStability() ? 1.0 : gamma;
-  const CertificateReport rep = CheckBesselLegendre(plant_, K_, g, o_.order, r.breakpoints_s, r.certificate, o_.certificate);
+  const CertificateReport rep = CheckBesselLegendre(loops_, g, o_.order, r.breakpoints_s, r.certificate, o_.certificate);
   r.checks = rep.checks;
   r.certified = rep.certified;
   r.certificate_message = rep.message;

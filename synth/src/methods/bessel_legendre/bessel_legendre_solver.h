@@ -34,6 +34,9 @@ class BesselLegendreSolver {
   // std::invalid_argument for invalid arguments.
   BesselLegendreSolver(const Plant& plant, const Eigen::MatrixXd& K, const DesignOptions& options,
                        StopToken stop = {});
+  // A set of closed loops (controller.h, plant_set.h) with one functional common to all, balanced
+  // by the first loop's plant.
+  BesselLegendreSolver(const std::vector<ClosedLoop>& loops, const DesignOptions& options, StopToken stop = {});
 
   // Max margin at γ on [lo, hi]; warm (may be null) a previous piece whose balanced point starts
   // the solve.
@@ -46,8 +49,9 @@ class BesselLegendreSolver {
   // The union of the pieces (in order, contiguous) as one result at γ, certified as a whole.
   DesignResult Assemble(const std::vector<BesselLegendrePiece>& pieces, double gamma) const;
 
-  const Plant& plant() const { return plant_; }
+  const Plant& plant() const { return plant_; }  // the first loop's
   const Eigen::MatrixXd& gain() const { return K_; }
+  const std::vector<ClosedLoop>& loops() const { return loops_; }
   const DesignOptions& options() const { return o_; }
   int order() const { return o_.order; }
   const StopToken& stop() const { return stop_; }
@@ -58,6 +62,7 @@ class BesselLegendreSolver {
                              double gamma) const;
   BackendSummary Run(const BesselLegendreCondition& cond, const Eigen::VectorXd& x0, Eigen::VectorXd* x) const;
 
+  std::vector<ClosedLoop> loops_, scaled_;
   Plant plant_, sp_;
   Eigen::MatrixXd K_, Kt_;
   DesignOptions o_;

@@ -46,11 +46,11 @@ class BrlMethod final : public Method {
     return MinGammaLmi(formulation_, c.P(), spec, c.O(), c.warm, c.stop);
   }
 
-  SearchSummary MaxTauBar(const Plant&, double, const SearchOptions&, const StopToken&) const override {
+  SearchSummary MaxTauBar(const Problem&, double, const SearchOptions&, const StopToken&) const override {
     throw std::invalid_argument("brl is delay-free: it certifies tau_bar = 0 only (a tau_bar search needs theorem1 "
                                 "or bessel_legendre)");
   }
-  SearchSummary MinGammaSearch(const Plant&, double, const SearchOptions&, const StopToken&) const override {
+  SearchSummary MinGammaSearch(const Problem&, double, const SearchOptions&, const StopToken&) const override {
     throw std::invalid_argument("brl is delay-free: its smallest gamma is at tau_bar = 0 (the frontier's first point)");
   }
 

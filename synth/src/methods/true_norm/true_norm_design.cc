@@ -8,6 +8,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <random>
 
 #include "methods/bessel_legendre/bessel_legendre_analysis.h"
 #include "methods/bessel_legendre/bessel_legendre_cover.h"
@@ -35,6 +36,11 @@ struct GainProbe {
 
 std::vector<TrueNormStart> TrueNormStarts(const Plant& plant, double gamma, double tau_bar, const DesignOptions& o,
                                           const StopToken& stop, DesignSummary* spent) {
+  return StateFeedbackStarts(plant, gamma, tau_bar, o, stop, spent);
+}
+
+std::vector<TrueNormStart> StateFeedbackStarts(const Plant& plant, double gamma, double tau_bar,
+                                               const DesignOptions& o, const StopToken& stop, DesignSummary* spent) {
   std::vector<TrueNormStart> starts;
   DesignOptions ob = o;
   ob.random_starts = 0;
@@ -54,8 +60,8 @@ std::vector<TrueNormStart> TrueNormStarts(const Plant& plant, double gamma, doub
   c.tau_bar_s = 0.0;
   const DesignResult b = brl.MaxMargin(c);
   spent->Accumulate(b.summary);
-  if (b.K.size() && b.K.allFinite()) starts.push_back({"brl", b.K});
-  for (size_t k = 0; k < o.seed_gains.size(); ++k) starts.push_back({"seed " + std::to_string(k), o.seed_gains[k]});
+  if (b.K.size() && b.K.allFinite()) starts.push_back({"brl", b.K, std::nullopt});
+  for (size_t k = 0; k < o.seed_gains.size(); ++k) starts.push_back({"seed " + std::to_string(k), o.seed_gains[k], std::nullopt});
   if (o.true_norm.theorem1_start && !stop.StopRequested()) {
     const Method& t1 = FindMethod("theorem1");
     DesignResult best;
@@ -64,7 +70,7 @@ std::vector<TrueNormStart> TrueNormStarts(const Plant& plant, double gamma, doub
       so.design = o;
       so.design.time_limit_s = 0.0;
       so.design.stop = stop;
-      const SearchSummary s = t1.MaxTauBar(plant, gamma, so, stop);
+      const SearchSummary s = t1.MaxTauBar(Problem::Of(plant), gamma, so, stop);
       spent->solves += s.solves;
       spent->newton_steps += static_cast<int>(s.newton_steps);
       if (s.design) best = *s.design;
@@ -75,12 +81,86 @@ std::vector<TrueNormStart> TrueNormStarts(const Plant& plant, double gamma, doub
       best = t1.MinGamma(ct);
       spent->Accumulate(best.summary);
     }
-    if (best.K.size() && best.K.allFinite()) starts.push_back({"theorem1", best.K});
+    if (best.K.size() && best.K.allFinite()) starts.push_back({"theorem1", best.K, std::nullopt});
   }
   return starts;
 }
 
 namespace {
+
+// A state-feedback gain K as a controller of the spec's kind: the structure's zeros set; for
+// output feedback the least-squares F with F C2 ≈ K (K C2ᵀ (C2 C2ᵀ)⁻¹, C2 of full row rank, else
+// its pseudo-inverse); for dynamic output feedback D_c = that F, A_c = −a I with a twice the
+// fastest mode of A + B2 K (a fast, decoupled controller state), and small seeded B_c, C_c
+// (with both zero the controller state is invisible and its gradients vanish).
+Controller Project(const Plant& plant, const ControllerSpec& spec, const MatrixXd& K, std::mt19937_64* rng) {
+  auto masked = [](MatrixXd M, const MatrixXd& mask) {
+    if (mask.size()) M = M.cwiseProduct(mask);
+    return M;
+  };
+  if (spec.type == ControllerType::kState) return Controller::State(masked(K, spec.mask));
+  const MatrixXd C2 = plant.MeasuredOutput();
+  const MatrixXd F = masked(K * C2.completeOrthogonalDecomposition().pseudoInverse(), spec.mask);
+  if (spec.type == ControllerType::kStaticOutput) return Controller::StaticOutput(F);
+  const int k = spec.order, m = plant.m(), p = plant.py();
+  double rho = (plant.A + plant.B2 * K).eigenvalues().cwiseAbs().maxCoeff();
+  if (!(rho > 0.0) || !std::isfinite(rho)) rho = 1.0;
+  std::normal_distribution<double> N(0.0, 1.0);
+  MatrixXd Ac = -2.0 * rho * MatrixXd::Identity(k, k), Bc(k, p), Cc(m, k);
+  const double by = 1e-3 * rho / std::max(1e-300, C2.norm()), cu = 1e-3 * std::max(1e-300, K.norm());
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < p; ++j) Bc(i, j) = by * N(*rng);
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < k; ++j) Cc(i, j) = cu * N(*rng);
+  return Controller::DynamicOutput(masked(Ac, spec.mask_Ac), masked(Bc, spec.mask_Bc), masked(Cc, spec.mask_Cc), F);
+}
+
+// The starts for a problem: the state-feedback starts of the nominal plant, as controllers of
+// the problem's spec.
+std::vector<TrueNormStart> ProblemStarts(const Problem& problem, double gamma, double tau_bar, const DesignOptions& o,
+                                         const StopToken& stop, DesignSummary* spent) {
+  const std::vector<TrueNormStart> sf = StateFeedbackStarts(problem.nominal(), gamma, tau_bar, o, stop, spent);
+  if (problem.IsPlainStateFeedback() || problem.controller.type == ControllerType::kState) {
+    if (problem.controller.mask.size() == 0) return sf;
+  }
+  std::mt19937_64 rng(o.random_seed);
+  std::vector<TrueNormStart> out;
+  for (const TrueNormStart& s : sf) {
+    TrueNormStart t;
+    t.label = "projected " + s.label;
+    t.controller = Project(problem.nominal(), problem.controller, s.K, &rng);
+    out.push_back(t);
+  }
+  return out;
+}
+
+// The closed loops of a controller at the set's vertices (the certificate's loops).
+std::vector<ClosedLoop> VertexLoops(const Problem& problem, const Controller& c) {
+  return CloseLoops(problem.set.vertices, c);
+}
+
+// The controller's true worst norm on [0, τ̄] over the set's plants.
+double WorstNorm(const Problem& problem, const Controller& c, double tau_bar) {
+  if (problem.set.vertices.size() == 1 && problem.set.interior.empty())
+    return EvaluateTrueNorm(problem.nominal(), c, kNaN, tau_bar).max_norm;
+  return EvaluateWorstCase(problem.set, c, tau_bar).norm;
+}
+
+// The result's controller, state gain, true figures (at the nominal plant; over a set the worst
+// plant's), the worst case and what the certificate claims over the set.
+void Decorate(const Problem& problem, const TrueNormGain& gain, double gamma, double tau_bar, DesignResult* r) {
+  r->controller = gain.controller;
+  r->K = gain.K;
+  const bool set = problem.set.vertices.size() > 1 || !problem.set.interior.empty();
+  if (!set) {
+    r->true_norm = EvaluateTrueNorm(problem.nominal(), gain.controller, gamma, tau_bar);
+    return;
+  }
+  const WorstCase w = EvaluateWorstCase(problem.set, gain.controller, tau_bar);
+  r->worst_case = w;
+  r->true_norm = EvaluateTrueNorm(problem.set.AllPlants()[w.plant], gain.controller, gamma, tau_bar);
+  r->set_claim = r->certified ? ToString(problem.set.claim) : "";
+}
 
 // The order raised from options.order up to max_order until `good` says the result is close
 // enough; keeps the best certified result (by `better`).
@@ -116,11 +196,16 @@ void CheckDesignArgs(const Plant& plant) {
 
 DesignResult DesignTrueNorm(const Plant& plant, double gamma, double tau_bar, const DesignOptions& o,
                             const StopToken& stop) {
+  return DesignTrueNorm(Problem::Of(plant), gamma, tau_bar, o, stop);
+}
+
+DesignResult DesignTrueNorm(const Problem& problem, double gamma, double tau_bar, const DesignOptions& o,
+                            const StopToken& stop) {
   const auto t0 = Clock::now();
-  CheckDesignArgs(plant);
+  for (const Plant& p : problem.set.AllPlants()) CheckDesignArgs(p);
   DesignSummary spent;
-  const std::vector<TrueNormStart> starts = TrueNormStarts(plant, gamma, tau_bar, o, stop, &spent);
-  const TrueNormGain gain = MinimizeTrueNorm(plant, tau_bar, starts, o.true_norm, stop, o.progress);
+  const std::vector<TrueNormStart> starts = ProblemStarts(problem, gamma, tau_bar, o, stop, &spent);
+  const TrueNormGain gain = MinimizeTrueNorm(problem, tau_bar, starts, o.true_norm, stop, o.progress);
   if (!gain.found) {
     DesignResult r;
     r.method = "bessel_legendre";
@@ -134,13 +219,14 @@ DesignResult DesignTrueNorm(const Plant& plant, double gamma, double tau_bar, co
     MarkStopped(stop, &r.summary);
     return r;
   }
+  const std::vector<ClosedLoop> loops = VertexLoops(problem, gain.controller);
   DesignResult r = RaiseOrder(
-      o, stop, [&](const DesignOptions& on) { return AnalyzeBesselLegendre(plant, gain.K, gamma, tau_bar, on, stop); },
+      o, stop, [&](const DesignOptions& on) { return AnalyzeBesselLegendre(loops, gamma, tau_bar, on, stop); },
       [](const DesignResult&) { return true; },
       [](const DesignResult& a, const DesignResult& b) {
         return a.certified != b.certified ? a.certified : a.margin.relative > b.margin.relative;
       });
-  r.true_norm = EvaluateTrueNorm(plant, gain.K, gamma, tau_bar);
+  Decorate(problem, gain, gamma, tau_bar, &r);
   r.summary.start = "true norm (" + gain.start + ")";
   r.summary.message += "; true-norm search: " + std::to_string(gain.evaluations) + " evaluations, " +
                        std::to_string(gain.local_solves) + " local solves";
@@ -152,11 +238,17 @@ DesignResult DesignTrueNorm(const Plant& plant, double gamma, double tau_bar, co
 
 DesignResult DesignTrueNormMinGamma(const Plant& plant, double tau_bar, const DesignOptions& o, const StopToken& stop,
                                     const std::vector<TrueNormStart>* starts) {
+  return DesignTrueNormMinGamma(Problem::Of(plant), tau_bar, o, stop, starts);
+}
+
+DesignResult DesignTrueNormMinGamma(const Problem& problem, double tau_bar, const DesignOptions& o,
+                                    const StopToken& stop, const std::vector<TrueNormStart>* starts) {
   const auto t0 = Clock::now();
-  CheckDesignArgs(plant);
+  for (const Plant& p : problem.set.AllPlants()) CheckDesignArgs(p);
   DesignSummary spent;
-  const std::vector<TrueNormStart> own = starts ? std::vector<TrueNormStart>() : TrueNormStarts(plant, 0.0, tau_bar, o, stop, &spent);
-  const TrueNormGain gain = MinimizeTrueNorm(plant, tau_bar, starts ? *starts : own, o.true_norm, stop, o.progress);
+  const std::vector<TrueNormStart> own =
+      starts ? std::vector<TrueNormStart>() : ProblemStarts(problem, 0.0, tau_bar, o, stop, &spent);
+  const TrueNormGain gain = MinimizeTrueNorm(problem, tau_bar, starts ? *starts : own, o.true_norm, stop, o.progress);
   if (!gain.found) {
     DesignResult r;
     r.method = "bessel_legendre";
@@ -169,7 +261,8 @@ DesignResult DesignTrueNormMinGamma(const Plant& plant, double tau_bar, const De
     MarkStopped(stop, &r.summary);
     return r;
   }
-  const double true_norm = EvaluateTrueNorm(plant, gain.K, kNaN, tau_bar).max_norm;
+  const double true_norm = WorstNorm(problem, gain.controller, tau_bar);
+  const std::vector<ClosedLoop> loops = VertexLoops(problem, gain.controller);
   // The gain's true norm J is known and no certificate can go below it: certify at
   // J (1 + tol) (automatic pieces), the order raised there up to max_order if it does not
   // certify, then J (1 + 2 tol), J (1 + 4 tol), … at the options' order. A certificate closer
@@ -187,7 +280,7 @@ DesignResult DesignTrueNormMinGamma(const Plant& plant, double tau_bar, const De
     for (int N = o.order; N <= top && !done; ++N) {
       DesignOptions on = o;
       on.order = N;
-      DesignResult c = AnalyzeBesselLegendre(plant, gain.K, g, tau_bar, on, stop);
+      DesignResult c = AnalyzeBesselLegendre(loops, g, tau_bar, on, stop);
       total.Accumulate(c.summary);
       if (c.certified || r.K.size() == 0) r = std::move(c);
       done = r.certified;
@@ -198,7 +291,7 @@ DesignResult DesignTrueNormMinGamma(const Plant& plant, double tau_bar, const De
       double lo = failed_f, hi = f;
       for (int k = 0; k < 2 && lo > 0.0 && !stop.StopRequested(); ++k) {
         const double mid = 0.5 * (lo + hi);
-        DesignResult c = AnalyzeBesselLegendre(plant, gain.K, true_norm * (1.0 + mid * tol), tau_bar, o, stop);
+        DesignResult c = AnalyzeBesselLegendre(loops, true_norm * (1.0 + mid * tol), tau_bar, o, stop);
         total.Accumulate(c.summary);
         if (c.certified) {
           r = std::move(c);
@@ -212,14 +305,13 @@ DesignResult DesignTrueNormMinGamma(const Plant& plant, double tau_bar, const De
     failed_f = f;
   }
   r.summary.SetCounts(total);
-  if (r.K.size() == 0) {
+  if (r.breakpoints_s.empty()) {
     // Stopped before any certificate was tried.
     r.method = "bessel_legendre";
-    r.K = gain.K;
     r.tau_bar_s = tau_bar;
     r.order = o.order;
   }
-  r.true_norm = EvaluateTrueNorm(plant, gain.K, r.gamma, tau_bar);
+  Decorate(problem, gain, r.gamma, tau_bar, &r);
   r.summary.start = "true norm (" + gain.start + ")";
   r.summary.message += "; true-norm search: " + std::to_string(gain.evaluations) + " evaluations, " +
                        std::to_string(gain.local_solves) + " local solves";
@@ -229,16 +321,36 @@ DesignResult DesignTrueNormMinGamma(const Plant& plant, double tau_bar, const De
 }
 
 SearchSummary TrueNormMaxTauBar(const Plant& plant, double gamma, const SearchOptions& o, const StopToken& stop) {
+  return TrueNormMaxTauBar(Problem::Of(plant), gamma, o, stop);
+}
+
+namespace {
+
+// The delay at which the controller's true norm first reaches γ, at the worst plant of the set.
+TrueNormFigures TrueLimit(const Problem& problem, const Controller& c, double gamma, double tau_bar) {
+  TrueNormFigures worst;
+  bool have = false;
+  for (const Plant& p : problem.set.AllPlants()) {
+    const TrueNormFigures f = EvaluateTrueNorm(p, c, gamma, tau_bar, tau_bar > 0.0 ? 21 : 2);
+    if (!have || !(f.tau_limit_s >= worst.tau_limit_s)) worst = f;
+    have = true;
+  }
+  return worst;
+}
+
+}  // namespace
+
+SearchSummary TrueNormMaxTauBar(const Problem& problem, double gamma, const SearchOptions& o, const StopToken& stop) {
   SearchRun run(o, SearchQuantity::kTauBar, gamma, stop);
   const DesignOptions d = run.ProbeOptions(o.design);
   const TrueNormOptions& tn = d.true_norm;
   // Starts, and the first τ̄: the largest true limit at γ among them.
   DesignSummary spent;
-  std::vector<TrueNormStart> starts = TrueNormStarts(plant, gamma, 0.0, d, stop, &spent);
+  std::vector<TrueNormStart> starts = ProblemStarts(problem, gamma, 0.0, d, stop, &spent);
   run.Count(spent.solves, spent.newton_steps);
   double tau0 = 0.0;
   for (const auto& s : starts) {
-    const TrueNormFigures f = EvaluateTrueNorm(plant, s.K, gamma, 0.0, 2);
+    const TrueNormFigures f = TrueLimit(problem, s.Of(), gamma, 0.0);
     if (std::isfinite(f.tau_limit_s) && f.tau_limit_s > tau0) tau0 = f.tau_limit_s;
   }
   if (!(tau0 > 0.0)) tau0 = o.tau_bar_good_s;
@@ -249,7 +361,7 @@ SearchSummary TrueNormMaxTauBar(const Plant& plant, double gamma, const SearchOp
   // so); it runs no backend solve.
   auto probe = [&](double tau, const std::vector<TrueNormStart>& from) {
     const auto tp = Clock::now();
-    GainProbe g{tau, MinimizeTrueNorm(plant, tau, from, tn, stop, d.progress)};
+    GainProbe g{tau, MinimizeTrueNorm(problem, tau, from, tn, stop, d.progress)};
     evaluations += g.gain.evaluations;
     const double target = gamma * (1.0 - tn.gamma_tolerance);
     ProbeOutcome out;
@@ -260,7 +372,7 @@ SearchSummary TrueNormMaxTauBar(const Plant& plant, double gamma, const SearchOp
     return done.back();
   };
   auto warm = [&](const GainProbe& g, const char* label) {
-    return std::vector<TrueNormStart>{{label, g.gain.K}};
+    return std::vector<TrueNormStart>{{label, g.gain.K, g.gain.controller}};
   };
   // The gain is designed for γ_d = γ (1 − gamma_tolerance): a certificate needs slack at every
   // delay, and at J*(τ̄) = γ exactly there is none (the worst delay is often τ = 0, where the
@@ -316,7 +428,9 @@ SearchSummary TrueNormMaxTauBar(const Plant& plant, double gamma, const SearchOp
     double tau = good.tau - fg * (bad.tau - good.tau) / (fb - fg);
     const double lo = good.tau + 0.05 * (bad.tau - good.tau), hi = bad.tau - 0.05 * (bad.tau - good.tau);
     if (!std::isfinite(tau) || tau < lo || tau > hi) tau = 0.5 * (good.tau + bad.tau);
-    GainProbe g = probe(tau, {{"warm", good.gain.K}, {"warm high", bad.gain.found ? bad.gain.K : good.gain.K}});
+    GainProbe g = probe(tau, {{"warm", good.gain.K, good.gain.controller},
+                              {"warm high", bad.gain.found ? bad.gain.K : good.gain.K,
+                               bad.gain.found ? bad.gain.controller : good.gain.controller}});
     if (g.gain.found && g.gain.max_norm <= gamma_d) {
       good = g;
       fg = F(g);
@@ -332,7 +446,7 @@ SearchSummary TrueNormMaxTauBar(const Plant& plant, double gamma, const SearchOp
   // The certificate of the good end's gain, within tau_tolerance of its true limit. The cover
   // starts at a tenth of that limit: pieces at very small delays are thin (R grows like 1/τ)
   // and slow to solve, and a sub-interval of a certified piece needs no probe.
-  const TrueNormFigures limit = EvaluateTrueNorm(plant, good.gain.K, gamma, good.tau);
+  const TrueNormFigures limit = TrueLimit(problem, good.gain.controller, gamma, good.tau);
   SearchOptions oc = o;
   if (std::isfinite(limit.tau_limit_s) && limit.tau_limit_s > 0.0) {
     oc.tau_bar_good_s = std::max(o.tau_bar_good_s, 0.1 * limit.tau_limit_s);
@@ -340,10 +454,11 @@ SearchSummary TrueNormMaxTauBar(const Plant& plant, double gamma, const SearchOp
     // Each piece's end to a quarter of the tolerance on the whole.
     oc.tau_tolerance_s = std::max(o.tau_tolerance_s, 0.25 * tn.tau_tolerance * limit.tau_limit_s);
   }
-  const CoverResult cover = CoverMaxTauBar(plant, good.gain.K, gamma, oc, limit.tau_limit_s, &run);
+  const CoverResult cover =
+      CoverMaxTauBar(VertexLoops(problem, good.gain.controller), gamma, oc, limit.tau_limit_s, &run);
   SearchSummary out = CoverSummary(cover, run);
   if (out.design) {
-    out.design->true_norm = EvaluateTrueNorm(plant, good.gain.K, gamma, out.design->tau_bar_s);
+    Decorate(problem, good.gain, gamma, out.design->tau_bar_s, &*out.design);
     out.design->true_norm->tau_limit_s = limit.tau_limit_s;
     if (std::isfinite(limit.tau_limit_s) && limit.tau_limit_s > 0)
       out.design->true_norm->tau_ratio = out.design->tau_bar_s / limit.tau_limit_s;

@@ -19,6 +19,8 @@ namespace tausynth::synth {
 // are added to *spent.
 std::vector<TrueNormStart> TrueNormStarts(const Plant& plant, double gamma, double tau_bar_s, const DesignOptions& o,
                                           const StopToken& stop, DesignSummary* spent);
+std::vector<TrueNormStart> StateFeedbackStarts(const Plant& plant, double gamma, double tau_bar_s,
+                                               const DesignOptions& o, const StopToken& stop, DesignSummary* spent);
 
 // The design at (γ, τ̄): K = argmin J at τ̄, certified at γ by the hierarchy (the order raised up
 // to max_order while not certified). result.true_norm holds the gain's figures.
@@ -38,5 +40,14 @@ DesignResult DesignTrueNormMinGamma(const Plant& plant, double tau_bar_s, const 
 // it; the gain at the good end is then certified by the greedy cover, the order raised until the
 // certified τ̄ is within tau_tolerance of that gain's true limit. Every probe in one run.
 SearchSummary TrueNormMaxTauBar(const Plant& plant, double gamma, const SearchOptions& o, const StopToken& stop);
+
+// The same for a problem (a plant set, output feedback, structure masks): the gain search over
+// the controller's parameters on the worst plant of the set, the certificate with one functional
+// common to the set's vertices (plant_set.h); result.controller, worst_case and set_claim set.
+DesignResult DesignTrueNorm(const Problem& problem, double gamma, double tau_bar_s, const DesignOptions& o,
+                            const StopToken& stop);
+DesignResult DesignTrueNormMinGamma(const Problem& problem, double tau_bar_s, const DesignOptions& o,
+                                    const StopToken& stop, const std::vector<TrueNormStart>* starts = nullptr);
+SearchSummary TrueNormMaxTauBar(const Problem& problem, double gamma, const SearchOptions& o, const StopToken& stop);
 
 }  // namespace tausynth::synth

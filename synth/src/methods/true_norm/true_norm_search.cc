@@ -4,6 +4,8 @@
 
 #include "methods/true_norm/true_norm_search.h"
 
+#include "methods/true_norm/sim_plant.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -33,31 +35,23 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-struct SimPlant {
-  sim::DelayedPlant g;
-  sim::PlantOutputs z;
-};
-
-// sim's view of the generalised plant: ẋ = A x + B1 w + B2 u(t − τ), z = C1 x + D12 u(t − τ).
-SimPlant ToSim(const Plant& pl) {
+// sim's view of the generalised plant, which must have an H∞ channel for a norm to mean
+// anything.
+SimPlant ToSimChecked(const Plant& pl) {
   if (!HasDisturbanceBlock(pl) || !HasOutputBlock(pl))
     throw std::invalid_argument("the true-norm design needs an H-infinity channel (B1 and C1 or D12 nonzero)");
-  SimPlant s;
-  s.g.A = pl.A;
-  s.g.B1 = pl.B1;
-  s.g.B2 = pl.B2;
-  s.z.C = pl.C1;
-  s.z.D = pl.D12;
-  s.z.E = MatrixXd::Zero(pl.q(), pl.p());
-  for (int i = 0; i < pl.q(); ++i) s.z.names.push_back("z" + std::to_string(i));
-  return s;
+  return ToSim(pl);
 }
 
-// dσ_max(H(jω))/dK at a simple peak (true_norm_design.h); zero at ω = ∞ (H → 0 there, E = 0).
-MatrixXd PeakGradient(const Plant& pl, const MatrixXd& K, double tau, double omega) {
+// dσ_max(H(jω))/dK and dσ_max/dA at a simple peak (true_norm_search.h); zero at ω = ∞ (H → 0
+// there, E = 0). H = C_K M⁻¹ B1 with M = jωI − A − z B2 K, C_K = C1 + z D12 K, z = e^{−jωτ};
+// with (u, v) the top singular pair, d(u*Hv) = z r dK b + w dA b, r = u*(D12 + C_K M⁻¹ B2),
+// w = u* C_K M⁻¹, b = M⁻¹ B1 v.
+void PeakGradients(const Plant& pl, const MatrixXd& K, double tau, double omega, MatrixXd* dK, MatrixXd* dA) {
   const int n = pl.n(), m = pl.m();
-  MatrixXd grad = MatrixXd::Zero(m, n);
-  if (!std::isfinite(omega)) return grad;
+  if (dK) *dK = MatrixXd::Zero(m, n);
+  if (dA) *dA = MatrixXd::Zero(n, n);
+  if (!std::isfinite(omega)) return;
   const Cd z = std::exp(Cd(0.0, -omega * tau));
   const Eigen::MatrixXcd M = Cd(0.0, omega) * Eigen::MatrixXcd::Identity(n, n) - pl.A.cast<Cd>() - z * (pl.B2 * K).cast<Cd>();
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(M);
@@ -66,45 +60,59 @@ MatrixXd PeakGradient(const Plant& pl, const MatrixXd& K, double tau, double ome
   const Eigen::MatrixXcd H = CK * X;
   Eigen::JacobiSVD<Eigen::MatrixXcd> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::VectorXcd u = svd.matrixU().col(0), v = svd.matrixV().col(0);
-  // r = u*(D12 + C_K M⁻¹ B2) (1×m), b = X v (n): d(u*Hv) = z r dK b.
   const Eigen::RowVectorXcd uC = u.adjoint() * CK;
   const Eigen::RowVectorXcd w = uC * lu.inverse();  // uC M⁻¹ (n is small)
   const Eigen::RowVectorXcd r = u.adjoint() * pl.D12.cast<Cd>() + w * pl.B2.cast<Cd>();
   const Eigen::VectorXcd b = X * v;
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j < n; ++j) grad(i, j) = (z * r(i) * b(j)).real();
-  return grad;
+  if (dK)
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j) (*dK)(i, j) = (z * r(i) * b(j)).real();
+  if (dA)
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) (*dA)(i, j) = (w(i) * b(j)).real();
 }
 
-// J and its pieces at one gain, with the stability test on [0, τ̄].
+// J and its pieces at one controller: every plant of the set in closed loop, with the
+// stability test on [0, τ̄].
 class NormModel {
  public:
-  NormModel(const Plant& plant, double tau_bar, int omega_points)
-      : plant_(plant), sp_(ToSim(plant)), tau_bar_(tau_bar) {
+  NormModel(std::vector<Plant> plants, ControllerParameters params, double tau_bar, int omega_points)
+      : plants_(std::move(plants)), params_(std::move(params)), tau_bar_(tau_bar) {
+    for (const Plant& p : plants_) ToSimChecked(p);  // an H∞ channel at every plant
     ho_.grid_points = omega_points;
     mo_.tau_max_s = std::max(tau_bar, 1e-6);
   }
-  const Plant& plant() const { return plant_; }
+  int num_plants() const { return static_cast<int>(plants_.size()); }
+  const Plant& plant(int i) const { return plants_[i]; }
+  const ControllerParameters& params() const { return params_; }
   double tau_bar() const { return tau_bar_; }
 
-  // Stable for every τ ∈ [0, τ̄] (exact delay margin > τ̄); the crossing frequencies as hints.
-  bool Stable(const MatrixXd& K, std::vector<double>* hints) const {
-    if (!K.allFinite()) return false;
-    const sim::DelayMarginResult r = sim::ComputeDelayMargin(sp_.g, K, mo_);
-    if (!r.summary.IsUsable() || !r.stable_at_zero || !(r.delay_margin_s > tau_bar_)) return false;
-    if (hints) *hints = r.crossing_frequencies_rad_s;
+  // The closed loops of c at every plant, each stable for every τ ∈ [0, τ̄] (exact delay margin
+  // > τ̄); the crossing frequencies as hints.
+  bool Stable(const Controller& c, std::vector<ClosedLoop>* loops, std::vector<std::vector<double>>* hints) const {
+    loops->clear();
+    hints->clear();
+    for (const Plant& p : plants_) {
+      ClosedLoop l = CloseLoop(p, c);
+      if (!l.K.allFinite() || !l.plant.A.allFinite()) return false;
+      const sim::DelayMarginResult r = sim::ComputeDelayMargin(ToSim(l.plant).g, l.K, mo_);
+      if (!r.summary.IsUsable() || !r.stable_at_zero || !(r.delay_margin_s > tau_bar_)) return false;
+      hints->push_back(r.crossing_frequencies_rad_s);
+      loops->push_back(std::move(l));
+    }
     return true;
   }
-  // ‖T_τ‖∞ (the loop assumed stable at τ) and, if grad is not null, its gradient in K.
-  double Norm(const MatrixXd& K, double tau, const std::vector<double>& hints, MatrixXd* grad) const {
-    const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(sp_.g, sp_.z, K, tau, ho_, hints);
-    if (grad) *grad = PeakGradient(plant_, K, tau, h.peak_omega_rad_s);
+  // ‖T_τ‖∞ of a loop (assumed stable at τ) and, if dK is not null, its gradients in K̄ and Ā.
+  double Norm(const ClosedLoop& l, double tau, const std::vector<double>& hints, MatrixXd* dK, MatrixXd* dA) const {
+    const SimPlant sp = ToSim(l.plant);
+    const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(sp.g, sp.z, l.K, tau, ho_, hints);
+    if (dK) PeakGradients(l.plant, l.K, tau, h.peak_omega_rad_s, dK, dA);
     return h.norm;
   }
 
  private:
-  const Plant& plant_;
-  SimPlant sp_;
+  std::vector<Plant> plants_;
+  ControllerParameters params_;
   double tau_bar_;
   sim::HinfNormOptions ho_;
   sim::DelayMarginOptions mo_;
@@ -125,50 +133,86 @@ double GoldenMax(const std::function<double(double)>& f, double a, double b, dou
   return f1 > f2 ? x1 : x2;
 }
 
-// The epigraph SLSQP of one local solve: x = [vec(K̃) (column-major); t].
+// The scale of each parameter, from the nominal plant's balancing (x = T x̃, u = S ũ): a state
+// gain K_ij by S_i / T_j (the balanced gain has entries of order one); an output gain (F, D_c)
+// by S_i / D_j with D_j the size of y_j = (C2 T x̃)_j; A_c by the size of a balanced entry of A;
+// B_c by that over D_j; C_c by S_i. Powers of two, so that the scaling is exact.
+Eigen::VectorXd ThetaScales(const ControllerParameters& params, const Plant& nominal) {
+  const PlantScaling sc = PlantScaling::Balance(nominal);
+  const Plant sp = sc.ToScaled(nominal);
+  auto pow2 = [](double v) { return v > 0.0 && std::isfinite(v) ? std::exp2(std::round(std::log2(v))) : 1.0; };
+  const MatrixXd CT = nominal.MeasuredOutput() * sc.state.asDiagonal();
+  Eigen::VectorXd Dy(CT.rows());
+  for (int j = 0; j < CT.rows(); ++j) Dy[j] = pow2(CT.row(j).norm());
+  const double a = pow2(sp.A.norm() / std::max(1, sp.n()));
+  Eigen::VectorXd s(params.size());
+  for (int e = 0; e < params.size(); ++e) {
+    const int i = params.row(e), j = params.col(e);
+    switch (params.matrix(e)) {
+      case 0:
+        s[e] = params.spec().type == ControllerType::kState ? sc.input[i] / sc.state[j] : sc.input[i] / Dy[j];
+        break;
+      case 1: s[e] = a; break;
+      case 2: s[e] = a / Dy[j]; break;
+      default: s[e] = sc.input[i]; break;
+    }
+  }
+  return s;
+}
+
+// The epigraph SLSQP of one local solve: x = [θ̃ (θ ./ scale); t], one constraint per (plant,
+// delay of the grid).
 struct LocalProblem {
   const NormModel* model;
-  const PlantScaling* sc;
+  const Eigen::VectorXd* scale;
   std::vector<double> taus;
   int evaluations = 0;
-  // Cache of the last evaluated gain.
+  // Cache of the last evaluated point.
   std::vector<double> last_x;
   bool last_stable = false;
-  std::vector<double> sig;
-  std::vector<MatrixXd> grads;
+  std::vector<double> sig;                  // per (plant i, delay k): index i·T + k
+  std::vector<Eigen::VectorXd> grads;       // dσ/dθ̃
   // The best stable point seen (NLopt may end elsewhere).
   double best_J = kInf;
-  MatrixXd best_K;
+  Eigen::VectorXd best_theta;
   // The call's stop: NLopt is stopped from inside its evaluations.
   const StopToken* stop = nullptr;
   nlopt_opt nl = nullptr;
 
-  MatrixXd Gain(const double* x) const {
-    const int m = model->plant().m(), n = model->plant().n();
-    MatrixXd Kt(m, n);
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < m; ++i) Kt(i, j) = x[j * m + i];
-    return sc->GainToOriginal(Kt);
+  int constraints() const { return model->num_plants() * static_cast<int>(taus.size()); }
+  Eigen::VectorXd Theta(const double* x) const {
+    const int d = static_cast<int>(scale->size());
+    Eigen::VectorXd t(d);
+    for (int e = 0; e < d; ++e) t[e] = x[e] * (*scale)[e];
+    return t;
   }
   void Evaluate(const double* x, int dim) {
     if (!last_x.empty() && std::equal(last_x.begin(), last_x.end(), x)) return;
     last_x.assign(x, x + dim - 1);
     ++evaluations;
-    const MatrixXd K = Gain(x);
-    std::vector<double> hints;
-    last_stable = model->Stable(K, &hints);
-    sig.assign(taus.size(), kInf);
-    grads.assign(taus.size(), MatrixXd());
+    const Eigen::VectorXd theta = Theta(x);
+    const Controller c = model->params().FromTheta(theta);
+    std::vector<ClosedLoop> loops;
+    std::vector<std::vector<double>> hints;
+    last_stable = model->Stable(c, &loops, &hints);
+    sig.assign(constraints(), kInf);
+    grads.assign(constraints(), Eigen::VectorXd());
     if (!last_stable) return;
     double J = 0.0;
-    for (size_t i = 0; i < taus.size(); ++i) {
-      sig[i] = model->Norm(K, taus[i], hints, &grads[i]);
-      J = std::max(J, sig[i]);
-    }
+    const int T = static_cast<int>(taus.size());
+    for (int i = 0; i < model->num_plants(); ++i)
+      for (int k = 0; k < T; ++k) {
+        MatrixXd dK, dA;
+        const int c_ik = i * T + k;
+        sig[c_ik] = model->Norm(loops[i], taus[k], hints[i], &dK, &dA);
+        // dσ/dθ̃ = scale ⊙ dσ/dθ.
+        grads[c_ik] = model->params().Chain(dK, dA).cwiseProduct(*scale);
+        J = std::max(J, sig[c_ik]);
+      }
     if (!std::isfinite(J)) last_stable = false;
     if (last_stable && J < best_J) {
       best_J = J;
-      best_K = K;
+      best_theta = theta;
     }
   }
 };
@@ -186,7 +230,6 @@ void Constraints(unsigned mc, double* result, unsigned dim, const double* x, dou
   if (lp->stop && lp->nl && lp->stop->StopRequested()) nlopt_force_stop(lp->nl);
   lp->Evaluate(x, static_cast<int>(dim));
   const double t = x[dim - 1];
-  const int m = lp->model->plant().m(), n = lp->model->plant().n();
   for (unsigned i = 0; i < mc; ++i) {
     double* gi = grad ? grad + static_cast<size_t>(i) * dim : nullptr;
     if (gi) std::fill(gi, gi + dim, 0.0);
@@ -198,29 +241,26 @@ void Constraints(unsigned mc, double* result, unsigned dim, const double* x, dou
     }
     result[i] = lp->sig[i] - t;
     if (gi) {
-      // ∂σ/∂K̃_ij = (S_i / T_j) ∂σ/∂K_ij  (K = S K̃ T⁻¹).
-      const MatrixXd& G = lp->grads[i];
-      for (int j = 0; j < n; ++j)
-        for (int r = 0; r < m; ++r) gi[j * m + r] = G(r, j) * lp->sc->input[r] / lp->sc->state[j];
+      const Eigen::VectorXd& g = lp->grads[i];
+      for (int e = 0; e < g.size(); ++e) gi[e] = g[e];
       gi[dim - 1] = -1.0;
     }
   }
 }
 
-// One local solve from K0 on the grid taus; returns the best stable gain seen and its grid J.
-double LocalSolve(const NormModel& model, const PlantScaling& sc, const std::vector<double>& taus,
-                  const MatrixXd& K0, const TrueNormOptions& o, const StopToken& stop, MatrixXd* K, int* evaluations) {
-  const int m = model.plant().m(), n = model.plant().n();
-  const int dim = m * n + 1;
+// One local solve from θ0 on the grid taus; returns the best stable point seen and its grid J.
+double LocalSolve(const NormModel& model, const Eigen::VectorXd& scale, const std::vector<double>& taus,
+                  const Eigen::VectorXd& theta0, const TrueNormOptions& o, const StopToken& stop, Eigen::VectorXd* theta,
+                  int* evaluations) {
+  const int d = static_cast<int>(scale.size());
+  const int dim = d + 1;
   LocalProblem lp;
   lp.model = &model;
-  lp.sc = &sc;
+  lp.scale = &scale;
   lp.taus = taus;
   lp.stop = &stop;
-  const MatrixXd Kt = sc.GainToScaled(K0);
   std::vector<double> x(dim);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < m; ++i) x[j * m + i] = Kt(i, j);
+  for (int e = 0; e < d; ++e) x[e] = theta0[e] / scale[e];
   x[dim - 1] = 0.0;
   lp.Evaluate(x.data(), dim);
   if (!lp.last_stable) {
@@ -231,12 +271,12 @@ double LocalSolve(const NormModel& model, const PlantScaling& sc, const std::vec
   nlopt_opt nl = nlopt_create(NLOPT_LD_SLSQP, dim);
   lp.nl = nl;
   nlopt_set_min_objective(nl, Objective, nullptr);
-  std::vector<double> tol(taus.size(), 1e-9);
-  nlopt_add_inequality_mconstraint(nl, static_cast<unsigned>(taus.size()), Constraints, &lp, tol.data());
+  std::vector<double> tol(lp.constraints(), 1e-9);
+  nlopt_add_inequality_mconstraint(nl, static_cast<unsigned>(lp.constraints()), Constraints, &lp, tol.data());
   nlopt_set_xtol_rel(nl, o.relative_tolerance);
   nlopt_set_ftol_rel(nl, o.relative_tolerance);
   nlopt_set_maxeval(nl, o.max_evaluations);
-  // First steps of 5 % of each gain entry (the balanced gain has entries of order one).
+  // First steps of 5 % of each parameter (the balanced parameters have entries of order one).
   std::vector<double> step(dim);
   for (int k = 0; k < dim - 1; ++k) step[k] = 0.05 * std::max(std::abs(x[k]), 1e-2);
   step[dim - 1] = 0.05 * x[dim - 1];
@@ -246,21 +286,23 @@ double LocalSolve(const NormModel& model, const PlantScaling& sc, const std::vec
   lp.nl = nullptr;
   nlopt_destroy(nl);
   *evaluations += lp.evaluations;
-  *K = lp.best_K;
+  *theta = lp.best_theta;
   return lp.best_J;
 }
 
-// The worst delays of K on [0, τ̄]: the norm on a fine grid (fine_points equally spaced
-// delays and the constraint grid), then golden section around each of its local maxima within
-// 10 % of the largest (at most three). Narrow peaks in τ are real: a characteristic root that
-// passes close to the imaginary axis without crossing it, which a coarse grid misses and the
-// optimiser then exploits. Returns the refined maxima, largest first; *worst_norm the largest.
-std::vector<std::pair<double, double>> WorstDelays(const NormModel& model, const MatrixXd& K,
+// The worst delays of a controller on [0, τ̄], over every plant: the norm on a fine grid
+// (fine_points equally spaced delays and the constraint grid), then golden section around each
+// of its local maxima within 10 % of the largest (at most three per plant). Narrow peaks in τ are
+// real: a characteristic root that passes close to the imaginary axis without crossing it, which
+// a coarse grid misses and the optimiser then exploits. Returns the refined maxima (τ, norm),
+// largest first; *worst_norm the largest.
+std::vector<std::pair<double, double>> WorstDelays(const NormModel& model, const Controller& c,
                                                    const std::vector<double>& taus, int fine_points,
                                                    double* worst_norm) {
-  std::vector<double> hints;
+  std::vector<ClosedLoop> loops;
+  std::vector<std::vector<double>> hints;
   std::vector<std::pair<double, double>> out;
-  if (!model.Stable(K, &hints)) {
+  if (!model.Stable(c, &loops, &hints)) {
     *worst_norm = kInf;
     return out;
   }
@@ -268,33 +310,37 @@ std::vector<std::pair<double, double>> WorstDelays(const NormModel& model, const
   for (int i = 0; i < fine_points; ++i) grid.push_back(model.tau_bar() * i / (fine_points - 1));
   std::sort(grid.begin(), grid.end());
   grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
-  auto f = [&](double tau) { return model.Norm(K, tau, hints, nullptr); };
-  std::vector<double> val(grid.size());
-  for (size_t i = 0; i < grid.size(); ++i) val[i] = f(grid[i]);
-  const double top = *std::max_element(val.begin(), val.end());
-  std::vector<size_t> peaks;
-  for (size_t i = 0; i < grid.size(); ++i) {
-    const bool left = i == 0 || val[i] >= val[i - 1], right = i + 1 == grid.size() || val[i] >= val[i + 1];
-    if (left && right && val[i] >= 0.9 * top) peaks.push_back(i);
-  }
-  std::sort(peaks.begin(), peaks.end(), [&](size_t a, size_t b) { return val[a] > val[b]; });
-  if (peaks.size() > 3) peaks.resize(3);
-  for (size_t w : peaks) {
-    double best = val[w], arg = grid[w];
-    for (int side : {-1, 1}) {
-      const long j = static_cast<long>(w) + side;
-      if (j < 0 || j >= static_cast<long>(grid.size())) continue;
-      double fm = 0.0;
-      const double t = GoldenMax(f, std::min(grid[w], grid[j]), std::max(grid[w], grid[j]), &fm);
-      if (fm > best) {
-        best = fm;
-        arg = t;
-      }
+  double top_all = -kInf;
+  for (int pi = 0; pi < model.num_plants(); ++pi) {
+    auto f = [&](double tau) { return model.Norm(loops[pi], tau, hints[pi], nullptr, nullptr); };
+    std::vector<double> val(grid.size());
+    for (size_t i = 0; i < grid.size(); ++i) val[i] = f(grid[i]);
+    const double top = *std::max_element(val.begin(), val.end());
+    top_all = std::max(top_all, top);
+    std::vector<size_t> peaks;
+    for (size_t i = 0; i < grid.size(); ++i) {
+      const bool left = i == 0 || val[i] >= val[i - 1], right = i + 1 == grid.size() || val[i] >= val[i + 1];
+      if (left && right && val[i] >= 0.9 * top) peaks.push_back(i);
     }
-    out.push_back({arg, best});
+    std::sort(peaks.begin(), peaks.end(), [&](size_t a, size_t b) { return val[a] > val[b]; });
+    if (peaks.size() > 3) peaks.resize(3);
+    for (size_t w : peaks) {
+      double best = val[w], arg = grid[w];
+      for (int side : {-1, 1}) {
+        const long j = static_cast<long>(w) + side;
+        if (j < 0 || j >= static_cast<long>(grid.size())) continue;
+        double fm = 0.0;
+        const double t = GoldenMax(f, std::min(grid[w], grid[j]), std::max(grid[w], grid[j]), &fm);
+        if (fm > best) {
+          best = fm;
+          arg = t;
+        }
+      }
+      out.push_back({arg, best});
+    }
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-  *worst_norm = out.empty() ? top : out.front().second;
+  *worst_norm = out.empty() ? top_all : out.front().second;
   return out;
 }
 
@@ -303,10 +349,36 @@ std::vector<std::pair<double, double>> WorstDelays(const NormModel& model, const
 double TrueNormAndGradient(const Plant& plant, const MatrixXd& K, double tau, MatrixXd* grad) {
   ThrowIfInvalid(plant);
   if (K.rows() != plant.m() || K.cols() != plant.n()) throw std::invalid_argument("K must be m x n");
-  const SimPlant sp = ToSim(plant);
+  const SimPlant sp = ToSimChecked(plant);
   const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(sp.g, sp.z, K, tau);
-  if (grad) *grad = PeakGradient(plant, K, tau, h.peak_omega_rad_s);
+  if (grad) PeakGradients(plant, K, tau, h.peak_omega_rad_s, grad, nullptr);
   return h.norm;
+}
+
+TrueNormFigures EvaluateTrueNorm(const Plant& plant, const Controller& controller, double gamma, double tau_bar,
+                                 int points) {
+  const ClosedLoop l = CloseLoop(plant, controller);
+  return EvaluateTrueNorm(l.plant, l.K, gamma, tau_bar, points);
+}
+
+WorstCase EvaluateWorstCase(const PlantSet& set, const Controller& controller, double tau_bar, int points) {
+  std::string why;
+  if (!set.IsValid(&why)) throw std::invalid_argument(why);
+  WorstCase w;
+  w.norm = -kInf;
+  const std::vector<Plant> plants = set.AllPlants();
+  const std::vector<std::string> labels = set.AllLabels();
+  for (size_t i = 0; i < plants.size(); ++i) {
+    const TrueNormFigures f = EvaluateTrueNorm(plants[i], controller, kNaN, tau_bar, points);
+    const double norm = std::isfinite(f.max_norm) ? f.max_norm : kInf;
+    if (norm > w.norm) {
+      w.norm = norm;
+      w.plant = static_cast<int>(i);
+      w.label = labels[i];
+      w.tau_s = f.tau_at_max_s;
+    }
+  }
+  return w;
 }
 
 TrueNormFigures EvaluateTrueNorm(const Plant& plant, const MatrixXd& K, double gamma, double tau_bar, int points) {
@@ -314,7 +386,7 @@ TrueNormFigures EvaluateTrueNorm(const Plant& plant, const MatrixXd& K, double g
   if (K.rows() != plant.m() || K.cols() != plant.n()) throw std::invalid_argument("K must be m x n");
   if (!(tau_bar >= 0.0) || !std::isfinite(tau_bar)) throw std::invalid_argument("tau_bar_s must be >= 0");
   if (points < 2) throw std::invalid_argument("points must be >= 2");
-  const SimPlant sp = ToSim(plant);
+  const SimPlant sp = ToSimChecked(plant);
   TrueNormFigures f;
   f.gamma = gamma;
   f.tau_bar_s = tau_bar;
@@ -387,16 +459,26 @@ TrueNormFigures EvaluateTrueNorm(const Plant& plant, const MatrixXd& K, double g
 
 TrueNormGain MinimizeTrueNorm(const Plant& plant, double tau_bar, const std::vector<TrueNormStart>& starts,
                               const TrueNormOptions& o, const StopToken& stop, const ProgressSink& progress) {
+  return MinimizeTrueNorm(Problem::Of(plant), tau_bar, starts, o, stop, progress);
+}
+
+TrueNormGain MinimizeTrueNorm(const Problem& problem, double tau_bar, const std::vector<TrueNormStart>& starts,
+                              const TrueNormOptions& o, const StopToken& stop, const ProgressSink& progress) {
   const auto t0 = Clock::now();
-  ThrowIfInvalid(plant);
   std::string why;
+  if (!problem.IsValid(&why)) throw std::invalid_argument(why);
   if (!o.IsValid(&why)) throw std::invalid_argument("options.true_norm." + why);
   if (!(tau_bar > 0.0) || !std::isfinite(tau_bar)) throw std::invalid_argument("tau_bar_s must be > 0 and finite");
-  for (const auto& s : starts)
-    if (s.K.rows() != plant.m() || s.K.cols() != plant.n() || !s.K.allFinite())
-      throw std::invalid_argument("true-norm start '" + s.label + "' must be m x n and finite");
-  const NormModel model(plant, tau_bar, o.omega_grid_points);
-  const PlantScaling sc = PlantScaling::Balance(plant);
+  const Plant& nominal = problem.nominal();
+  for (const auto& s : starts) {
+    const Controller c = s.Of();
+    if (c.type != problem.controller.type || !c.IsValid(nominal, &why) || c.order() != problem.controller.order)
+      throw std::invalid_argument("true-norm start '" + s.label + "' is not a " + ToString(problem.controller.type) +
+                                  " controller of the problem's sizes" + (why.empty() ? "" : ": " + why));
+  }
+  const ControllerParameters params(nominal, problem.controller);
+  const NormModel model(problem.set.AllPlants(), params, tau_bar, o.omega_grid_points);
+  const Eigen::VectorXd scale = ThetaScales(params, nominal);
   TrueNormGain out;
   std::vector<double> grid(o.tau_points);
   for (int i = 0; i < o.tau_points; ++i) grid[i] = tau_bar * i / (o.tau_points - 1);
@@ -406,12 +488,13 @@ TrueNormGain MinimizeTrueNorm(const Plant& plant, double tau_bar, const std::vec
       break;
     }
     std::vector<double> taus = grid;
-    MatrixXd K = s.K;
+    // A start outside the spec's structure is projected onto it (the masked entries dropped).
+    Eigen::VectorXd theta = params.Theta(s.Of());
     double J = kInf;
     bool ok = false;
     for (int round = 0; round <= o.max_refinements; ++round) {
-      MatrixXd K1;
-      const double J1 = LocalSolve(model, sc, taus, K, o, stop, &K1, &out.evaluations);
+      Eigen::VectorXd theta1;
+      const double J1 = LocalSolve(model, scale, taus, theta, o, stop, &theta1, &out.evaluations);
       ++out.local_solves;
       if (progress) {
         ProgressEvent ev;
@@ -427,9 +510,9 @@ TrueNormGain MinimizeTrueNorm(const Plant& plant, double tau_bar, const std::vec
       }
       if (stop.StopRequested()) out.stopped = true;
       if (!std::isfinite(J1)) break;
-      K = K1;
+      theta = theta1;
       double worst = kInf;
-      const auto peaks = WorstDelays(model, K, taus, 8 * (o.tau_points - 1) + 1, &worst);
+      const auto peaks = WorstDelays(model, params.FromTheta(theta), taus, 8 * (o.tau_points - 1) + 1, &worst);
       J = worst;
       ok = std::isfinite(worst);
       if (!ok || !(worst > J1 * (1.0 + o.refine_tolerance)) || round == o.max_refinements || out.stopped) break;
@@ -440,7 +523,8 @@ TrueNormGain MinimizeTrueNorm(const Plant& plant, double tau_bar, const std::vec
     if (ok && J < out.max_norm) {
       out.found = true;
       out.max_norm = J;
-      out.K = K;
+      out.controller = params.FromTheta(theta);
+      out.K = out.controller.type == ControllerType::kDynamicOutput ? MatrixXd() : out.controller.StateGain(nominal);
       out.start = s.label;
       out.tau_grid_s = taus;
     }

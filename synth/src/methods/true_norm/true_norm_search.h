@@ -26,10 +26,12 @@
 
 #include <string>
 #include <utility>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "tausynth/synth/controller.h"
 #include "tausynth/synth/design.h"
 #include "tausynth/synth/stop_token.h"
 
@@ -39,16 +41,20 @@ namespace tausynth::synth {
 /// gradient in K (m×n) at the peak, the one the search uses (zero for a peak at ω = ∞).
 double TrueNormAndGradient(const Plant& plant, const Eigen::MatrixXd& K, double tau_s, Eigen::MatrixXd* grad);
 
-/// A starting gain of the search.
+/// A start of the search: a state-feedback gain K (m×n, original coordinates), or any controller
+/// (when controller is set, K is ignored).
 struct TrueNormStart {
   std::string label;
-  Eigen::MatrixXd K;  ///< m×n, original coordinates
+  Eigen::MatrixXd K;
+  std::optional<Controller> controller;
+  Controller Of() const { return controller ? *controller : Controller::State(K); }
 };
 
 /// What the gain search did.
 struct TrueNormGain {
   bool found = false;     ///< a gain stable on [0, τ̄] with a finite norm
-  Eigen::MatrixXd K;      ///< the best gain
+  Controller controller;  ///< the best controller
+  Eigen::MatrixXd K;      ///< its state gain (K, or F C2; empty for dynamic output feedback)
   double max_norm = std::numeric_limits<double>::infinity();  ///< J(K) on the refined grid
   std::vector<double> tau_grid_s;  ///< the final grid (refinements included)
   std::string start;      ///< which start gave it
@@ -65,6 +71,13 @@ struct TrueNormGain {
 /// `stop` ends the search (within one NLopt evaluation) with the best gain so far; `progress`
 /// receives a "gain_search" event after every local solve.
 TrueNormGain MinimizeTrueNorm(const Plant& plant, double tau_bar_s, const std::vector<TrueNormStart>& starts,
+                              const TrueNormOptions& options, const StopToken& stop = {},
+                              const ProgressSink& progress = {});
+
+/// The same over a problem: J(θ) = max over the set's plants (vertices and interior) and the
+/// delays of ‖T_τ‖∞ of the closed loop of the controller of θ (its spec's free entries; the
+/// masked ones stay exactly zero). Each start is projected onto the spec's structure.
+TrueNormGain MinimizeTrueNorm(const Problem& problem, double tau_bar_s, const std::vector<TrueNormStart>& starts,
                               const TrueNormOptions& options, const StopToken& stop = {},
                               const ProgressSink& progress = {});
 

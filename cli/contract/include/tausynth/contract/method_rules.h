@@ -24,4 +24,7 @@ bool MethodHasRole(const std::string& name, MethodRole role);
 /// when quoted (`"theorem1", "brl" or "bessel_legendre"`).
 std::string MethodList(MethodRole role, bool quoted = false);
 
+/// One line per method of a role, "  name: summary" (for --help).
+std::string MethodHelp(MethodRole role);
+
 }  // namespace tausynth::contract

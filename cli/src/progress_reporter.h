@@ -1,0 +1,49 @@
+#pragma once
+// Progress of long work on stderr (design, search, analyze --certify): the library's progress
+// events (synth/stop_token.h) update what runs and the counts, and a heartbeat prints them at
+// least every 5 s whatever the work is doing: on a terminal one line redrawn in place (\r), in a
+// log plain lines. Its solve count is the number of "solve" events, which is the summary's
+// `solves` by construction, so the last line agrees with the result.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "tausynth/synth/stop_token.h"
+
+namespace tausynth::cli {
+
+class ProgressReporter {
+ public:
+  // label: "design", "search", …; quiet: prints nothing (the sink still counts).
+  ProgressReporter(std::string label, bool quiet);
+  ~ProgressReporter();
+  ProgressReporter(const ProgressReporter&) = delete;
+  ProgressReporter& operator=(const ProgressReporter&) = delete;
+
+  // The sink to hand to DesignOptions::progress. Thread-safe.
+  synth::ProgressSink Sink();
+  // Stops the heartbeat and prints the last line ("design: 62 solves, 14.1 s"), unless quiet.
+  void Finish();
+  int solves() const { return solves_.load(); }
+
+ private:
+  void Beat();
+  std::string Line();
+
+  std::string label_;
+  bool quiet_, tty_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  std::atomic<int> solves_{0}, probes_{0};
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::string stage_, iteration_;  // the latest non-iteration event, and the latest iteration
+  double best_ = std::numeric_limits<double>::quiet_NaN();
+  std::thread heartbeat_;
+};
+
+}  // namespace tausynth::cli
