@@ -42,6 +42,7 @@ nlohmann::json Complex(std::complex<double> z) { return {{"re", z.real()}, {"im"
 int RunAnalyze(const AnalyzeOptions& o) {
   const GivenFlags& given = o.common.given;
   const Config config = LoadConfigOrDefault(o.common.config_path);
+  RefuseDesignOnlyKeys(config, "analyze");
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path, o.gain_file});
   given.RefuseBoth("--gain", "--gain-file", "give one of them (both name the gain)");
   given.RefuseUnless(o.certify, {"--gamma", "--tau-bar", "--method", "--order", "--pieces"}, "without --certify");

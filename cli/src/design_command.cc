@@ -28,6 +28,7 @@ struct DesignCommandOptions {
   double gamma = -1;
   double tau_bar_s = -1;
   bool min_gamma = false;
+  double min_margin = -1;
   SolverSettings solver;
   bool no_paper_seeds = false;
   bool no_validate = false;
@@ -61,6 +62,9 @@ int RunDesign(DesignCommandOptions o) {
   o.solver.paper_seeds = !o.no_paper_seeds;
   const synth::Plant plant = ToSynthPlant(config.plant);
   synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
+  if (given("--min-margin"))
+    opts.min_certificate_margin = CheckNonNegative(o.min_margin, "--min-margin", "(the certificate margin, see --help)");
+  const double min_margin = opts.min_certificate_margin;
   if (!o.common.quiet) {
     // The first starts, one line each; after that the heartbeat below says what runs.
     auto count = std::make_shared<int>(0);
@@ -86,6 +90,8 @@ int RunDesign(DesignCommandOptions o) {
   bool consistent = true;
   if (!o.no_validate) consistent = AttachValidation(config, r, &d);
   if (!o.no_validate && r.certified) d["conservatism"] = TrueNormJson(config, r);
+  if (min_margin > 0.0)
+    d["margin_target"] = {{"min_margin", min_margin}, {"met", synth::MeetsMarginTarget(r, min_margin)}};
   d["warnings"] = DesignWarnings(config.plant, r, o.min_gamma, d.value("validation", nlohmann::json()));
   j.update(d);
   EmitJson(j, o.common.output_path, o.common.json);
@@ -111,7 +117,12 @@ int RunDesign(DesignCommandOptions o) {
                   v["bump_bounded"].get<bool>() ? "yes" : "no");
     }
   }
-  if (!consistent) return kExitNotCertified;
+  // The margin target (--min-margin, [design] min_margin): a certified design below it fails.
+  const bool below_target = r.certified && !synth::MeetsMarginTarget(r, min_margin);
+  if (below_target && !o.common.json)
+    std::printf("margin target: certificate margin %.6g below --min-margin %g%s\n", synth::CertificateMargin(r),
+                min_margin, o.min_gamma ? "" : " (at this gamma; a larger gamma, or --min-gamma --min-margin, reaches more)");
+  if (!consistent || below_target) return kExitNotCertified;
   return r.certified ? kExitOk : kExitNotCertified;
 }
 
@@ -133,6 +144,10 @@ void AddDesignCommand(CLI::App& app, CommandRunner* run) {
   sub->add_option("--tau-bar", o->tau_bar_s,
                   "delay bound, s, in [0, 10]: > 0 for theorem1 and bessel_legendre, 0 for brl (default: [design] tau_bar)");
   sub->add_flag("--min-gamma", o->min_gamma, "minimise gamma at tau_bar instead of maximising the margin at gamma");
+  sub->add_option("--min-margin", o->min_margin,
+                  "certificate margin the design must reach, >= 0 (default: [design] min_margin, else 0 = certified\n"
+                  "is enough): the margin `check --min-margin` gates on. At a fixed gamma, exit 1 when the design's is\n"
+                  "lower; with --min-gamma, the smallest gamma whose design reaches it");
   sub->add_flag("--no-validate", o->no_validate, "skip the simulator validation (faster)");
   AddSolverFlags(sub, &o->solver, &o->no_paper_seeds);
   sub->callback([run, o]() { *run = [o]() { return RunDesign(*o); }; });

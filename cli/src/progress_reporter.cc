@@ -14,7 +14,9 @@ ProgressReporter::ProgressReporter(std::string label, bool quiet)
   if (!quiet_) heartbeat_ = std::thread([this] { Beat(); });
 }
 
-ProgressReporter::~ProgressReporter() { Finish(); }
+// Destroyed without Finish (bad input or an error unwinding the command): the heartbeat ends and
+// nothing more is printed, so that an error is the only output.
+ProgressReporter::~ProgressReporter() { Stop(false); }
 
 synth::ProgressSink ProgressReporter::Sink() {
   return [this](const synth::ProgressEvent& e) {
@@ -62,7 +64,9 @@ void ProgressReporter::Beat() {
   }
 }
 
-void ProgressReporter::Finish() {
+void ProgressReporter::Finish() { Stop(true); }
+
+void ProgressReporter::Stop(bool final_line) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (done_) return;
@@ -70,7 +74,7 @@ void ProgressReporter::Finish() {
   }
   cv_.notify_all();
   if (heartbeat_.joinable()) heartbeat_.join();
-  if (quiet_) return;
+  if (quiet_ || !final_line) return;
   std::lock_guard<std::mutex> lock(mu_);
   stage_.clear();
   iteration_.clear();

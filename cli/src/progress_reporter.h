@@ -32,6 +32,8 @@ class ProgressReporter {
 
  private:
   void Beat();
+  /// Ends the heartbeat; with `final_line`, prints the last line (the call's counts).
+  void Stop(bool final_line);
   std::string Line();
 
   std::string label_;

@@ -46,6 +46,7 @@ int RunSearch(SearchCommandOptions o) {
   if (modes != 1) throw UsageError("search: give exactly one of --max-tau-bar, --min-gamma, --frontier");
   const char* mode = o.max_tau_bar ? "--max-tau-bar" : o.min_gamma ? "--min-gamma" : "--frontier";
   const Config config = LoadConfigOrDefault(o.common.config_path);
+  RefuseDesignOnlyKeys(config, "search");
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path, o.gain_file});
   CheckOutputPath(o.csv_path, "--csv", {o.common.config_path, o.gain_file});
   CheckDistinctOutputs(o.common.output_path, "-o", o.csv_path, "--csv");

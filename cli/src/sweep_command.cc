@@ -63,6 +63,7 @@ int RunSweep(SweepOptions o) {
   given.RefuseUnless(o.dry_run || !o.common.output_path.empty(), {"--json"},
                      "without -o (the lines go to stdout already); with -o it also prints them");
   Config base = LoadConfig(o.common.config_path);
+  RefuseDesignOnlyKeys(base, "sweep");
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path});
   if (!o.method.empty()) {
     if (!MethodHasRole(o.method, MethodRole::kDesign))

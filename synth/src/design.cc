@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -50,7 +51,68 @@ const Method& DesignMethod(const std::string& name) {
   return m;
 }
 
+// Min γ with a certificate-margin target: from the min-γ result r (certified, below the target),
+// max-margin designs at γ (1 + u), u = 1e-3, 4e-3, 1.6e-2, … until one reaches the target, then
+// bisection to min_gamma_tolerance. The margin of a max-margin design grows with γ (its feasible
+// set does), so the bracket [not reached, reached] holds the smallest such γ.
+DesignResult TargetMargin(const Method& m, MethodCall c, DesignResult r) {
+  const DesignOptions& o = *c.options;
+  const double target = o.min_certificate_margin;
+  if (!(target > 0.0) || !r.certified || MeetsMarginTarget(r, target) || !(r.gamma > 0.0)) return r;
+  DesignSummary total;
+  total.SetCounts(r.summary);
+  const double reached = CertificateMargin(r);
+  DesignResult best;
+  bool have = false;
+  double lo = r.gamma, hi = std::numeric_limits<double>::infinity();
+  auto probe = [&](double g) {
+    c.gamma = g;
+    c.warm = have ? &best : &r;
+    DesignResult d = Completed(m.MaxMargin(c), *c.plant);
+    total.Accumulate(d.summary);
+    if (MeetsMarginTarget(d, target)) {
+      hi = g;
+      best = std::move(d);
+      have = true;
+    } else {
+      lo = g;
+    }
+  };
+  for (double u = 1e-3; !have && u < 1e3 && !c.stop.StopRequested(); u *= 4.0) probe(r.gamma * (1.0 + u));
+  for (int k = 0; k < 40 && have && hi - lo > o.min_gamma_tolerance * hi && !c.stop.StopRequested(); ++k)
+    probe(0.5 * (lo + hi));
+  char b[200];
+  if (!have) {
+    std::snprintf(b, sizeof b, "; no gamma up to %.6g reached the certificate margin %g (at %.6g: %.3g)", lo, target,
+                  r.gamma, reached);
+    r.summary.message += b;
+    r.summary.SetCounts(total);
+    return r;
+  }
+  std::snprintf(b, sizeof b, "; certificate margin >= %g from gamma %.6g (the min-gamma point %.6g has %.3g)", target,
+                best.gamma, r.gamma, reached);
+  best.summary.message += b;
+  best.summary.SetCounts(total);
+  if (c.stop.StopRequested() && hi - lo > o.min_gamma_tolerance * hi) MarkStopped(c.stop, &best.summary);
+  return best;
+}
+
 }  // namespace
+
+double CertificateMargin(const DesignResult& r) {
+  double worst = -std::numeric_limits<double>::infinity();
+  bool any = false;
+  for (const CertificateCheck& k : r.checks) {
+    if (!k.required) continue;
+    any = true;
+    worst = std::max(worst, k.max_eig_scaled);
+  }
+  return any ? -worst : std::numeric_limits<double>::quiet_NaN();
+}
+
+bool MeetsMarginTarget(const DesignResult& r, double min_certificate_margin) {
+  return r.certified && CertificateMargin(r) >= min_certificate_margin;
+}
 
 bool DesignOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& msg) {
@@ -67,6 +129,8 @@ bool DesignOptions::IsValid(std::string* why) const {
   if (!(min_gamma_tolerance > 0.0) || !(min_gamma_tolerance < 1.0)) return fail("options.min_gamma_tolerance must be in (0, 1)");
   if (!(min_gamma_start >= 0.0) || !std::isfinite(min_gamma_start)) return fail("options.min_gamma_start must be >= 0");
   if (random_starts < 0) return fail("options.random_starts must be >= 0");
+  if (!(min_certificate_margin >= 0.0) || !std::isfinite(min_certificate_margin))
+    return fail("options.min_certificate_margin must be >= 0 and finite");
   if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) return fail("options.time_limit_s must be >= 0");
   if (order < 0 || order > 12) return fail("options.order must be in [0, 12]");
   if (pieces < 0) return fail("options.pieces must be >= 0");
@@ -212,7 +276,7 @@ DesignResult DesignMinGamma(const Problem& problem, const std::string& method, d
     throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
   MethodCall c = CallOf(problem, options, warm_start);
   c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
-  return Completed(m.MinGamma(c), *c.plant);
+  return TargetMargin(m, c, Completed(m.MinGamma(c), *c.plant));
 }
 
 DesignResult Certify(const Problem& problem, const std::string& method, const Controller& controller, double gamma,
@@ -277,7 +341,7 @@ DesignResult DesignMinGamma(const Plant& plant, const std::string& method, doubl
   c.options = &options;
   c.stop = CallStop(options);
   c.warm = warm_start;
-  return Completed(m.MinGamma(c), *c.plant);
+  return TargetMargin(m, c, Completed(m.MinGamma(c), *c.plant));
 }
 
 DesignResult Certify(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K, double gamma,

@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <vector>
 #include <fstream>
@@ -171,3 +172,54 @@ TEST(DesignCli, WarningsSayWhatTheNumbersDoNot) {
 }
 
 }  // namespace
+
+namespace {
+
+double CertMargin(const nlohmann::json& d) { return d["certificate_margin"]["scaled"].get<double>(); }
+
+}  // namespace
+
+TEST(DesignCli, MinMarginGivesTheSmallestGammaWhoseCertificateKeepsIt) {
+  const TestTempDir dir;
+  const std::string qc = kSrc + "/data/quarter_car.toml";
+  const std::string plain = dir.File("plain.json"), target = dir.File("target.json");
+  ASSERT_EQ(Exec("design -c " + qc + " --method brl --min-gamma -q -o " + plain), 0);
+  const nlohmann::json p = Read(plain);
+  const double M = 1e-3;
+  ASSERT_LT(CertMargin(p), M) << "the min-gamma point sits on the margin floor";
+  ASSERT_EQ(Exec("design -c " + qc + " --method brl --min-gamma --min-margin 1e-3 -q -o " + target), 0);
+  const nlohmann::json t = Read(target);
+  EXPECT_TRUE(t["certified"].get<bool>());
+  EXPECT_GE(CertMargin(t), M);
+  EXPECT_GT(t["gamma"].get<double>(), p["gamma"].get<double>());
+  EXPECT_EQ(t["margin_target"]["min_margin"].get<double>(), M);
+  EXPECT_TRUE(t["margin_target"]["met"].get<bool>());
+  // check re-verifies it from the file with the same gate; the plain design fails that gate.
+  EXPECT_EQ(Exec("check " + target + " --min-margin 1e-3 -q"), 0);
+  EXPECT_EQ(Exec("check " + plain + " --min-margin 1e-3 -q"), 1);
+  // Just below the gamma found (twice the search's tolerance), a fixed-gamma design misses it.
+  char g[64];
+  std::snprintf(g, sizeof g, "%.12g", t["gamma"].get<double>() * (1.0 - 2e-3));
+  const std::string below = dir.File("below.json");
+  EXPECT_EQ(Exec("design -c " + qc + " --method brl --gamma " + g + " --tau-bar 0 --min-margin 1e-3 -q -o " + below), 1);
+  const nlohmann::json b = Read(below);
+  EXPECT_TRUE(b["certified"].get<bool>());
+  EXPECT_LT(CertMargin(b), M);
+  EXPECT_FALSE(b["margin_target"]["met"].get<bool>());
+}
+
+TEST(DesignCli, MinMarginFromTheConfigAtAFixedGamma) {
+  const TestTempDir dir;
+  const std::string cfg = dir.File("cfg.toml");
+  std::ofstream(cfg) << "[plant]\ntype = \"quarter_car\"\n[design]\nmethod = \"theorem1\"\ngamma = 11.0\n"
+                        "tau_bar = 0.026\nmin_margin = 0.5\n";
+  const std::string out = dir.File("d.json");
+  // Certified at gamma = 11, 26 ms, but far from a scaled margin of 0.5: exit 1, and it says so.
+  ASSERT_EQ(Exec("design -c " + cfg + " -q -o " + out), 1);
+  const nlohmann::json d = Read(out);
+  EXPECT_TRUE(d["certified"].get<bool>());
+  EXPECT_LT(CertMargin(d), 0.5);
+  EXPECT_FALSE(d["margin_target"]["met"].get<bool>());
+  // The flag overrides the key: 0 = certified is enough.
+  EXPECT_EQ(Exec("design -c " + cfg + " --min-margin 0 -q -o " + out), 0);
+}

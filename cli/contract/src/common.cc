@@ -14,6 +14,13 @@ Config LoadConfigOrDefault(const std::string& path) {
   return path.empty() ? DefaultConfig() : LoadConfig(path);
 }
 
+void RefuseDesignOnlyKeys(const Config& config, const std::string& command) {
+  if (config.design.min_margin_line > 0)
+    throw InputError(config.path, config.design.min_margin_line, "design.min_margin",
+                     "is used by `design` only (" + command +
+                         " does not target a margin; gate its results with `check --min-margin`)");
+}
+
 void CheckDelays(const std::vector<double>& tau_s, const std::string& option) {
   for (double t : tau_s) {
     if (!std::isfinite(t) || t < 0) throw UsageError(option + ": delays must be finite and >= 0 (seconds)");

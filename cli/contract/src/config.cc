@@ -1,5 +1,6 @@
 #include "tausynth/contract/config.h"
 
+#include <cmath>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -316,7 +317,13 @@ Config LoadConfig(const std::string& path) {
     if (!(c.design.gamma > 0)) design.Fail("gamma", "must be > 0");
     if (!(c.design.tau_bar_s >= 0)) design.Fail("tau_bar", "must be >= 0 (seconds)");
     if (c.design.tau_bar_s > 10) design.Fail("tau_bar", "is in seconds, at most 10; " + Fmt(c.design.tau_bar_s) + " s looks like milliseconds");
-    design.RejectUnknown({"method", "gamma", "tau_bar", "order", "pieces"});
+    if (design.Has("min_margin")) {
+      c.design.min_margin_line = design.LineOf("min_margin");
+      c.design.min_margin = design.Double("min_margin", 0.0);
+      if (!(c.design.min_margin >= 0.0) || !std::isfinite(c.design.min_margin))
+        design.Fail("min_margin", "must be a certificate margin >= 0 (0 = certified is enough)");
+    }
+    design.RejectUnknown({"method", "gamma", "tau_bar", "order", "pieces", "min_margin"});
   }
 
   const TomlReader simulation = Section(path, root, "simulation");

@@ -58,6 +58,7 @@ synth::DesignOptions MakeDesignOptions(const Config& config, const SolverSetting
     o.seed_gains = {sim::PaperControllerI(), sim::PaperControllerII()};  // Section 5
   }
   if (config.gain && config.gain->rows() == config.plant.dynamics.m()) o.seed_gains.push_back(*config.gain);
+  o.min_certificate_margin = config.design.min_margin;
   o.order = f.order >= 0 ? f.order : config.design.order;
   o.pieces = f.pieces >= 0 ? f.pieces : config.design.pieces;
   std::string why;

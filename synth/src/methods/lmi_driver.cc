@@ -319,7 +319,9 @@ DesignResult SolveLmi(const LmiFormulation& f, const Plant& plant, ConditionSpec
   }
   if (convex && !spec.min_gamma && !(best.valid && best.result.certified) && !stop.StopRequested())
     best = LyapunovRetry(f, plant, spec, original_K_fixed, sc, o, stop, total, std::move(best));
-  if (!(best.valid && best.result.certified && o.stop_at_first_certified) && !stop.StopRequested()) {
+  // Stopped before any start ran (the cheap starts may be none): the late starts still run their
+  // first one, so that a stopped call returns a point and its verdict.
+  if (!(best.valid && best.result.certified && o.stop_at_first_certified) && (!stop.StopRequested() || !best.valid)) {
     const std::vector<Start> late = f.LateStarts(*cond, sc, plant, o, stop, total);
     if (!late.empty()) {
       Attempt a = RunStarts(f, *cond, late, plant, sc, o, stop, total);

@@ -152,6 +152,11 @@ struct DesignOptions {
   /// Min-γ mode: the certified γ is found to this relative accuracy above the smallest γ the
   /// min-γ solve reached (bisection on certified max-margin solves). > 0.
   double min_gamma_tolerance = 1e-3;
+  /// The certificate margin a design must reach (CertificateMargin: the margin `check
+  /// --min-margin` gates on, recomputed from the matrices). 0 = certified is enough. In min-γ
+  /// mode the answer is the smallest γ (to min_gamma_tolerance) whose max-margin design reaches
+  /// it; at fixed γ the caller compares (MeetsMarginTarget). ≥ 0, finite.
+  double min_certificate_margin = 0.0;
   /// Min-γ mode: γ of the first (max-margin) phase that provides the start; if its margin is not
   /// positive, γ is multiplied by 10 (up to 4 times). 0 = the warm start's γ, else 10.
   double min_gamma_start = 0.0;
@@ -283,6 +288,12 @@ struct DesignResult {
   std::string set_claim;
   std::optional<WorstCase> worst_case;
 };
+
+/// The certificate margin of a result: −max λ_max(D G D) over the required checks (Jacobi
+/// scaled, as `check` recomputes it from the stored matrices); NaN without checks.
+double CertificateMargin(const DesignResult& r);
+/// Certified, with CertificateMargin(r) ≥ min_certificate_margin.
+bool MeetsMarginTarget(const DesignResult& r, double min_certificate_margin);
 
 /// Designs K by `method` (a registered method that designs gains: "theorem1" with τ̄ > 0,
 /// "brl" with τ̄ = 0, "bessel_legendre" with τ̄ > 0) at γ > 0, maximising the margin. warm_start

@@ -13,6 +13,9 @@ namespace tausynth::contract {
 
 /// LoadConfig(path), or the paper's defaults when path is empty.
 Config LoadConfigOrDefault(const std::string& path);
+/// InputError naming the file, line and key for a [design] key that only `design` uses
+/// (min_margin) in a config given to `command`.
+void RefuseDesignOnlyKeys(const Config& config, const std::string& command);
 /// Validate a list of delays in seconds (finite, >= 0); `option` names the flag in messages.
 void CheckDelays(const std::vector<double>& tau_s, const std::string& option);
 /// `count` evenly spaced points on [lo, hi] (count >= 2), or {lo} for count = 1.

@@ -36,9 +36,12 @@ struct DesignConfig {
   double tau_bar_s = 0.026;         ///< delay bound, s
   int order = 3;                    ///< bessel_legendre: order N of the hierarchy
   int pieces = 0;                   ///< bessel_legendre: pieces of [0, τ̄] (0 = automatic)
+  /// The certificate margin a design must reach (`check --min-margin`); 0 = certified is enough.
+  /// Used by `design` only (min_margin_line != 0 when given).
+  double min_margin = 0.0;
   /// Lines of the [design] header and of its keys (the header's when a key is absent; 0 without
   /// [design]), for messages that blame a config value.
-  int line = 0, method_line = 0, gamma_line = 0, tau_bar_line = 0;
+  int line = 0, method_line = 0, gamma_line = 0, tau_bar_line = 0, min_margin_line = 0;
 };
 
 /// [simulation]: the time-domain runs.
