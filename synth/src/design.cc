@@ -4,6 +4,7 @@
 #include "tausynth/synth/design.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -59,6 +60,8 @@ DesignResult TargetMargin(const Method& m, MethodCall c, DesignResult r) {
   const DesignOptions& o = *c.options;
   const double target = o.min_certificate_margin;
   if (!(target > 0.0) || !r.certified || MeetsMarginTarget(r, target) || !(r.gamma > 0.0)) return r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double before_s = r.summary.wall_time_s;
   DesignSummary total;
   total.SetCounts(r.summary);
   const double reached = CertificateMargin(r);
@@ -81,8 +84,10 @@ DesignResult TargetMargin(const Method& m, MethodCall c, DesignResult r) {
   for (double u = 1e-3; !have && u < 1e3 && !c.stop.StopRequested(); u *= 4.0) probe(r.gamma * (1.0 + u));
   for (int k = 0; k < 40 && have && hi - lo > o.min_gamma_tolerance * hi && !c.stop.StopRequested(); ++k)
     probe(0.5 * (lo + hi));
+  const double wall_s = before_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   char b[200];
   if (!have) {
+    r.summary.wall_time_s = wall_s;
     std::snprintf(b, sizeof b, "; no gamma up to %.6g reached the certificate margin %g (at %.6g: %.3g)", lo, target,
                   r.gamma, reached);
     r.summary.message += b;
@@ -93,6 +98,7 @@ DesignResult TargetMargin(const Method& m, MethodCall c, DesignResult r) {
                 best.gamma, r.gamma, reached);
   best.summary.message += b;
   best.summary.SetCounts(total);
+  best.summary.wall_time_s = wall_s;
   if (c.stop.StopRequested() && hi - lo > o.min_gamma_tolerance * hi) MarkStopped(c.stop, &best.summary);
   return best;
 }
