@@ -27,3 +27,8 @@ target_compile_options(tausynth_cli_core PRIVATE -Wall -Wextra)
 add_executable(tausynth ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cc)
 target_link_libraries(tausynth PRIVATE tausynth_cli_core)
 install(TARGETS tausynth RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The plotting script of `tausynth reproduce`: copied next to the executable in the build folder
+# and installed in share/tausynth/, the two places the executable looks (figure_plotter.h).
+configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_figures.py ${CMAKE_CURRENT_BINARY_DIR}/plot_figures.py COPYONLY)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/tausynth)

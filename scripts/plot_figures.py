@@ -1,24 +1,33 @@
 #!/usr/bin/env python3
-"""Plot the paper's figures from the files `tausynth reproduce --out DIR` writes.
+"""Plot the paper's figures from the files `tausynth reproduce --out DIR` writes (tausynth
+reproduce runs this script itself). Each file is named by the paper's figure number:
 
-  Figs. 2-7   bump responses (tau = 0 and 24 ms): open loop, Controller I, Controller II,
-              and the re-designed Theorem 1 gain when present      -> DIR/fig_bump_*.png
-  Figs. 8-12  RMS ratios J_i(tau)/J_i(0) and J_i(tau)/J_i0 vs tau   -> DIR/fig_rms_ratio*.png
-  frontier    gamma_min(tau_bar) of Theorem 1 and bessel_legendre    -> DIR/fig_frontier.png
+  Figs. 2-7    bump responses (tau = 0 and 24 ms): open loop, Controller I, Controller II, and the
+               re-designed Theorem 1 gain when present       -> DIR/fig02_bump_acceleration_tau0.png ...
+  Figs. 8-9    J_i(tau)/J_i(0) and J_i(tau)/J_i0 (exact, with the Monte Carlo of 256e-6 m^3)
+                                                             -> DIR/fig08_..., DIR/fig09_...
+  Figs. 10-12  J_i(tau)/J_i(0), i = 1, 2, 3, four roughness levels by Monte Carlo, beside the exact
+               curve (which does not depend on S_g(Omega0)) -> DIR/fig10_... fig12_...
+  frontier     gamma_min(tau_bar) of Theorem 1 and bessel_legendre (beyond the paper)
+                                                             -> DIR/frontier_gamma_tau_bar.png
 
 Usage: scripts/plot_figures.py DIR
-Needs python3-matplotlib (Debian). Missing inputs are skipped with a note, never a crash.
+Needs python3-matplotlib (Debian). Exit 3 when matplotlib cannot be imported (tausynth reports it
+and names the package), 2 on bad usage. Missing inputs are skipped with a note, never a crash.
 """
 import csv
 import os
 import sys
 
+EXIT_NO_MATPLOTLIB = 3
+
 try:
     import matplotlib
-except ImportError:  # an interpreter without matplotlib first on PATH: use Debian's
-    if os.path.exists("/usr/bin/python3") and os.path.realpath(sys.executable) != "/usr/bin/python3":
+except ImportError as e:  # an interpreter without matplotlib first on PATH: use Debian's
+    if os.path.exists("/usr/bin/python3") and os.path.realpath(sys.executable) != os.path.realpath("/usr/bin/python3"):
         os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
-    raise
+    print(f"plot_figures: cannot import matplotlib ({e}): install python3-matplotlib", file=sys.stderr)
+    sys.exit(EXIT_NO_MATPLOTLIB)
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -41,6 +50,10 @@ def read_csv(path):
 QUANTITIES = [("accel", "sprung-mass acceleration (m/s$^2$)", 1.0),
               ("susp_defl", "suspension deflection (cm)", 100.0),
               ("tyre_defl", "tyre deflection (cm)", 100.0)]
+# File-name words of the quantities (fig02_bump_acceleration_tau0.png, ...).
+FILE_WORDS = {"accel": "acceleration", "susp_defl": "suspension_deflection", "tyre_defl": "tyre_deflection"}
+TITLE_WORDS = {"accel": "sprung mass acceleration", "susp_defl": "suspension deflection",
+               "tyre_defl": "tyre deflection"}
 # The paper's names of the RMS quantities, Eqs. (33)-(35).
 RMS_NAMES = {"accel": "$J_1$: sprung-mass acceleration", "susp_defl": "$J_2$: suspension deflection",
              "tyre_defl": "$J_3$: tyre deflection"}
@@ -51,7 +64,8 @@ CASES = [("open_loop", "open loop", "k:"), ("controller_I", "Controller I", "b-"
 def plot_bump(out):
     made = []
     for tau_ms in (0, 24):
-        for q, label, scale in QUANTITIES:
+        for qi, (q, label, scale) in enumerate(QUANTITIES):
+            fig_no = (2 if tau_ms == 0 else 5) + qi
             fig, ax = plt.subplots(figsize=(6, 3.6))
             any_line = False
             for case, name, style in CASES:
@@ -66,15 +80,52 @@ def plot_bump(out):
                 continue
             ax.set_xlabel("time (s)")
             ax.set_ylabel(label)
-            ax.set_title(f"Bump response, tau = {tau_ms} ms")
+            ax.set_title(f"Fig. {fig_no}: bump response of {TITLE_WORDS[q]} ($\\tau$ = {tau_ms} ms)", fontsize=10)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
-            name = os.path.join(out, f"fig_bump_{q}_tau{tau_ms}ms.png")
+            name = os.path.join(out, f"fig{fig_no:02d}_bump_{FILE_WORDS[q]}_tau{tau_ms}.png")
             fig.tight_layout()
             fig.savefig(name, dpi=120)
             plt.close(fig)
             made.append(name)
     return made
+
+
+def read_monte_carlo(out):
+    """rms_ratio_monte_carlo.csv as {Sg0: columns}, or {} when absent."""
+    path = os.path.join(out, "rms_ratio_monte_carlo.csv")
+    if not os.path.exists(path):
+        print(f"plot_figures: {path} missing, the Monte Carlo markers are skipped", file=sys.stderr)
+        return {}
+    c = read_csv(path)
+    levels = {}
+    for k, sg in enumerate(c["Sg0_m3"]):
+        lv = levels.setdefault(sg, {h: [] for h in c})
+        for h in c:
+            lv[h].append(c[h][k])
+    return levels
+
+
+def plot_mc(ax, lv, column, style, label, color=None):
+    tau = [t * 1e3 for t in lv["tau_s"]]
+    ax.errorbar(tau, lv[column], yerr=[2 * e if e == e else 0 for e in lv[column + "_se"]], fmt=style,
+                ms=4, capsize=2, label=label, color=color, lw=0.8)
+
+
+def finish(ax, ylabel, title, name, ylim=(0, 3)):
+    ax.axhline(1.0, color="k", lw=0.8)
+    ax.set_xlabel(r"time delay $\tau$ (ms)")
+    ax.set_ylabel(ylabel)
+    ax.set_xlim(0, 200)
+    ax.set_ylim(*ylim)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title(title, fontsize=10)
+    fig = ax.get_figure()
+    fig.tight_layout()
+    fig.savefig(name, dpi=120)
+    plt.close(fig)
+    return name
 
 
 def plot_ratios(out):
@@ -83,25 +134,36 @@ def plot_ratios(out):
         print(f"plot_figures: {path} missing, Figs. 8-12 skipped", file=sys.stderr)
         return []
     c = read_csv(path)
+    mc = read_monte_carlo(out)
+    paper_level = next((sg for sg in mc if abs(sg - 256e-6) < 1e-12), None)
+    tau = [t * 1e3 for t in c["tau_s"]]
     made = []
+    colors = {"accel": "C0", "susp_defl": "C1", "tyre_defl": "C2"}
     # J_i(tau): RMS of the closed loop at delay tau; J_i0: RMS of the open loop (no control).
-    for kind, title, fig_no in (("ratio0", r"$J_i(\tau) / J_i(0)$", 8),
-                                ("ratio_open", r"$J_i(\tau) / J_{i0}$, $J_{i0}$ = open-loop RMS", 9)):
-        fig, ax = plt.subplots(figsize=(6, 3.6))
-        for q, label, _ in QUANTITIES:
-            ax.plot([t * 1e3 for t in c["tau_s"]], c[f"{q}_{kind}"], label=RMS_NAMES[q])
-        ax.axhline(1.0, color="k", lw=0.8)
-        ax.set_xlabel(r"time delay $\tau$ (ms)")
-        ax.set_ylabel(title)
-        ax.set_ylim(0, 3)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        ax.set_title(f"Fig. {fig_no}: Controller I, random road (class D)", fontsize=10)
-        name = os.path.join(out, f"fig_rms_{kind}.png")
-        fig.tight_layout()
-        fig.savefig(name, dpi=120)
-        plt.close(fig)
-        made.append(name)
+    for kind, ylabel, fig_no, stem in (("ratio0", r"$J_i(\tau) / J_i(0)$", 8, "fig08_rms_ratio_to_tau0"),
+                                       ("ratio_open", r"$J_i(\tau) / J_{i0}$ ($J_{i0}$: open loop)", 9,
+                                        "fig09_rms_ratio_to_open_loop")):
+        fig, ax = plt.subplots(figsize=(6, 3.8))
+        for q, _, _ in QUANTITIES:
+            ax.plot(tau, c[f"{q}_{kind}"], color=colors[q], label=RMS_NAMES[q] + ", exact")
+            if paper_level is not None:
+                plot_mc(ax, mc[paper_level], f"{q}_{kind}", "o", RMS_NAMES[q].split(":")[0] + r", Monte Carlo ($\pm$2 SE)", colors[q])
+        finish(ax, ylabel, f"Fig. {fig_no}: random response ratio {ylabel.split(' (')[0]} vs. $\\tau$, Controller I, "
+               r"$S_g(\Omega_0)$ = 256e-6 m$^3$", os.path.join(out, stem + ".png"))
+        made.append(os.path.join(out, stem + ".png"))
+    # Figs. 10-12: one quantity each, the four roughness levels (Monte Carlo) beside the exact curve.
+    for i, (q, _, _) in enumerate(QUANTITIES):
+        fig_no = 10 + i
+        fig, ax = plt.subplots(figsize=(6, 3.8))
+        ax.plot(tau, c[f"{q}_ratio0"], "k-", lw=1.4, label=r"exact (steady state; the same for every $S_g(\Omega_0)$)")
+        for j, (sg, lv) in enumerate(sorted(mc.items())):
+            plot_mc(ax, lv, f"{q}_ratio0", "os^v"[j % 4],
+                    rf"Monte Carlo, $S_g(\Omega_0)$ = {sg * 1e6:.0f}e-6 m$^3$ ($\pm$2 SE)", f"C{j}")
+        stem = f"fig{fig_no}_rms_ratio_{FILE_WORDS[q]}_roughness"
+        finish(ax, rf"$J_{i + 1}(\tau) / J_{i + 1}(0)$",
+               rf"Fig. {fig_no}: random response ratio $J_{i + 1}(\tau)/J_{i + 1}(0)$ vs. $\tau$, Controller I",
+               os.path.join(out, stem + ".png"))
+        made.append(os.path.join(out, stem + ".png"))
     return made
 
 
@@ -134,8 +196,8 @@ def plot_frontier(out):
     ax.set_ylabel(r"$\gamma$")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title(r"smallest certified $\gamma$ against $\bar\tau$", fontsize=10)
-    name = os.path.join(out, "fig_frontier.png")
+    ax.set_title(r"Beyond the paper: smallest certified $\gamma$ against $\bar\tau$", fontsize=10)
+    name = os.path.join(out, "frontier_gamma_tau_bar.png")
     fig.tight_layout()
     fig.savefig(name, dpi=120)
     plt.close(fig)

@@ -39,7 +39,7 @@ int RunApp(int argc, char** argv) {
       "  tausynth search  --config data/quarter_car.toml --max-tau-bar --gamma 11\n"
       "Every command has --help.\n"
       "Exit codes: 0 ok; 1 ran but not certified / a check failed; 2 bad usage, config or input;\n"
-      "3 internal error.",
+      "3 internal error; 4 incomplete (reproduce: results written, figures not drawn).",
       "tausynth"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("tausynth ") + TAUSYNTH_VERSION + " (" +

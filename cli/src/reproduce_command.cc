@@ -6,6 +6,8 @@
 //   analyze_controller_{I,II}.json              exact delay margins (Section 5.1-5.2 observations)
 //   bump_tau{0,24}ms_<case>.csv                 Figs. 2-7 (open loop, Controller I, II, re-design)
 //   rms_ratio_vs_tau.csv                        Figs. 8-12 (exact RMS ratios vs tau, Controller I)
+//   rms_ratio_monte_carlo.csv                   Figs. 10-12 (seeded Monte Carlo, four roughness levels)
+//   fig02_....png ... fig12_....png             the figures, drawn by plot_figures.py (figure_plotter.h)
 //   design_theorem1.json, design_brl.json       Theorem 1 at gamma = 11, tau_bar = 26 ms; the BRL
 //   certify_controller_I.json                   Theorem 1 with the published gain fixed
 //   search_max_tau_bar.json, search_min_gamma.json, search_fixed_gain_tau_bar.json, frontier.{json,csv},
@@ -23,6 +25,8 @@
 #include "app.h"
 #include "command_support.h"
 #include "design_flags.h"
+#include "figure_plotter.h"
+#include "reproduce_figures.h"
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/validation_policy.h"
 #include "tausynth/contract/errors.h"
@@ -42,6 +46,7 @@ struct ReproduceOptions {
   std::string out_dir = "out/paper";
   int runs = 100;
   bool skip_search = false;
+  bool no_figures = false;
   int frontier_points = 20;
   int bessel_legendre_points = 6;
 };
@@ -64,7 +69,12 @@ class Reporter {
   std::chrono::steady_clock::time_point t0_;
 };
 
-void WriteBump(const Config& config, const Eigen::MatrixXd& K, double tau, const std::string& path) {
+// The largest |y| of each physical output over the whole bump run and over its last second.
+struct BumpPeaks {
+  Eigen::VectorXd peak, late_peak;
+};
+
+BumpPeaks WriteBump(const Config& config, const Eigen::MatrixXd& K, double tau, const std::string& path) {
   const double dt = config.simulation.dt_s;
   Config c = config;
   c.road.type = "bump";
@@ -87,6 +97,23 @@ void WriteBump(const Config& config, const Eigen::MatrixXd& K, double tau, const
     csv << "\n";
   }
   WriteFileAtomic(path, csv.str());
+  BumpPeaks p;
+  p.peak = Eigen::VectorXd::Zero(r.y.rows());
+  p.late_peak = p.peak;
+  for (long k = 0; k < r.t_s.size(); ++k) {
+    for (int i = 0; i < r.y.rows(); ++i) {
+      const double a = std::abs(r.y(i, k));
+      p.peak[i] = std::max(p.peak[i], std::isfinite(a) ? a : INFINITY);
+      if (r.t_s[k] >= so.duration_s - 1.0) p.late_peak[i] = std::max(p.late_peak[i], std::isfinite(a) ? a : INFINITY);
+    }
+  }
+  return p;
+}
+
+std::string Fixed(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
 }
 
 double Num(const nlohmann::json& v) { return v.is_null() ? NAN : v.get<double>(); }
@@ -100,6 +127,7 @@ int RunReproduce(const ReproduceOptions& o) {
   given.RefuseUnless(!o.skip_search, {"--frontier-points", "--bessel-legendre-points"}, "with --skip-search");
   CheckIntRange(o.frontier_points, 2, 1000, "--frontier-points");
   CheckIntRange(o.bessel_legendre_points, 0, 1000, "--bessel-legendre-points");
+  if (!o.no_figures) PlotInterpreter();  // refuses a TAUSYNTH_PYTHON set but empty
   if (o.out_dir.empty()) throw UsageError("--out: give a folder");
   {
     struct stat st;
@@ -123,10 +151,12 @@ int RunReproduce(const ReproduceOptions& o) {
   const Eigen::MatrixXd K0 = Eigen::MatrixXd::Zero(1, 4);
   const auto& g = config.plant.dynamics;
   int failures = 0;
+  // The details, section by section; the item-by-item comparison with the paper comes first.
   auto& md = rep.md;
-  md << "# Reproduction of the paper's results\n\n"
-     << "Plant: quarter car of Section 5 (Eq. 3 with row 4 over m_u), alpha = " << config.plant.alpha
-     << ", beta = " << config.plant.beta << ". Config: `" << config.path << "`.\n\n";
+  std::ostringstream items;
+  auto item = [&items](const std::string& what, const std::string& paper, const std::string& ours, const std::string& files) {
+    items << "| " << what << " | " << paper << " | " << ours << " | " << files << " |\n";
+  };
 
   // 1. Delay margins of the published gains.
   rep.Step("delay margins of Controllers I and II");
@@ -153,6 +183,8 @@ int RunReproduce(const ReproduceOptions& o) {
   // 2. Tables 1-3.
   md << "\n## Tables 1-3 (RMS; accel m/s^2, deflections cm)\n\n";
   const double period_s = config.road.segment_length_m / config.road.speed_m_s;  // l / v0
+  std::string table_diffs;
+  double reduction_lo[3] = {INFINITY, INFINITY, INFINITY}, reduction_hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (const char* method : {"exact", "exact_finite", "monte_carlo"}) {
     rep.Step(std::string("Tables 1-3, ") + method);
     TablesRequest req;
@@ -166,9 +198,13 @@ int RunReproduce(const ReproduceOptions& o) {
     nlohmann::json t = Envelope("tables", config, {req.seed});
     t.update(ComputeTablesJson(config, K1, req));
     rep.Json(std::string("tables_") + method + ".json", t);
-    md << "- " << method << (std::string(method) == "exact" ? " (steady state)" : std::string(method) == "exact_finite" ? " (T = l/v0 = 5 s, from rest)" : " (100 runs, T = 100 s)") << ": largest |closed loop - print| = " << Num(t["max_abs_closed_loop_difference"])
+    const std::string label = std::string(method) == "exact" ? "exact steady state"
+                              : std::string(method) == "exact_finite" ? "exact expectation over T = l/v0 = 5 s from rest"
+                                                                      : "Monte Carlo, " + std::to_string(o.runs) + " runs of T = 100 s";
+    md << "- " << label << ": largest |closed loop - print| = " << Num(t["max_abs_closed_loop_difference"])
        << ", largest open-loop relative difference = " << 100 * Num(t["max_open_loop_relative_difference"])
-       << " %, " << Num(t["wall_s"]) << " s\n";
+       << " %, " << Num(t["wall_s"]) << " s (`tables_" << method << ".json`)\n";
+    table_diffs += (table_diffs.empty() ? "" : "; ") + label + ": " + Fixed(Num(t["max_abs_closed_loop_difference"]), 3);
     if (std::string(method) == "exact_finite") {
       if (Num(t["max_abs_closed_loop_difference"]) > 0.011) ++failures;
     }
@@ -180,63 +216,97 @@ int RunReproduce(const ReproduceOptions& o) {
                       1e6 * Num(c["Sg0"]), 1e3 * Num(c["tau_s"]), Num(c["open_loop"]), Num(c["paper_open_loop"]),
                       Num(c["closed_loop"]), Num(c["paper_closed_loop"]), Num(c["closed_loop_difference"]));
         md << row;
+        // The text under the tables: the reduction relative to the open loop at tau = 20 ms.
+        const int tb = c["table"].get<int>();
+        if (std::abs(Num(c["tau_s"]) - 0.020) < 1e-9 && tb >= 1 && tb <= 3) {
+          const double red = 1.0 - Num(c["closed_loop"]) / Num(c["open_loop"]);
+          reduction_lo[tb - 1] = std::min(reduction_lo[tb - 1], red);
+          reduction_hi[tb - 1] = std::max(reduction_hi[tb - 1], red);
+        }
       }
       md << "\n";
     }
   }
+  item("Tables 1-3", "RMS values, mean of 100 random roads of T = 100 s (`data/paper/tables.csv`)",
+       "largest closed-loop difference from print: " + table_diffs, "`tables_exact.json`, `tables_exact_finite.json`, `tables_monte_carlo.json`");
+  auto range_pct = [&](int i) {
+    return Fixed(100 * reduction_lo[i], 1) + (std::abs(reduction_hi[i] - reduction_lo[i]) < 5e-4 ? "" : "-" + Fixed(100 * reduction_hi[i], 1)) + " %";
+  };
+  item("Text under Tables 1-3", "at tau = 20 ms, for every roughness, the RMS acceleration is about 40 % below the open loop, the suspension deflection about 35 %, the tyre deflection about 24 %",
+       "exact steady state at 20 ms: " + range_pct(0) + ", " + range_pct(1) + ", " + range_pct(2) + " below the open loop",
+       "`tables_exact.json`");
 
   // 3. Bump responses, Figs. 2-7.
   rep.Step("bump responses (Figs. 2-7)");
-  for (int tau_ms : {0, 24}) {
+  BumpPeaks peaks[2][3];
+  for (int t = 0; t < 2; ++t) {
+    const int tau_ms = t == 0 ? 0 : 24;
     const double tau = tau_ms * 1e-3;
-    WriteBump(config, K0, tau, rep.Path("bump_tau" + std::to_string(tau_ms) + "ms_open_loop.csv"));
-    WriteBump(config, K1, tau, rep.Path("bump_tau" + std::to_string(tau_ms) + "ms_controller_I.csv"));
-    WriteBump(config, K2, tau, rep.Path("bump_tau" + std::to_string(tau_ms) + "ms_controller_II.csv"));
+    const std::string pre = "bump_tau" + std::to_string(tau_ms) + "ms_";
+    peaks[t][0] = WriteBump(config, K0, tau, rep.Path(pre + "open_loop.csv"));
+    peaks[t][1] = WriteBump(config, K1, tau, rep.Path(pre + "controller_I.csv"));
+    peaks[t][2] = WriteBump(config, K2, tau, rep.Path(pre + "controller_II.csv"));
+  }
+  {
+    auto peak3 = [&](int t, int q, double scale, int digits) {
+      return Fixed(scale * peaks[t][0].peak[q], digits) + " / " + Fixed(scale * peaks[t][1].peak[q], digits) + " / " +
+             Fixed(scale * peaks[t][2].peak[q], digits);
+    };
+    item("Figs. 2-4", "bump (Eq. 30), tau = 0: better responses for both closed loops than the open loop; Controller I similar to Controller II",
+         "largest absolute value, open loop / Controller I / Controller II: acceleration " + peak3(0, 0, 1, 2) +
+             " m/s^2; suspension deflection " + peak3(0, 1, 100, 2) + " cm; tyre deflection " + peak3(0, 2, 100, 2) + " cm",
+         "`fig02..04_*.png`, `bump_tau0ms_*.csv`");
+    item("Figs. 5-7", "bump, tau = 24 ms: Controller II becomes unstable, Controller I still stabilises",
+         "largest absolute acceleration in the last second of 3 s: Controller I " + Fixed(peaks[1][1].late_peak[0], 4) + ", Controller II " +
+             Fixed(peaks[1][2].late_peak[0], 4) + " m/s^2 (first second peak " + Fixed(peaks[1][2].peak[0], 2) +
+             "); delay margins " + Ms(margin[0], 2) + " and " + Ms(margin[1], 2),
+         "`fig05..07_*.png`, `bump_tau24ms_*.csv`");
   }
 
-  // 4. RMS ratios vs tau, Figs. 8-12 (exact; the ratios do not depend on Sg0: RMS scales with sqrt(Sg0)).
+  // 4. RMS ratios vs tau, Figs. 8-12: the exact curve (independent of S_g0: the RMS scales with
+  // sqrt(S_g0)) and the seeded Monte Carlo of four roughness levels.
   rep.Step("RMS ratios vs tau (Figs. 8-12)");
+  const RatioFigureFacts rf = WriteRatioFigureData(config, K1, o.runs, o.out_dir, o.common.quiet);
   {
-    const roads::HarmonicRoadParams road = HarmonicRoadFromConfig(config.road);
-    const auto out = config.plant.physical.Select({0, 1, 2});
-    const auto open = sim::ExactSteadyStateRmsOpenLoop(g, out, road);
-    const auto zero = sim::ExactSteadyStateRms(g, out, K1, 0.0, road);
-    std::ostringstream csv;
-    csv.precision(8);
-    csv << "tau_s,accel_ratio0,susp_defl_ratio0,tyre_defl_ratio0,accel_ratio_open,susp_defl_ratio_open,tyre_defl_ratio_open\n";
-    double better_until = 0;
-    bool still_better = true;
-    for (int i = 0; i <= 100; ++i) {
-      const double tau = 0.002 * i;
-      const bool stable = tau < margin[0];
-      const auto r = sim::ExactSteadyStateRms(g, out, K1, tau, road);
-      csv << tau;
-      for (int q = 0; q < 3; ++q) csv << "," << (stable ? r.rms[q] / zero.rms[q] : NAN);
-      bool better = stable;
-      for (int q = 0; q < 3; ++q) {
-        const double ratio = stable ? r.rms[q] / open.rms[q] : NAN;
-        csv << "," << ratio;
-        better = better && ratio < 1;
-      }
-      csv << "\n";
-      if (still_better && better) better_until = tau;
-      else still_better = false;
-    }
-    WriteFileAtomic(rep.Path("rms_ratio_vs_tau.csv"), csv.str());
-    md << "## RMS ratios (Figs. 8-12)\n\nWith Controller I every ratio J_i(tau)/J_i0 stays below 1 up to tau = "
-       << Ms(better_until, 0) << " (paper: about 80 ms); the loop is stable up to " << Ms(margin[0], 1)
-       << " (paper: about 140 ms).\n\n";
+    const auto& e = rf.exact;
+    const std::string mc = std::to_string(rf.runs) + " runs, T = " + Fixed(rf.duration_s, 0) + " s";
+    item("Fig. 8", "\"no significant degradation in the performance up to the obtained maximal time-delay (26 ms)\"",
+         "largest tau with every J_i(tau)/J_i(0) <= 1.1: " + Ms(e.no_degradation_until_s, 2) + " (exact); " +
+             Ms(rf.mc_no_degradation_until_s, 0) + " on the 10 ms grid of the Monte Carlo (" + mc + ")",
+         "`fig08_rms_ratio_to_tau0.png`, `rms_ratio_vs_tau.csv`");
+    item("Fig. 8", "\"as the time-delay exceeds about 140 ms, the degradation of the control performance increases\"",
+         "J_1(tau)/J_1(0) passes 2 at " + Ms(e.accel_ratio_two_at_s, 2) + " (exact); the loop is stable up to " +
+             Ms(e.delay_margin_s, 2),
+         "`fig08_rms_ratio_to_tau0.png`");
+    item("Fig. 9", "\"the ratios J_i(tau)/J_i0 are all less than 1 ... when the time-delay is less than about 80 ms\"",
+         "largest tau with every J_i(tau)/J_i0 < 1: " + Ms(e.better_than_open_loop_until_s, 2) + " (exact); " +
+             Ms(rf.mc_better_than_open_loop_until_s, 0) + " on the Monte Carlo's grid",
+         "`fig09_rms_ratio_to_open_loop.png`");
+    item("Figs. 10-12", "J_i(tau)/J_i(0) for S_g(Omega0) = 16, 64, 256, 1024e-6 m^3 (100 random runs each): \"the effect of time delay on the performance is nearly same in spite of the different road roughness\"",
+         "the exact curve does not depend on S_g(Omega0); the Monte Carlo of every level (" + mc +
+             ", an independent road per level) is within " + Fixed(100 * rf.largest_mc_relative_difference, 2) +
+             " % of it; the largest difference, at " + Ms(rf.largest_mc_difference_tau_s, 0) + ", is " +
+             Fixed(rf.largest_mc_difference_in_se, 1) + " standard errors: the start-up transient over T, slowest near the delay margin",
+         "`fig10..12_*.png`, `rms_ratio_monte_carlo.csv`");
+    md << "## RMS ratios (Figs. 8-12)\n\nExact steady state, Controller I (the same for every S_g(Omega0)): every "
+       << "J_i(tau)/J_i(0) <= 1.1 up to " << Ms(e.no_degradation_until_s, 2) << "; every J_i(tau)/J_i0 < 1 up to "
+       << Ms(e.better_than_open_loop_until_s, 2) << "; J_1(tau)/J_1(0) = 2 at " << Ms(e.accel_ratio_two_at_s, 2)
+       << "; stable up to " << Ms(e.delay_margin_s, 2) << ". Monte Carlo of Figs. 10-12: " << rf.runs << " runs per level and delay, "
+       << rf.mc_tau_s.size() << " delays, " << Fixed(rf.mc_wall_s, 1) << " s.\n\n";
   }
 
   // 5. Designs at the paper's point.
   rep.Step("Theorem 1 design at gamma = 11, tau_bar = 26 ms");
-  md << "## Designs\n\n| design | certified | margin (relative) | delay margin | max true H-inf norm on [0, tau_bar] |\n|---|---|---|---|---|\n";
+  md << "## Designs\n\n| design | certified | certificate margin | delay margin | max true H-inf norm on [0, tau_bar] |\n|---|---|---|---|---|\n";
   const synth::Plant plant = ToSynthPlant(config.plant);
   const synth::DesignOptions dopts = MakeDesignOptions(config, SolverSettings{});
   Eigen::MatrixXd K_new;
+  auto cert_margin = [](const nlohmann::json& d) {
+    return d.contains("certificate_margin") ? d["certificate_margin"]["scaled"].dump() : std::string("-");
+  };
   auto design_row = [&](const std::string& name, const nlohmann::json& d) {
     const auto& v = d["validation"];
-    md << "| " << name << " | " << (d["certified"].get<bool>() ? "yes" : "**no**") << " | " << d["margin"]["relative"].dump()
+    md << "| " << name << " | " << (d["certified"].get<bool>() ? "yes" : "**no**") << " | " << cert_margin(d)
        << " | " << (v.is_null() || v["delay_margin_s"].is_null() ? "-" : Ms(Num(v["delay_margin_s"]), 1)) << " | "
        << (v.is_null() ? "-" : v["max_hinf_norm"].dump()) << " |\n";
   };
@@ -248,6 +318,10 @@ int RunReproduce(const ReproduceOptions& o) {
     j.update(d);
     rep.Json("design_theorem1.json", j);
     design_row("Theorem 1, gamma 11, tau_bar 26 ms, K = " + d["K"].dump(), d);
+    item("Section 5, design", "Theorem 1 at gamma = 11, alpha = 21, beta = 42 gives Controller I, feasible up to tau_bar = 26 ms",
+         std::string("re-designed at gamma = 11, tau_bar = 26 ms: ") + (r.certified ? "certified" : "**not certified**") +
+             ", certificate margin " + cert_margin(d) + ", K = " + d["K"].dump() + " (another feasible point, NOTES item 8)",
+         "`design_theorem1.json`");
     if (!r.certified) ++failures;
     K_new = r.K;
   }
@@ -268,14 +342,21 @@ int RunReproduce(const ReproduceOptions& o) {
     const int code = CertifyGainJson(config, K1, 0.026, 11.0, &j);
     rep.Json("certify_controller_I.json", j);
     md << "| Controller I (published), Theorem 1 with K fixed, gamma 11, tau_bar 26 ms | "
-       << (code == 0 ? "yes" : "**no**") << " | " << j["margin"]["relative"].dump() << " | " << Ms(margin[0], 1) << " | - |\n";
+       << (code == 0 ? "yes" : "**no**") << " | " << cert_margin(j["certify"]) << " | " << Ms(margin[0], 1) << " | - |\n";
+    item("Section 5, Controller I", "the published gain meets gamma = 11 for every delay in [0, 26 ms]",
+         std::string("Theorem 1 with the published gain fixed at gamma = 11, tau_bar = 26 ms: ") +
+             (code == 0 ? "certified" : "**not certified**") + ", certificate margin " + cert_margin(j["certify"]),
+         "`certify_controller_I.json`");
     if (code != 0) ++failures;
   }
   if (K_new.size() == 4) {
     WriteBump(config, K_new, 0.0, rep.Path("bump_tau0ms_theorem1_design.csv"));
     WriteBump(config, K_new, 0.024, rep.Path("bump_tau24ms_theorem1_design.csv"));
   }
-
+  item("Section 5.1", "Controller II (BRL, delay ignored): the bump response diverges at tau = 24 ms",
+       "exact delay margin of Controller II: " + Ms(margin[1], 2), "`analyze_controller_II.json`");
+  item("Section 5.2", "\"the performance and stability of the closed-loop can be kept until the time-delay is about 140 ms\"",
+       "exact delay margin of Controller I: " + Ms(margin[0], 2), "`analyze_controller_I.json`");
   // 6. Searches and the frontier.
   if (!o.skip_search) {
     SearchRequest req;
@@ -290,6 +371,10 @@ int RunReproduce(const ReproduceOptions& o) {
     md << "- Largest tau_bar certified by Theorem 1 at gamma = 11: " << Ms(Num(s1["best_certified"]), 2)
        << " (not found beyond " << Ms(Num(s1["not_found_beyond"]), 2) << "; paper: 26 ms), " << s1["probe_count"].get<int>()
        << " probes, " << s1["solves"].get<int>() << " NLP solves, " << Num(s1["wall_s"]) << " s.\n";
+    item("Section 5, tau_bar", "\"Controller I is feasible for the maximum time-delay as tau_bar = 26 ms\" (gamma = 11)",
+         "largest tau_bar certified by Theorem 1 at gamma = 11: " + Ms(Num(s1["best_certified"]), 2) + " (not beyond " +
+             Ms(Num(s1["not_found_beyond"]), 2) + ")",
+         "`search_max_tau_bar.json`");
     rep.Step("smallest certified gamma at tau_bar = 26 ms");
     nlohmann::json s2 = Envelope("search", config, {1});
     s2.update(SearchMinGamma(config, req));
@@ -331,11 +416,52 @@ int RunReproduce(const ReproduceOptions& o) {
          << " points certified (`frontier_bessel_legendre.csv`), " << Num(fb["wall_s"]) << " s.\n";
     }
   }
+
+  // 7. The figures, drawn from the files above by the plotting script.
+  const std::vector<FigureFile> figures = ReproduceFigureFiles(!o.skip_search);
+  PlotOutcome plot;
+  if (o.no_figures) {
+    plot.status = PlotStatus::kFailed;
+    plot.message = "not drawn (--no-figures)";
+  } else {
+    rep.Step("figures (plot_figures.py)");
+    std::vector<std::string> names;
+    for (const auto& f : figures) names.push_back(f.file);
+    plot = DrawFigures(o.out_dir, names, o.common.quiet);
+  }
+  const bool drawn = plot.status == PlotStatus::kDrawn;
+  std::ostringstream figs;
+  figs << "## Figures\n\n";
+  if (!drawn) figs << "**Figures not drawn: " << plot.message << ".** Their data are the CSV files named below.\n\n";
+  figs << "| figure | what it shows | file |\n|---|---|---|\n"
+       << "| Fig. 1 | the quarter-car model (a diagram, not a result): Eq. (3), with row 4 over m_u (NOTES item 1) | `"
+       << (o.common.config_path.empty() ? std::string("data/quarter_car.toml (built-in defaults)") : config.path) << "` |\n";
+  for (const auto& f : figures) {
+    bool missing = !drawn;
+    for (const auto& m : plot.missing) missing = missing || m == f.file;
+    figs << "| " << (f.number > 0 ? "Fig. " + std::to_string(f.number) : std::string("beyond the paper")) << " | " << f.what
+         << " | `" << f.file << "`" << (missing ? " (not drawn)" : "") << " |\n";
+  }
+
+  std::ostringstream head;
+  head << "# Reproduction of the paper's results\n\n"
+       << "The paper: \"H-infinity control of active vehicle suspensions with actuator time delay\" (quarter car, Section 5). "
+       << "Plant: Eq. (3) with row 4 over m_u, alpha = " << config.plant.alpha << ", beta = " << config.plant.beta
+       << ". Config: `" << config.path << "`.\n\n"
+       << "## The paper, item by item\n\n| item | the paper prints or says | tausynth finds | files |\n|---|---|---|---|\n"
+       << items.str() << "\n" << figs.str() << "\n";
   md << "\nChecks that failed: " << failures << ".\n";
-  WriteFileAtomic(rep.Path("summary.md"), md.str());
+  const std::string summary = head.str() + md.str();
+  WriteFileAtomic(rep.Path("summary.md"), summary);
   rep.Step("done: " + rep.Path("summary.md"));
-  if (!o.common.quiet) std::fputs(md.str().c_str(), stdout);
-  return failures == 0 ? kExitOk : kExitNotCertified;
+  if (!o.common.quiet) std::fputs(summary.c_str(), stdout);
+  if (failures > 0) return kExitNotCertified;
+  if (!drawn && !o.no_figures) {
+    std::fprintf(stderr, "tausynth: reproduce incomplete: figures not drawn: %s. Every other result, and the data of the figures, is in %s (exit %d).\n",
+                 plot.message.c_str(), o.out_dir.c_str(), kExitIncomplete);
+    return kExitIncomplete;
+  }
+  return kExitOk;
 }
 
 }  // namespace
@@ -346,20 +472,30 @@ void AddReproduceCommand(CLI::App& app, CommandRunner* run) {
       "Reproduce the paper's tables, figures and designs into one folder\n"
       "Reproduce the paper into one folder: Tables 1-3 (exact and Monte Carlo) beside print, the\n"
       "delay margins of the published gains, the bump responses (Figs. 2-7), the RMS ratios\n"
-      "(Figs. 8-12), the Theorem 1 and BRL designs with certificates and validation, and the\n"
-      "searches (largest tau_bar, smallest gamma, fixed-gain bracket, frontier). Writes summary.md.\n"
-      "scripts/reproduce runs this and then plots the figures.\n"
+      "(Figs. 8-9 exact; Figs. 10-12 by seeded Monte Carlo on the four roughness levels, --runs\n"
+      "draws of T = [road] T per level and delay, beside the exact curve), the Theorem 1 and BRL\n"
+      "designs with certificates and validation, and the searches (largest tau_bar, smallest\n"
+      "gamma, fixed-gain bracket, frontier). Writes summary.md (every table and figure of the paper\n"
+      "beside what it prints or says) and the figures as PNG files named by the paper's figure\n"
+      "number (fig02_bump_acceleration_tau0.png, ..., fig12_...), drawn by plot_figures.py\n"
+      "(installed in share/tausynth/, or next to the executable in a build) with python3 and\n"
+      "matplotlib; TAUSYNTH_PYTHON names another interpreter.\n"
+      "Exit codes: 0 everything reproduced and drawn; 1 a check failed (see summary.md); 2 bad\n"
+      "usage; 3 internal error; 4 incomplete: every result and the figures' data are written, but\n"
+      "the figures could not be drawn (the message names what to install: python3-matplotlib).\n"
       "Example: tausynth reproduce -c data/quarter_car.toml --out out/paper");
   CommonFlagsSpec spec;
   spec.json = false;    // writes a folder of files
   spec.output = false;  // --out names the folder
   AddCommonOptions(sub, &o->common, spec);
   sub->add_option("--out", o->out_dir, "output folder (default out/paper; its parent must exist)");
-  sub->add_option("--runs", o->runs, "Monte Carlo draws per table cell, >= 1 (default 100)");
+  sub->add_option("--runs", o->runs,
+                  "Monte Carlo draws per table cell and per (roughness level, delay) of Figs. 10-12, >= 1 (default 100)");
   sub->add_option("--frontier-points", o->frontier_points, "points of the frontier, in [2, 1000] (default 20)");
   sub->add_option("--bessel-legendre-points", o->bessel_legendre_points,
                   "points of the bessel_legendre frontier on the same range, in [0, 1000] (default 6; 0 or 1 skips it)");
   sub->add_flag("--skip-search", o->skip_search, "skip the searches and the frontier");
+  sub->add_flag("--no-figures", o->no_figures, "write the figures' data (CSV) but do not draw them (no Python needed)");
   sub->callback([run, o]() { *run = [o]() { return RunReproduce(*o); }; });
 }
 
