@@ -258,7 +258,7 @@ int RunReproduce(const ReproduceOptions& o) {
          "`fig02..04_*.png`, `bump_tau0ms_*.csv`");
     item("Figs. 5-7", "bump, tau = 24 ms: Controller II becomes unstable, Controller I still stabilises",
          "largest absolute acceleration in the last second of 3 s: Controller I " + Fixed(peaks[1][1].late_peak[0], 4) + ", Controller II " +
-             Fixed(peaks[1][2].late_peak[0], 4) + " m/s^2 (first second peak " + Fixed(peaks[1][2].peak[0], 2) +
+             Fixed(peaks[1][2].late_peak[0], 4) + " m/s^2 (its largest over the whole run: " + Fixed(peaks[1][2].peak[0], 2) +
              "); delay margins " + Ms(margin[0], 2) + " and " + Ms(margin[1], 2),
          "`fig05..07_*.png`, `bump_tau24ms_*.csv`");
   }
@@ -320,7 +320,7 @@ int RunReproduce(const ReproduceOptions& o) {
     design_row("Theorem 1, gamma 11, tau_bar 26 ms, K = " + d["K"].dump(), d);
     item("Section 5, design", "Theorem 1 at gamma = 11, alpha = 21, beta = 42 gives Controller I, feasible up to tau_bar = 26 ms",
          std::string("re-designed at gamma = 11, tau_bar = 26 ms: ") + (r.certified ? "certified" : "**not certified**") +
-             ", certificate margin " + cert_margin(d) + ", K = " + d["K"].dump() + " (another feasible point, NOTES item 8)",
+             ", certificate margin " + cert_margin(d) + ", K = " + d["K"].dump() + " (another feasible point of Theorem 1: the same guarantee, other digits)",
          "`design_theorem1.json`");
     if (!r.certified) ++failures;
     K_new = r.K;
@@ -434,7 +434,7 @@ int RunReproduce(const ReproduceOptions& o) {
   figs << "## Figures\n\n";
   if (!drawn) figs << "**Figures not drawn: " << plot.message << ".** Their data are the CSV files named below.\n\n";
   figs << "| figure | what it shows | file |\n|---|---|---|\n"
-       << "| Fig. 1 | the quarter-car model (a diagram, not a result): Eq. (3), with row 4 over m_u (NOTES item 1) | `"
+       << "| Fig. 1 | the quarter-car model (a diagram, not a result): Eq. (3), with row 4 over m_u (Newton's law for the unsprung mass, Eq. 1) | `"
        << (o.common.config_path.empty() ? std::string("data/quarter_car.toml (built-in defaults)") : config.path) << "` |\n";
   for (const auto& f : figures) {
     bool missing = !drawn;

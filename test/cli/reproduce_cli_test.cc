@@ -67,6 +67,7 @@ void ExpectDataAndSummary(const TestTempDir& dir) {
   // The designs' column is the certificate margin, as check --min-margin gates it.
   EXPECT_NE(md.find("| design | certified | certificate margin |"), std::string::npos);
   EXPECT_EQ(md.find("margin (relative)"), std::string::npos);
+  EXPECT_EQ(md.find("NOTES"), std::string::npos);  // cites only what ships
 }
 
 TEST(ReproduceCli, DrawsEveryFigureNamedByItsNumber) {

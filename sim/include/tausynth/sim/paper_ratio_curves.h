@@ -56,8 +56,9 @@ ExactRatioCurve ComputeExactRatioCurve(const DelayedPlant& plant, const PlantOut
 
 /// The paper's three observations on Figs. 8 and 9, measured on the exact curve. Each is the end
 /// of the interval [0, τ*] on which the condition holds (τ* found by a scan of `scan_step_s`, then
-/// bisection to `resolution_s`); NaN if the condition fails already at τ = 0; the delay margin if
-/// it holds up to it (the conditions below fail before it: the RMS grows without bound there).
+/// bisection to `resolution_s`, over [0, delay margin], at most [0, 1 s]); NaN if the condition fails
+/// already at τ = 0; the end of that range if it holds on all of it (the conditions below fail
+/// before the delay margin: the RMS grows without bound there).
 struct RatioObservations {
   double ratio_threshold = 1.1;  ///< "no significant degradation": every J_i(τ)/J_i(0) <= this
   /// "no significant degradation up to 26 ms": the largest τ* with every J_i(τ)/J_i(0) <= 1.1 on [0, τ*].
