@@ -4,16 +4,22 @@
 #include "tausynth/synth/design.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "diagnosis.h"
 #include "methods/lmi_driver.h"
 #include "methods/method.h"
 
 namespace tausynth::synth {
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void CheckCommon(const Plant& plant, const DesignOptions& o) {
   ThrowIfInvalid(plant);
@@ -22,7 +28,8 @@ void CheckCommon(const Plant& plant, const DesignOptions& o) {
 }
 void CheckGamma(const Plant& plant, double gamma) {
   if (plant.IsPureStability()) return;  // γ is ignored
-  if (!(gamma > 0.0) || !std::isfinite(gamma)) throw std::invalid_argument("gamma must be > 0 and finite");
+  if (!(gamma > 0.0) || !(gamma <= kMaxGamma))
+    throw std::invalid_argument("gamma must be in (0, " + std::to_string(kMaxGamma) + "] (kMaxGamma)");
 }
 // τ̄ as the method claims it: > 0 for a delay-dependent method; a delay-free one ignores it.
 double CheckTau(const MethodInfo& m, double tau) {
@@ -42,6 +49,30 @@ DesignResult Completed(DesignResult r, const Plant& plant) {
     r.controller = Controller::State(r.K);
   return r;
 }
+
+// Every backend solve of a call emits one "solve" progress event (lmi_driver.h, RunSolve): the
+// call's summary counts those events, so that a progress line and the summary are one quantity
+// (every start, phase, seed, piece and order of the call).
+class CountedOptions {
+ public:
+  explicit CountedOptions(const DesignOptions& o) : o_(o), n_(std::make_shared<std::atomic<int>>(0)) {
+    ProgressSink inner = o.progress;
+    std::shared_ptr<std::atomic<int>> n = n_;
+    o_.progress = [inner, n](const ProgressEvent& e) {
+      if (e.kind == "solve") ++*n;
+      if (inner) inner(e);
+    };
+  }
+  const DesignOptions& get() const { return o_; }
+  DesignResult Counted(DesignResult r) const {
+    r.summary.solves = n_->load();
+    return r;
+  }
+
+ private:
+  DesignOptions o_;
+  std::shared_ptr<std::atomic<int>> n_;
+};
 
 const Method& DesignMethod(const std::string& name) {
   const Method& m = FindMethod(name);
@@ -112,9 +143,11 @@ void DesignSummary::SetCounts(const DesignSummary& other) {
 
 std::string DesignSummary::BriefReport() const {
   char buf[320];
-  std::snprintf(buf, sizeof buf, "%s (%s%s%s), start %s, %d iterations; %d solves, %d Newton steps, %d Ipopt iterations, %.1f ms",
+  // A call that ran no solve (a diagnosis before it) names no start.
+  const std::string from = start.empty() ? "" : ", start " + start;
+  std::snprintf(buf, sizeof buf, "%s (%s%s%s)%s, %d iterations; %d solves, %d Newton steps, %d Ipopt iterations, %.1f ms",
                 ToString(termination).c_str(), solver.c_str(), ipopt ? " " : "",
-                ipopt ? ToString(ipopt->solver_return).c_str() : "", start.c_str(), iterations, solves,
+                ipopt ? ToString(ipopt->solver_return).c_str() : "", from.c_str(), iterations, solves,
                 newton_steps, ipopt_iterations, 1e3 * wall_time_s);
   return buf;
 }
@@ -194,47 +227,54 @@ MethodCall CallOf(const Problem& problem, const DesignOptions& options, const De
 DesignResult Design(const Problem& problem, const std::string& method, double gamma, double tau_bar_s,
                     const DesignOptions& options, const DesignResult* warm_start) {
   CheckCommon(problem.nominal(), options);
+  const CountedOptions counted(options);
   const Method& m = DesignMethod(method);
   CheckProblem(problem, m.info());
   CheckGamma(problem.nominal(), gamma);
-  MethodCall c = CallOf(problem, options, warm_start);
+  MethodCall c = CallOf(problem, counted.get(), warm_start);
   c.gamma = gamma;
   c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
-  return Completed(m.MaxMargin(c), *c.plant);
+  if (auto d = Diagnosed(problem, method, gamma, c.tau_bar_s, options, nullptr)) return *d;
+  return counted.Counted(Completed(m.MaxMargin(c), *c.plant));
 }
 
 DesignResult DesignMinGamma(const Problem& problem, const std::string& method, double tau_bar_s,
                             const DesignOptions& options, const DesignResult* warm_start) {
   CheckCommon(problem.nominal(), options);
+  const CountedOptions counted(options);
   const Method& m = DesignMethod(method);
   CheckProblem(problem, m.info());
   if (problem.nominal().IsPureStability())
     throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
-  MethodCall c = CallOf(problem, options, warm_start);
+  MethodCall c = CallOf(problem, counted.get(), warm_start);
   c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
-  return Completed(m.MinGamma(c), *c.plant);
+  if (auto d = Diagnosed(problem, method, kNaN, c.tau_bar_s, options, nullptr)) return *d;
+  return counted.Counted(Completed(m.MinGamma(c), *c.plant));
 }
 
 DesignResult Certify(const Problem& problem, const std::string& method, const Controller& controller, double gamma,
                      double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start) {
   CheckCommon(problem.nominal(), options);
+  const CountedOptions counted(options);
   const Method& m = FindGivenGainMethod(method);
   CheckProblem(problem, m.info());
   std::string why;
   if (!controller.IsValid(problem.nominal(), &why, &problem.controller)) throw std::invalid_argument(why);
   CheckGamma(problem.nominal(), gamma);
-  MethodCall c = CallOf(problem, options, warm_start);
+  MethodCall c = CallOf(problem, counted.get(), warm_start);
   c.gamma = gamma;
   c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
   c.controller = &controller;
   if (controller.type == ControllerType::kState) c.gain = &controller.K;
-  return Completed(m.MaxMargin(c), *c.plant);
+  if (auto d = Diagnosed(problem, m.info().name, gamma, c.tau_bar_s, options, &controller)) return *d;
+  return counted.Counted(Completed(m.MaxMargin(c), *c.plant));
 }
 
 DesignResult CertifyMinGamma(const Problem& problem, const std::string& method, const Controller& controller,
                              double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start,
                              double gamma_floor) {
   CheckCommon(problem.nominal(), options);
+  const CountedOptions counted(options);
   const Method& m = FindGivenGainMethod(method);
   CheckProblem(problem, m.info());
   std::string why;
@@ -242,47 +282,53 @@ DesignResult CertifyMinGamma(const Problem& problem, const std::string& method, 
   if (problem.nominal().IsPureStability())
     throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
   if (!(gamma_floor >= 0.0) || !std::isfinite(gamma_floor)) throw std::invalid_argument("gamma_floor must be >= 0");
-  MethodCall c = CallOf(problem, options, warm_start);
+  MethodCall c = CallOf(problem, counted.get(), warm_start);
   c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
   c.controller = &controller;
   if (controller.type == ControllerType::kState) c.gain = &controller.K;
   c.gamma_floor = gamma_floor;
-  return Completed(m.MinGamma(c), *c.plant);
+  if (auto d = Diagnosed(problem, m.info().name, kNaN, c.tau_bar_s, options, &controller)) return *d;
+  return counted.Counted(Completed(m.MinGamma(c), *c.plant));
 }
 
 DesignResult Design(const Plant& plant, const std::string& method, double gamma, double tau_bar_s,
                     const DesignOptions& options, const DesignResult* warm_start) {
   CheckCommon(plant, options);
+  const CountedOptions counted(options);
   const Method& m = DesignMethod(method);
   CheckGamma(plant, gamma);
   MethodCall c;
   c.plant = &plant;
   c.gamma = gamma;
   c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
-  c.options = &options;
+  c.options = &counted.get();
   c.stop = CallStop(options);
   c.warm = warm_start;
-  return Completed(m.MaxMargin(c), *c.plant);
+  if (auto d = Diagnosed(Problem::Of(plant), method, gamma, c.tau_bar_s, options, nullptr)) return *d;
+  return counted.Counted(Completed(m.MaxMargin(c), *c.plant));
 }
 
 DesignResult DesignMinGamma(const Plant& plant, const std::string& method, double tau_bar_s,
                             const DesignOptions& options, const DesignResult* warm_start) {
   CheckCommon(plant, options);
+  const CountedOptions counted(options);
   const Method& m = DesignMethod(method);
   if (plant.IsPureStability())
     throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
   MethodCall c;
   c.plant = &plant;
   c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
-  c.options = &options;
+  c.options = &counted.get();
   c.stop = CallStop(options);
   c.warm = warm_start;
-  return Completed(m.MinGamma(c), *c.plant);
+  if (auto d = Diagnosed(Problem::Of(plant), method, kNaN, c.tau_bar_s, options, nullptr)) return *d;
+  return counted.Counted(Completed(m.MinGamma(c), *c.plant));
 }
 
 DesignResult Certify(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K, double gamma,
                      double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start) {
   CheckCommon(plant, options);
+  const CountedOptions counted(options);
   CheckGain(plant, K);
   const Method& m = FindGivenGainMethod(method);
   CheckGamma(plant, gamma);
@@ -291,16 +337,19 @@ DesignResult Certify(const Plant& plant, const std::string& method, const Eigen:
   c.gamma = gamma;
   c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
   c.gain = &K;
-  c.options = &options;
+  c.options = &counted.get();
   c.stop = CallStop(options);
   c.warm = warm_start;
-  return Completed(m.MaxMargin(c), *c.plant);
+  const Controller given = Controller::State(K);
+  if (auto d = Diagnosed(Problem::Of(plant), m.info().name, gamma, c.tau_bar_s, options, &given)) return *d;
+  return counted.Counted(Completed(m.MaxMargin(c), *c.plant));
 }
 
 DesignResult CertifyMinGamma(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K,
                              double tau_bar_s, const DesignOptions& options, const DesignResult* warm_start,
                              double gamma_floor) {
   CheckCommon(plant, options);
+  const CountedOptions counted(options);
   CheckGain(plant, K);
   const Method& m = FindGivenGainMethod(method);
   if (plant.IsPureStability())
@@ -310,11 +359,13 @@ DesignResult CertifyMinGamma(const Plant& plant, const std::string& method, cons
   c.plant = &plant;
   c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
   c.gain = &K;
-  c.options = &options;
+  c.options = &counted.get();
   c.stop = CallStop(options);
   c.warm = warm_start;
   c.gamma_floor = gamma_floor;
-  return Completed(m.MinGamma(c), *c.plant);
+  const Controller given = Controller::State(K);
+  if (auto d = Diagnosed(Problem::Of(plant), m.info().name, kNaN, c.tau_bar_s, options, &given)) return *d;
+  return counted.Counted(Completed(m.MinGamma(c), *c.plant));
 }
 
 }  // namespace tausynth::synth

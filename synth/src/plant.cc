@@ -65,28 +65,37 @@ double SmallestSingular(const Eigen::MatrixXd& A, std::complex<double> lambda, c
 }  // namespace
 
 std::vector<FixedMode> UnstabilisableModes(const Plant& plant, double tol) {
+  return FixedModes(plant, Eigen::MatrixXd(0, plant.n()), tol);
+}
+
+std::vector<FixedMode> FixedModes(const Plant& plant, const Eigen::MatrixXd& seen, double tol) {
   ThrowIfInvalid(plant);
+  if (seen.rows() > 0 && (seen.cols() != plant.n() || !seen.allFinite()))
+    throw std::invalid_argument("FixedModes: the feedback's matrix must be finite with n columns");
   std::vector<FixedMode> out;
   const int n = plant.n();
   Eigen::EigenSolver<Eigen::MatrixXd> es(plant.A, false);
   const double scale = std::max({1.0, plant.A.norm(), plant.B2.norm()});
+  const double scale_seen = std::max({1.0, plant.A.norm(), seen.rows() ? seen.norm() : 0.0});
   const double axis = 1e-9 * std::max(1.0, plant.A.norm());
-  std::vector<std::complex<double>> seen;
+  std::vector<std::complex<double>> seen_modes;
   for (int i = 0; i < n; ++i) {
     const std::complex<double> lambda = es.eigenvalues()[i];
     if (lambda.imag() < 0.0) continue;  // one of each conjugate pair
     bool repeat = false;
-    for (const auto& s : seen) repeat = repeat || std::abs(s - lambda) <= 1e-12 * std::max(1.0, std::abs(lambda));
+    for (const auto& s : seen_modes) repeat = repeat || std::abs(s - lambda) <= 1e-12 * std::max(1.0, std::abs(lambda));
     if (repeat) continue;
-    seen.push_back(lambda);
+    seen_modes.push_back(lambda);
     if (lambda.real() < -axis) continue;  // stable modes need no feedback
     const double c = SmallestSingular(plant.A, lambda, plant.B2, true) / scale;
-    if (c > tol) continue;
+    const double o = seen.rows() ? SmallestSingular(plant.A, lambda, seen, false) / scale_seen : 1.0;
+    if (c > tol && o > tol) continue;
     FixedMode f;
     f.eigenvalue = lambda;
     f.controllability = c;
     f.unstable = true;
-    if (std::abs(lambda.real()) <= axis && plant.B1.size() && plant.C1.size()) {
+    f.unseen = c > tol;
+    if (!f.unseen && std::abs(lambda.real()) <= axis && plant.B1.size() && plant.C1.size()) {
       const double sw = SmallestSingular(plant.A, lambda, plant.B1, true) / std::max({1.0, plant.A.norm(), plant.B1.norm()});
       const double sz = SmallestSingular(plant.A, lambda, plant.C1, false) / std::max({1.0, plant.A.norm(), plant.C1.norm()});
       f.infinite_norm = sw > tol && sz > tol;
@@ -96,22 +105,28 @@ std::vector<FixedMode> UnstabilisableModes(const Plant& plant, double tol) {
   return out;
 }
 
-std::string DescribeUnstabilisable(const std::vector<FixedMode>& modes) {
+std::string DescribeUnstabilisable(const std::vector<FixedMode>& modes, const std::string& seen_name) {
   std::string s;
   for (const FixedMode& m : modes) {
-    char b[320];
+    char b[400];
     char lam[96];
     if (m.eigenvalue.imag() == 0.0)
       std::snprintf(lam, sizeof lam, "%.6g", m.eigenvalue.real());
     else
       std::snprintf(lam, sizeof lam, "%.6g +/- %.6gj", m.eigenvalue.real(), m.eigenvalue.imag());
-    std::snprintf(b, sizeof b,
-                  "mode lambda = %s (Re >= 0) is uncontrollable from u (sigma_min[A - lambda I, B2] = %.2g relative): "
-                  "no gain stabilises it%s",
-                  lam, m.controllability,
-                  m.infinite_norm ? "; on the imaginary axis, excited by w and seen by z, it makes every H-inf norm "
-                                    "infinite"
-                                  : "");
+    if (m.unseen)
+      std::snprintf(b, sizeof b,
+                    "mode lambda = %s (Re >= 0) is unseen by %s (zero on its eigenvector): it stays in the loop for "
+                    "every delay",
+                    lam, seen_name.c_str());
+    else
+      std::snprintf(b, sizeof b,
+                    "mode lambda = %s (Re >= 0) is uncontrollable from u (sigma_min[A - lambda I, B2] = %.2g relative): "
+                    "no gain stabilises it%s",
+                    lam, m.controllability,
+                    m.infinite_norm ? "; on the imaginary axis, excited by w and seen by z, it makes every H-inf norm "
+                                      "infinite"
+                                    : "");
     s += (s.empty() ? "" : "; ") + std::string(b);
   }
   return s;

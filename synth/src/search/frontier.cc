@@ -4,6 +4,7 @@
 // or, for a given gain, its certificate at a tiny τ̄ (every certificate for a given gain needs
 // τ̄ > 0).
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "diagnosis.h"
 #include "methods/lmi_driver.h"
 #include "methods/method.h"
 #include "tausynth/synth/search.h"
@@ -53,9 +55,19 @@ FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars
   const StopToken stop = o.stop.WithTimeLimit(o.time_limit_s);
   DesignOptions d = o.design;
   d.stop = stop;
+  // One "solve" progress event per backend solve (lmi_driver.h): the frontier's count is theirs.
+  auto solves = std::make_shared<std::atomic<int>>(0);
+  d.progress = [inner = o.design.progress, solves](const ProgressEvent& e) {
+    if (e.kind == "solve") ++*solves;
+    if (inner) inner(e);
+  };
   FrontierSummary out;
   out.condition = m.info().name;
   std::shared_ptr<DesignResult> prev;
+  // A plant that no gain (or not the given one) stabilises: every point says why, no solve run.
+  const Controller given = K ? Controller::State(*K) : Controller();
+  const std::optional<DesignResult> diagnosed =
+      Diagnosed(Problem::Of(plant), m.info().name, std::numeric_limits<double>::quiet_NaN(), 0.0, o.design, K ? &given : nullptr);
   for (size_t i = 0; i < tau_bars_s.size(); ++i) {
     if (stop.StopRequested()) {
       out.time_limit = true;
@@ -68,7 +80,10 @@ FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars
     c.options = &d;
     c.stop = stop;
     DesignResult r;
-    if (tau == 0.0) {
+    if (diagnosed) {
+      r = *diagnosed;
+      r.tau_bar_s = tau;
+    } else if (tau == 0.0) {
       // The delay-free optimum; a given gain's certificate needs τ̄ > 0, so it is taken at 1 µs.
       c.tau_bar_s = K ? 1e-6 : 0.0;
       r = (K ? m : *delay_free).FrontierPoint(c, &out.solves);
@@ -98,6 +113,7 @@ FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars
     out.points.push_back({tau, std::move(r)});
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(tau_bars_s.size()));
   }
+  out.solves = solves->load();
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

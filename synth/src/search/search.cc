@@ -5,6 +5,7 @@
 
 #include "tausynth/synth/search.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "diagnosis.h"
 #include "methods/method.h"
 
 namespace tausynth::synth {
@@ -54,6 +56,28 @@ void CompleteController(const Plant& plant, std::optional<DesignResult>& d) {
 
 // The search's stop: the options' own, narrowed by their time limit.
 StopToken SearchStop(const SearchOptions& o) { return o.stop.WithTimeLimit(o.time_limit_s); }
+
+// Before any probe: a plant that no controller (or not the given one) stabilises ends the search
+// with the reason, no solve run (Diagnose, design.h).
+std::optional<SearchSummary> DiagnosedSearch(const Problem& problem, const SearchOptions& o, const Method& m,
+                                             SearchQuantity q, double fixed_value) {
+  std::optional<Controller> given;
+  if (o.fixed_gain) given = Controller::State(*o.fixed_gain);
+  if (o.fixed_controller) given = *o.fixed_controller;
+  const double gamma = q == SearchQuantity::kTauBar ? fixed_value : kNaN;
+  const double tau = q == SearchQuantity::kGamma ? fixed_value : kNaN;
+  std::optional<DesignResult> d = Diagnosed(problem, m.info().name, gamma, tau, o.design, given ? &*given : nullptr);
+  if (!d) return std::nullopt;
+  SearchSummary s;
+  s.quantity = q;
+  s.condition = m.info().name;
+  s.algorithm = o.algorithm;
+  s.termination = BracketTermination::kNoCertifiedPoint;
+  s.message = d->summary.message;
+  s.fixed_value = fixed_value;
+  s.design = std::move(d);
+  return s;
+}
 
 // τ̄ = 0: the frontier's own point (the delay-free optimum, the BRL; with a fixed gain, its
 // certificate at a tiny τ̄), one convex min-γ solve rather than a bracket.
@@ -154,6 +178,18 @@ SearchSummary SearchMinGamma(const Plant& plant, double tau_bar_s, const SearchO
   return SearchMinGamma(Problem::Of(plant), tau_bar_s, o);
 }
 
+// The backend solves of a search: one "solve" progress event each (lmi_driver.h, RunSolve), counted
+// on the way to the caller's sink, so that the summary's `solves` is what the progress lines count.
+std::shared_ptr<std::atomic<int>> CountSolves(SearchOptions* o) {
+  auto n = std::make_shared<std::atomic<int>>(0);
+  ProgressSink inner = o->design.progress;
+  o->design.progress = [inner, n](const ProgressEvent& e) {
+    if (e.kind == "solve") ++*n;
+    if (inner) inner(e);
+  };
+  return n;
+}
+
 // A given state-feedback controller is a given gain (every certificate for a given gain takes it).
 SearchOptions Normalised(const SearchOptions& o) {
   SearchOptions so = o;
@@ -165,22 +201,26 @@ SearchOptions Normalised(const SearchOptions& o) {
 }
 
 SearchSummary SearchMaxTauBar(const Problem& problem, double gamma, const SearchOptions& given) {
-  const SearchOptions o = Normalised(given);
+  SearchOptions o = Normalised(given);
+  const std::shared_ptr<std::atomic<int>> solves = CountSolves(&o);
   const Plant& plant = problem.nominal();
   CheckCommon(plant, o);
-  if (!plant.IsPureStability() && (!(gamma > 0.0) || !std::isfinite(gamma)))
-    throw std::invalid_argument("gamma must be > 0 and finite");
+  if (!plant.IsPureStability() && (!(gamma > 0.0) || !(gamma <= kMaxGamma)))
+    throw std::invalid_argument("gamma must be in (0, " + std::to_string(kMaxGamma) + "] (kMaxGamma)");
   const Method& m = SearchMethod(o);
   CheckSearchProblem(problem, o, m.info());
   if (!m.info().delay_dependent)
     throw std::invalid_argument("method " + m.info().name + " is delay-free: it has no tau_bar to search");
+  if (auto d = DiagnosedSearch(problem, o, m, SearchQuantity::kTauBar, gamma)) return *d;
   SearchSummary s = m.MaxTauBar(problem, plant.IsPureStability() ? 1.0 : gamma, o, SearchStop(o));
   CompleteController(plant, s.design);
+  s.solves = solves->load();
   return s;
 }
 
 SearchSummary SearchMinGamma(const Problem& problem, double tau_bar_s, const SearchOptions& given) {
-  const SearchOptions o = Normalised(given);
+  SearchOptions o = Normalised(given);
+  const std::shared_ptr<std::atomic<int>> solves = CountSolves(&o);
   const Plant& plant = problem.nominal();
   CheckCommon(plant, o);
   if (!(tau_bar_s >= 0.0) || !std::isfinite(tau_bar_s)) throw std::invalid_argument("tau_bar_s must be >= 0 and finite");
@@ -188,6 +228,7 @@ SearchSummary SearchMinGamma(const Problem& problem, double tau_bar_s, const Sea
     throw std::invalid_argument("min gamma: the plant has no H-infinity channel (B1 = 0, C1 = D12 = 0)");
   const Method& m = SearchMethod(o);
   CheckSearchProblem(problem, o, m.info());
+  if (auto d = DiagnosedSearch(problem, o, m, SearchQuantity::kGamma, tau_bar_s)) return *d;
   SearchSummary s;
   if (tau_bar_s == 0.0) {
     if (!problem.IsPlainStateFeedback())
@@ -199,6 +240,7 @@ SearchSummary SearchMinGamma(const Problem& problem, double tau_bar_s, const Sea
     s = m.MinGammaSearch(problem, tau_bar_s, o, SearchStop(o));
   }
   CompleteController(plant, s.design);
+  s.solves = solves->load();
   return s;
 }
 

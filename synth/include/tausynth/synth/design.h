@@ -91,6 +91,13 @@ struct Problem {
   static Problem Of(const Plant& plant);
 };
 
+/// The largest H∞ level γ the entry points take (they throw std::invalid_argument above it, as
+/// for γ ≤ 0). The conditions put γ (and γ², or 1/γ) beside the plant's O(1) entries: far above
+/// the plant's own norms the blocks lose every digit of the stability part and a solve reports
+/// infeasible where any stabilising gain would do. A plant whose norms are this large is better
+/// rescaled (its w or z units).
+constexpr double kMaxGamma = 1e12;
+
 /// The registered methods, in the registry's order.
 std::vector<std::string> MethodNames();
 /// The entry of a method; throws std::invalid_argument naming the known methods for an unknown one.
@@ -267,6 +274,9 @@ struct DesignResult {
   std::vector<CertificateCheck> checks;
   double gain_consistency = std::numeric_limits<double>::quiet_NaN();  ///< ‖K − V L⁻¹‖/max(1,‖K‖)
   std::string certificate_message;  ///< why not certified (empty when certified)
+  /// Why no design can be certified, found from the plant before any solve (Diagnose: a mode no
+  /// gain moves); then no solve ran and summary.termination is kNotRun. Empty otherwise.
+  std::string diagnosis;
   /// Bessel–Legendre: the order N (−1 for the other methods) and the breakpoints
   /// 0 = τ_0 < τ_1 < … < τ_P = τ̄ of the pieces, s (certificate matrices "piece<i>.P/S/R").
   int order = -1;
@@ -283,6 +293,15 @@ struct DesignResult {
   std::string set_claim;
   std::optional<WorstCase> worst_case;
 };
+
+/// What the plant allows before any solve, for every entry point and method: the modes with
+/// Re λ ≥ 0 that no controller of the problem's kind moves at some plant of the set (plant.h's PBH
+/// test: uncontrollable from u, or unseen by the measured output y = C2 x of an output feedback),
+/// and, for a given controller, those it does not see (K v = 0: they stay in its loop for every
+/// delay). One sentence per mode, naming the plant of a set; empty when the test finds none
+/// (which proves nothing). Each entry point below returns, when it is not empty, an uncertified
+/// result with it as DesignResult::diagnosis (and certificate_message), without a solve.
+std::string Diagnose(const Problem& problem, const Controller* given = nullptr);
 
 /// Designs K by `method` (a registered method that designs gains: "theorem1" with τ̄ > 0,
 /// "brl" with τ̄ = 0, "bessel_legendre" with τ̄ > 0) at γ > 0, maximising the margin. warm_start

@@ -59,6 +59,9 @@ struct FixedMode {
   double controllability = 0.0;
   /// Re λ ≥ 0: no gain stabilises the loop.
   bool unstable = false;
+  /// Controllable from u but unseen by the feedback (FixedModes: rank [A − λI; S] < n, e.g. K v = 0
+  /// for a given gain K): that feedback leaves it in the loop for every delay.
+  bool unseen = false;
   /// On the imaginary axis, excited by w (rank [A − λI, B1] = n) and seen by z (rank [A − λI; C1]
   /// = n): no gain gives a finite H∞ norm.
   bool infinite_norm = false;
@@ -68,8 +71,14 @@ struct FixedMode {
 /// and that make every design fail (unstable, or an infinite norm), by the PBH test with a
 /// relative tolerance tol on the smallest singular value. Empty when the plant is stabilisable.
 std::vector<FixedMode> UnstabilisableModes(const Plant& plant, double tol = 1e-9);
+/// The modes with Re λ ≥ 0 that a feedback acting through S x never moves, for any delay τ: those of
+/// UnstabilisableModes, and those unseen by S (rank [A − λI; S] < n, σ_min relative to
+/// max(1, ‖A‖, ‖S‖) ≤ tol): S = K for a given gain K (K v = 0 keeps A v = λ v in
+/// A + B2 K e^{−λτ}), S = C2 for any output feedback. S with no rows: UnstabilisableModes.
+std::vector<FixedMode> FixedModes(const Plant& plant, const Eigen::MatrixXd& seen, double tol = 1e-9);
 /// "mode λ = 0.5 (Re ≥ 0) is uncontrollable from u (σ_min[A − λI, B2] = 0 relative): no gain
-/// stabilises it; …": one sentence per mode, or "" for none.
-std::string DescribeUnstabilisable(const std::vector<FixedMode>& modes);
+/// stabilises it; …": one sentence per mode, or "" for none. seen_name names FixedModes' S for
+/// the unseen modes ("the given gain K").
+std::string DescribeUnstabilisable(const std::vector<FixedMode>& modes, const std::string& seen_name = "the feedback");
 
 }  // namespace tausynth::synth
