@@ -62,7 +62,7 @@ int RunAnalyze(const AnalyzeOptions& o) {
     else if (!(tau_bar > 0))
       throw InputError(config.path, config.design.tau_bar_line, "design.tau_bar",
                        "--certify needs tau_bar > 0 s (got " + Fmt(tau_bar) + "); give --tau-bar");
-    if (given("--gamma")) gamma = CheckPositive(o.gamma, "--gamma");
+    if (given("--gamma")) gamma = CheckGamma(o.gamma, "--gamma");
     CheckSolverFlags(o.solver, given, method);
   }
   const sim::DelayedPlant& g = config.plant.dynamics;

@@ -22,7 +22,7 @@ void AddCommonOptions(CLI::App* sub, CommonOptions* o, const CommonFlagsSpec& sp
     if (spec.config_required) c->required();
   }
   if (spec.output) sub->add_option("-o,--output", o->output_path, spec.output_help);
-  if (spec.json) sub->add_flag("--json", o->json, "print the JSON result on stdout instead of a text summary");
+  if (spec.json) sub->add_flag("--json", o->json, "print the JSON result instead of a text summary: on stdout, or with -o only to that file");
   sub->add_flag("-q,--quiet", o->quiet, "no progress lines on stderr");
   o->given = GivenFlags(sub);
 }

@@ -42,7 +42,7 @@ int RunDesign(DesignCommandOptions o) {
   const std::string method = given("--method") ? o.method : config.design.method;
   const bool delay_free = !synth::GetMethodInfo(method).delay_dependent;
   given.RefuseUnless(!o.min_gamma, {"--gamma"}, "with --min-gamma (gamma is what it minimises)");
-  const double gamma = given("--gamma") ? CheckPositive(o.gamma, "--gamma") : config.design.gamma;
+  const double gamma = given("--gamma") ? CheckGamma(o.gamma, "--gamma") : config.design.gamma;
   double tau_bar = config.design.tau_bar_s;
   if (given("--tau-bar")) {
     // Zero passes the range check so that a delay-free request gets the message that says what to

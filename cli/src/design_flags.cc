@@ -74,7 +74,7 @@ std::string DesignBrief(const nlohmann::json& d) {
   std::ostringstream s;
   s << d["method"].get<std::string>() << " gamma=" << d["gamma"].dump() << " tau_bar=" << d["tau_bar_s"].dump()
     << " s: " << (d["certified"].get<bool>() ? "CERTIFIED" : "not certified") << ", " << MarginText(d)
-    << ", K = " << d["K"].dump();
+    << ", K = " << (d["K"].empty() ? std::string("none (no gain designed)") : d["K"].dump());
   return s.str();
 }
 

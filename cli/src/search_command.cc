@@ -68,7 +68,7 @@ int RunSearch(SearchCommandOptions o) {
   req.solver = o.solver;
   req.tol_s = o.tol_s;
   req.rel_tol = o.rel_tol;
-  req.gamma = given("--gamma") ? CheckPositive(o.gamma, "--gamma") : config.design.gamma;
+  req.gamma = given("--gamma") ? CheckGamma(o.gamma, "--gamma") : config.design.gamma;
   req.tau_bar_s = given("--tau-bar") ? CheckDelay(o.tau_bar_s, "--tau-bar", true) : config.design.tau_bar_s;
   const bool delay_free = o.min_gamma && req.tau_bar_s == 0.0;
   given.RefuseUnless(!delay_free, {"--rel-tol", "--algorithm"},

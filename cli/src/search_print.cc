@@ -30,6 +30,8 @@ void PrintSearch(const nlohmann::json& j) {
                   c.is_null() || c["delay_margin_s"].is_null() ? "-" : Ms(c["delay_margin_s"].get<double>(), 1).c_str(),
                   c.is_null() ? "-" : num(c["max_true_hinf_norm"]).c_str());
     }
+    if (j.value("diagnosis", nlohmann::json()).is_string())
+      std::printf("not certified, no solve run: %s\n", j["diagnosis"].get<std::string>().c_str());
     return;
   }
   const bool tau = q == "tau_bar";

@@ -156,7 +156,8 @@ int RunSweep(SweepOptions o) {
     file->Truncate(previous.complete_bytes);
     if (previous.missing_newline) file->Append("\n");
   }
-  SweepProgress progress(static_cast<long>(mine.size()), static_cast<long>(finished.size()), o.common.quiet);
+  SweepProgress progress(static_cast<long>(mine.size()), static_cast<long>(finished.size()), finished_certified,
+                         o.common.quiet);
   try {
     SolveSweepPoints(grid, todo, run, header, jobs, [&](long, const nlohmann::json& line) {
       const std::string text = line.dump() + "\n";
@@ -165,6 +166,10 @@ int RunSweep(SweepOptions o) {
         std::fputs(text.c_str(), stdout);
         std::fflush(stdout);
       }
+      const nlohmann::json diagnosis = line.value("diagnosis", nlohmann::json());
+      if (diagnosis.is_string() && !o.common.quiet)
+        std::fprintf(stderr, "sweep: point %s not certified, no solve run: %s\n", line["point"]["index"].dump().c_str(),
+                     diagnosis.get<std::string>().c_str());
       progress.Point(BoolOr(line, "certified"));
     });
   } catch (...) {
@@ -173,7 +178,7 @@ int RunSweep(SweepOptions o) {
   }
   progress.Finish();
 
-  const long certified = finished_certified + progress.certified();
+  const long certified = progress.certified();  // resumed points included, as the progress lines
   if (!o.common.quiet) {
     const double el = progress.elapsed_s();
     std::fprintf(stderr, "sweep: %ld of %zu points certified (%ld run in %.1f s, %.3g points/s on %d thread%s%s)\n",
@@ -202,7 +207,12 @@ void AddSweepCommand(CLI::App& app, CommandRunner* run) {
       "warm start across points). --shard I/N runs every N-th point (cluster arrays, see\n"
       "scripts/sweep_slurm.sh); `tausynth merge` joins shards; `tausynth check -c` gates on them.\n"
       "Example: tausynth sweep -c data/examples/sweep.toml -o sweep.jsonl --jobs 2");
-  AddCommonOptions(sub, &o->common, true);
+  CommonFlagsSpec spec;
+  spec.config_required = true;
+  spec.output_help =
+      "append each finished point to this JSON Lines file, one line per point, fsync'ed as it ends "
+      "(default: stdout)";
+  AddCommonOptions(sub, &o->common, spec);
   sub->add_option("--method", o->method,
                   "the method (default: [sweep] method, else [design] method):\n" + MethodHelp(MethodRole::kDesign));
   sub->add_option("--shard", o->shard, "I/N: run the points with index % N == I (default 0/1)");

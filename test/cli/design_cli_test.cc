@@ -5,15 +5,19 @@
 #include <cstdlib>
 #include <vector>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "../common/cli_run.h"
 #include "../common/test_temp_dir.h"
 
 namespace {
 
+using tausynth::test_support::CliResult;
+using tausynth::test_support::RunCli;
 using tausynth::test_support::TestTempDir;
 
 const std::string kSrc = TAUSYNTH_SOURCE_DIR;
@@ -61,28 +65,100 @@ TEST(DesignCli, BrlDesignIsCertifiedValidatedAndRechecked) {
   EXPECT_EQ(Exec("check " + out + " -c " + kSrc + "/data/quarter_car.toml --min-margin 10 -q"), 1);
 }
 
-TEST(DesignCli, UnstabilisablePlantIsACleanNotCertifiedStatus) {
+// What a design of an unstabilisable plant says, whatever the method: the mode, before any solve.
+void ExpectDiagnosed(const nlohmann::json& d, const std::string& mode, const std::string& what) {
+  EXPECT_FALSE(d["certified"].get<bool>()) << what;
+  ASSERT_TRUE(d["diagnosis"].is_string()) << what << ": " << d.dump(1);
+  EXPECT_NE(d["diagnosis"].get<std::string>().find(mode), std::string::npos) << what << ": " << d["diagnosis"];
+  EXPECT_EQ(d["certificate_message"], d["diagnosis"]) << what;
+  // No solve ran: nothing was iterated and there is no certificate to check.
+  EXPECT_EQ(d["solver"]["termination"], "not_run") << what;
+  EXPECT_EQ(d["solver"]["solves"].get<int>(), 0) << what;
+  EXPECT_EQ(d["solver"]["newton_steps"].get<int>(), 0) << what;
+  EXPECT_TRUE(d["checks"].empty()) << what;
+  EXPECT_TRUE(d["certificate"].empty()) << what;
+  EXPECT_TRUE(d["K"].empty()) << what;
+  EXPECT_TRUE(!d.contains("validation") || d["validation"].is_null()) << what;
+}
+
+TEST(DesignCli, UnstabilisablePlantIsDiagnosedBeforeAnySolve) {
   const TestTempDir dir;
-  const std::string out = dir.File("unstabilisable.json");
-  ASSERT_EQ(Exec("design -c " + kSrc + "/data/examples/unstabilisable.toml -q -o " + out), 1);
-  const nlohmann::json d = Read(out);
-  EXPECT_FALSE(d["certified"].get<bool>());
-  // Backend-neutral: the barrier path names its backend and carries no Ipopt status.
-  EXPECT_EQ(d["solver"]["backend"], "barrier");  // the config asks for the BRL, a convex problem
-  EXPECT_EQ(d["solver"]["termination"], "converged");
-  EXPECT_GT(d["solver"]["newton_steps"].get<int>(), 0);
-  EXPECT_FALSE(d["solver"].contains("ipopt"));
-  // The mode at +1 is out of reach of B2: the BRL has no solution (its (1,1) entry is 2 L11 > 0),
-  // so the best margin is negative and the BRL check fails; every gain leaves the loop unstable.
-  EXPECT_LT(d["margin"]["raw"].get<double>(), 0.0);
-  bool brl_failed = false;
-  for (const auto& c : d["checks"])
-    if (c["name"] == "BRL") brl_failed = !c["passed"].get<bool>() && c["max_eig_raw"].get<double>() > 0.0;
-  EXPECT_TRUE(brl_failed) << d["checks"].dump(1);
-  EXPECT_NE(d["certificate_message"].get<std::string>().find("BRL"), std::string::npos);
-  EXPECT_EQ(d["validation"]["delay_margin_s"].get<double>(), 0.0);
-  EXPECT_FALSE(d["validation"]["stable_on_grid"].get<bool>());
-  EXPECT_FALSE(d["validation"]["passed"].get<bool>());
+  struct Case {
+    const char* config;
+    const char* mode;  // the sentence of the diagnosis
+  };
+  const Case cases[] = {
+      {"unstabilisable.toml", "mode lambda = 1 (Re >= 0) is uncontrollable from u"},
+      // The undamped pair +/- 1j out of reach of u, excited by w and seen by z.
+      {"undamped_uncontrollable.toml", "mode lambda = 0 +/- 1j (Re >= 0) is uncontrollable from u"},
+  };
+  for (const Case& c : cases) {
+    const std::string cfg = kSrc + "/data/examples/" + c.config;
+    for (const std::string method : {"--method brl", "--method theorem1 --tau-bar 0.02",
+                                     "--method bessel_legendre --tau-bar 0.02"}) {
+      for (const std::string mode : {"", " --min-gamma"}) {
+        const std::string what = std::string(c.config) + " " + method + mode;
+        const std::string out = dir.File("diagnosed.json");
+        const CliResult r = RunCli(dir, "design -c " + cfg + " " + method + mode + " -o " + out);
+        EXPECT_EQ(r.code, 1) << what << ": " << r.err;
+        const nlohmann::json d = Read(out);
+        ExpectDiagnosed(d, c.mode, what);
+        if (std::string(c.config) == "undamped_uncontrollable.toml")
+          EXPECT_NE(d["diagnosis"].get<std::string>().find("makes every H-inf norm infinite"), std::string::npos)
+              << d["diagnosis"];
+        // The text says why, names no gain and no start.
+        EXPECT_NE(r.out.find("not certified: " + std::string(c.mode)), std::string::npos) << what << ": " << r.out;
+        EXPECT_NE(r.out.find("K = none (no gain designed)"), std::string::npos) << r.out;
+        EXPECT_EQ(r.out.find("K = []"), std::string::npos) << r.out;
+        EXPECT_EQ(r.out.find("start ,"), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("solver: not_run (barrier), 0 iterations; 0 solves"), std::string::npos) << r.out;
+      }
+    }
+    // The searches and a sweep point say the same, without a probe.
+    for (const std::string args : {"--max-tau-bar --gamma 10", "--min-gamma --tau-bar 0.02"}) {
+      const CliResult r = RunCli(dir, "search -c " + cfg + " --method theorem1 " + args + " --json -q");
+      EXPECT_EQ(r.code, 1) << args << ": " << r.err;
+      const nlohmann::json j = nlohmann::json::parse(r.out);
+      ASSERT_TRUE(j["diagnosis"].is_string()) << j.dump(1);
+      EXPECT_NE(j["diagnosis"].get<std::string>().find(c.mode), std::string::npos);
+      EXPECT_EQ(j["termination"], "no_certified_point");
+      EXPECT_EQ(j["solves"].get<int>(), 0);
+      EXPECT_EQ(j["probe_count"].get<int>(), 0);
+      EXPECT_TRUE(j["best_certified"].is_null());
+      ExpectDiagnosed(j["design"], c.mode, "search " + args);
+    }
+    const std::string sweep_cfg = dir.File("sweep.toml");
+    std::ofstream(sweep_cfg) << std::ifstream(cfg).rdbuf() << "\n[sweep]\ngamma = [5.0, 10.0]\n";
+    const CliResult s = RunCli(dir, "sweep -c " + sweep_cfg + " --no-validate");
+    EXPECT_EQ(s.code, 0) << s.err;  // a sweep's exit code gates on --require-all only
+    std::istringstream lines(s.out);
+    int n = 0;
+    for (std::string line; std::getline(lines, line); ++n) ExpectDiagnosed(nlohmann::json::parse(line), c.mode, "sweep");
+    EXPECT_EQ(n, 2);
+    EXPECT_NE(s.err.find("not certified, no solve run: " + std::string(c.mode)), std::string::npos) << s.err;
+    EXPECT_EQ(RunCli(dir, "sweep -c " + sweep_cfg + " --no-validate --require-all -q").code, 1);
+  }
+}
+
+TEST(DesignCli, AGivenGainBlindToAnUnstableModeIsDiagnosed) {
+  // analyze --certify of a gain that does not see the unstable mode x1 of a controllable plant
+  // (A = [[0.5, 1], [0, -1]], B2 = [1; 1]: K = [0, k] has K e1 = 0): the mode stays in the loop
+  // for every delay, and no certificate is sought.
+  const TestTempDir dir;
+  const std::string cfg = dir.File("blind.toml");
+  std::ofstream(cfg) << "[plant]\ntype = \"matrices\"\nA = [[0.5, 1.0], [0.0, -1.0]]\nB1 = [[1.0], [0.0]]\n"
+                        "B2 = [[1.0], [1.0]]\nC1 = [[1.0, 1.0], [0.0, 0.0]]\nD12 = [[0.0], [1.0]]\n"
+                        "[design]\nmethod = \"theorem1\"\ngamma = 10.0\ntau_bar = 0.01\n";
+  const CliResult r = RunCli(dir, "analyze -c " + cfg + " --gain \"0,-3\" --certify --json -q");
+  EXPECT_EQ(r.code, 1) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const nlohmann::json& c = j["certify"];
+  EXPECT_FALSE(c["certified"].get<bool>());
+  ASSERT_TRUE(c["diagnosis"].is_string()) << c.dump(1);
+  EXPECT_NE(c["diagnosis"].get<std::string>().find("mode lambda = 0.5 (Re >= 0) is unseen by the given gain K"),
+            std::string::npos)
+      << c["diagnosis"];
+  EXPECT_EQ(c["solver"]["solves"].get<int>(), 0);
 }
 
 TEST(DesignCli, InfeasibleGammaIsNotCertified) {

@@ -10,6 +10,7 @@
 #include "tausynth/contract/value_checks.h"
 #include "tausynth/contract/sha256.h"
 #include "tausynth/roads/psd_fit.h"
+#include "tausynth/synth/design.h"
 #include "tausynth/contract/toml_reader.h"
 
 namespace tausynth::contract {
@@ -313,7 +314,8 @@ Config LoadConfig(const std::string& path) {
     if (c.design.pieces < 0 || c.design.pieces > 64) design.Fail("pieces", "must be in [0, 64] (0 = automatic)");
     c.design.gamma = design.Double("gamma", c.design.gamma);
     c.design.tau_bar_s = design.Double("tau_bar", c.design.tau_bar_s);
-    if (!(c.design.gamma > 0)) design.Fail("gamma", "must be > 0");
+    if (!(c.design.gamma > 0) || !(c.design.gamma <= synth::kMaxGamma))
+      design.Fail("gamma", GammaRange() + ", got " + Fmt(c.design.gamma));
     if (!(c.design.tau_bar_s >= 0)) design.Fail("tau_bar", "must be >= 0 (seconds)");
     if (c.design.tau_bar_s > 10) design.Fail("tau_bar", "is in seconds, at most 10; " + Fmt(c.design.tau_bar_s) + " s looks like milliseconds");
     design.RejectUnknown({"method", "gamma", "tau_bar", "order", "pieces"});
@@ -354,6 +356,8 @@ Config LoadConfig(const std::string& path) {
                                 " and " + std::to_string(i + 1) + "): every grid point is solved once");
     };
     list("gamma", &s.gamma, true);
+    for (double g : s.gamma)
+      if (!(g <= synth::kMaxGamma)) sweep.Fail("gamma", "every value " + GammaRange() + ", got " + Fmt(g));
     list("alpha", &s.alpha, true);
     list("beta", &s.beta, true);
     list("tau_bar", &s.tau_bar_s, false);

@@ -197,6 +197,8 @@ nlohmann::json DesignToJson(const synth::DesignResult& r) {
                              {"relative", NumberOrNull(r.checks.empty() ? NAN : -worst_rel)}};
   j["gain_consistency"] = NumberOrNull(r.gain_consistency);
   j["certificate_message"] = r.certificate_message;
+  // Why no design can be certified, found before any solve (synth::Diagnose); null otherwise.
+  j["diagnosis"] = r.diagnosis.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.diagnosis);
   // Backend-neutral; Ipopt's own status only where Ipopt ran the returned solve.
   const synth::DesignSummary& s = r.summary;
   j["solver"] = {{"backend", s.solver},

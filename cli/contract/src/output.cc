@@ -61,7 +61,7 @@ void WriteFileAtomic(const std::string& path, const std::string& text) { roads::
 void EmitJson(const nlohmann::json& j, const std::string& out_path, bool to_stdout) {
   const std::string text = j.dump(2) + "\n";
   if (!out_path.empty()) WriteFileAtomic(out_path, text);
-  if (to_stdout) std::cout << text << std::flush;
+  else if (to_stdout) std::cout << text << std::flush;
 }
 
 }  // namespace tausynth::contract

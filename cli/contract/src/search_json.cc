@@ -45,6 +45,8 @@ nlohmann::json SearchToJson(const Config& config, const SearchRequest& req, cons
   j["bracket_width"] = NumberOrNull(s.Width());
   j["termination"] = synth::ToString(s.termination);
   j["message"] = s.message;
+  // Why no probe ran: the plant allows no certified design (synth::Diagnose).
+  j["diagnosis"] = s.design && !s.design->diagnosis.empty() ? nlohmann::json(s.design->diagnosis) : nlohmann::json(nullptr);
   j["algorithm"] = synth::ToString(s.algorithm);
   j["nlopt_result"] = s.nlopt_result;
   j["solves"] = s.solves;
@@ -120,6 +122,8 @@ nlohmann::json Frontier(const Config& config, const SearchRequest& req, const st
   j["termination"] = f.time_limit ? "time_limit" : "completed";
   j["points"] = points;
   j["certified_points"] = f.certified_points;
+  j["diagnosis"] = !f.points.empty() && !f.points[0].design.diagnosis.empty() ? nlohmann::json(f.points[0].design.diagnosis)
+                                                                             : nlohmann::json(nullptr);
   j["solves"] = f.solves;
   j["wall_s"] = f.wall_s;
   return j;

@@ -215,8 +215,8 @@ std::string SweepAudit::Report(const SweepGrid& grid) const {
   return s.str();
 }
 
-SweepProgress::SweepProgress(long total, long already_done, bool quiet)
-    : total_(total), done_(already_done), quiet_(quiet), tty_(::isatty(STDERR_FILENO) == 1),
+SweepProgress::SweepProgress(long total, long already_done, long already_certified, bool quiet)
+    : total_(total), done_(already_done), certified_(already_certified), quiet_(quiet), tty_(::isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now()), last_print_(start_) {}
 
 double SweepProgress::elapsed_s() const {

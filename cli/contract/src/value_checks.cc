@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "tausynth/contract/errors.h"
+#include "tausynth/synth/design.h"
 
 namespace tausynth::contract {
 
@@ -44,6 +45,17 @@ long CheckIntRange(long v, long lo, long hi, const std::string& flag) {
                                                                      : "in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     throw UsageError(flag + ": must be an integer " + range + ", got " + std::to_string(v));
   }
+  return v;
+}
+
+std::string GammaRange() {
+  return "must be a finite number in (0, " + Fmt(synth::kMaxGamma) +
+         "]: far above the plant's own norms the conditions lose every digit of their stability part "
+         "(rescale the plant's w or z if its norms are that large)";
+}
+
+double CheckGamma(double v, const std::string& flag) {
+  if (!(v > 0) || !(v <= synth::kMaxGamma)) throw UsageError(flag + ": " + GammaRange() + ", got " + Fmt(v));
   return v;
 }
 

@@ -30,7 +30,8 @@ nlohmann::json NumberOrNull(double v);  ///< null for a non-finite value (JSON h
 /// flushed and fsync'ed, then renamed). Throws std::runtime_error naming the path on failure.
 void WriteFileAtomic(const std::string& path, const std::string& text);
 
-/// Emit a JSON result: to `out_path` (atomically) if not empty, and to stdout if `to_stdout`.
+/// Emit a JSON result: to `out_path` (atomically) if not empty, else to stdout if `to_stdout`
+/// (--json with -o: the JSON goes to the file only).
 void EmitJson(const nlohmann::json& j, const std::string& out_path, bool to_stdout);
 
 }  // namespace tausynth::contract

@@ -98,10 +98,13 @@ SweepAudit AuditSweep(const SweepGrid& grid, const std::vector<JsonlLine>& lines
 /// place on a terminal, plain lines (at most one every few seconds, and the last) otherwise.
 class SweepProgress {
  public:
-  SweepProgress(long total, long already_done, bool quiet);
+  /// total points of the run (resumed ones included), already_done of them finished earlier
+  /// (--resume), already_certified of those certified: the counts printed are of all points.
+  SweepProgress(long total, long already_done, long already_certified, bool quiet);
   /// A point finished (call under the writer's lock).
   void Point(bool certified);
   void Finish();
+  /// Certified points, resumed ones included (what the last progress line says).
   long certified() const { return certified_; }
   long run() const { return run_; }
   double elapsed_s() const;
