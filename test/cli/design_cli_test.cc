@@ -112,6 +112,10 @@ TEST(DesignCli, UnstabilisablePlantIsDiagnosedBeforeAnySolve) {
         EXPECT_EQ(r.out.find("K = []"), std::string::npos) << r.out;
         EXPECT_EQ(r.out.find("start ,"), std::string::npos) << r.out;
         EXPECT_NE(r.out.find("solver: not_run (barrier), 0 iterations; 0 solves"), std::string::npos) << r.out;
+        // check says "not certified" with the reason (exit 1), not bad input.
+        const CliResult k = RunCli(dir, "check " + out);
+        EXPECT_EQ(k.code, 1) << k.err;
+        EXPECT_NE((k.out + k.err).find(c.mode), std::string::npos) << k.out << k.err;
       }
     }
     // The searches and a sweep point say the same, without a probe.

@@ -61,10 +61,10 @@ TEST(Progress, OneSolveEventPerSolveTheSummaryCounts) {
 }
 
 TEST(Progress, TheGainSearchesCountEverySolveOfTheCall) {
-  // The bessel_legendre design (starts by the BRL and Theorem 1, the true-norm gain search, the
-  // certificate over pieces and orders), the min-gamma designs without seed gains (the BRL seed
-  // and random starts), and the frontier: the summary counts every solve the call made, which is
-  // what a progress line counts.
+  // The bessel_legendre design at γ and in min γ (starts by the BRL, the true-norm gain search,
+  // the certificate over pieces and orders), the Theorem 1 min-γ design without seed gains (the
+  // BRL seed and random starts), and the frontier: the summary counts every solve the call made,
+  // which is what a progress line counts. (A short gain search keeps the test quick.)
   const Plant p = testing::QuarterCarPlant();
   struct Case {
     const char* what;
@@ -73,26 +73,27 @@ TEST(Progress, TheGainSearchesCountEverySolveOfTheCall) {
   const std::vector<Case> cases = {
       {"bessel_legendre design",
        [&](const DesignOptions& o) { return Design(p, "bessel_legendre", 11.0, 0.026, o).summary.solves; }},
+      {"bessel_legendre min gamma",
+       [&](const DesignOptions& o) { return DesignMinGamma(p, "bessel_legendre", 0.026, o).summary.solves; }},
       {"theorem1 min gamma, no seed gain",
        [&](const DesignOptions& o) { return DesignMinGamma(p, "theorem1", 0.026, o).summary.solves; }},
-      {"brl design", [&](const DesignOptions& o) { return Design(p, "brl", 11.0, 0.0, o).summary.solves; }},
-      {"theorem1 min gamma search",
-       [&](const DesignOptions& o) {
-         SearchOptions so;
-         so.design = o;
-         return SearchMinGamma(p, 0.026, so).solves;
-       }},
       {"frontier",
        [&](const DesignOptions& o) {
          SearchOptions so;
          so.design = o;
-         return Frontier(p, {0.0, 0.02}, so).solves;
+         return Frontier(p, {0.0, 0.01}, so).solves;
        }},
   };
   for (const Case& c : cases) {
     Counter n;
     DesignOptions o;
     o.progress = n.Sink();
+    o.order = 1;
+    o.true_norm.max_order = 2;
+    o.true_norm.theorem1_start = false;
+    o.true_norm.tau_points = 2;
+    o.true_norm.max_refinements = 1;
+    o.true_norm.max_evaluations = 40;
     const int solves = c.run(o);
     EXPECT_GT(solves, 1) << c.what;
     EXPECT_EQ(n.solves.load(), solves) << c.what;

@@ -145,7 +145,9 @@ CheckedDesign CheckDesign(PlantSource* plants, const JsonlLine& doc, const Check
   r["tau_bar_s"] = d.value("tau_bar_s", nlohmann::json());
   r["min_margin"] = o.min_margin;
   const bool has_matrices = d.contains("K") && d["K"].is_array() && d.contains("certificate") && d["certificate"].is_object();
-  if (!has_matrices) {
+  // A design stopped before any solve: the plant allows no certificate (its "diagnosis").
+  const bool diagnosed = d.contains("diagnosis") && d["diagnosis"].is_string();
+  if (!has_matrices || diagnosed) {
     // A point without a design (a search that certified nothing, a rejected point): nothing to
     // re-verify. A design that claims a certificate must carry its matrices.
     if (BoolOr(d, "certified")) throw InputError(where, 0, "certificate", "certified, but K or the certificate is missing");
@@ -153,7 +155,9 @@ CheckedDesign CheckDesign(PlantSource* plants, const JsonlLine& doc, const Check
     r["certified"] = false;
     r["certificate_margin"] = nullptr;
     r["checks"] = nlohmann::json::array();
-    r["message"] = d.contains("error") ? d["error"].get<std::string>() : "no design to re-verify (nothing was certified)";
+    r["message"] = d.contains("error")  ? d["error"].get<std::string>()
+                   : diagnosed           ? "no solve run: " + d["diagnosis"].get<std::string>()
+                                         : "no design to re-verify (nothing was certified)";
     out.Fail("uncertified", "not certified: " + r["message"].get<std::string>());
     return out;
   }
