@@ -71,16 +71,25 @@ GainValidation ValidateGain(const DelayedPlant& g, const PlantOutputs& performan
   });
   SimulatorOptions so;
   so.duration_s = options.bump_duration_s;
-  // A fixed-step RK4 needs h |λ| well inside its stability region: a high-gain loop (e.g. a BRL
-  // design at its minimal γ) has poles far beyond 1/(1 ms), so the step follows the fastest scale.
-  const double fastest = std::max({(g.A + g.B2 * K).eigenvalues().cwiseAbs().maxCoeff(),
-                                   g.A.eigenvalues().cwiseAbs().maxCoeff(), (g.B2 * K).norm()});
-  so.dt_s = std::min(so.dt_s, 0.5 / std::max(fastest, 1e-12));
-  so.dt_s = std::max(so.dt_s, options.bump_duration_s / 2e7);  // at most 2e7 steps
+  if (tau_bar_s > 0.0) {
+    // With a delay the simulator is RK4 with an explicit delayed input, which needs dt ρ within
+    // kRk4ResolvedLimit: a high-gain loop has its step follow the fastest scale (at most 2e7
+    // steps; beyond, the run reports that it does not resolve the loop). Without delay a stiff
+    // loop is stepped exactly at the default dt.
+    const double fastest = std::max({(g.A + g.B2 * K).eigenvalues().cwiseAbs().maxCoeff(),
+                                     g.A.eigenvalues().cwiseAbs().maxCoeff(), (g.B2 * K).norm()});
+    so.dt_s = std::min(so.dt_s, 0.5 / std::max(fastest, 1e-12));
+    so.dt_s = std::max(so.dt_s, options.bump_duration_s / 2e7);
+  }
   so.output_stride = std::max(1, static_cast<int>(std::lround(1e-3 / so.dt_s)));
   so.store_outputs = false;
   so.store_states = true;
   const SimulationResult r = Simulate(g, physical, K, tau_bar_s, w, so);
+  v.bump_termination = ToString(r.termination);
+  v.bump_integrator = ToString(r.integrator);
+  v.bump_dt_s = so.dt_s;
+  v.bump_fastest_rate_per_s = r.fastest_rate_per_s;
+  v.bump_resolved = r.termination != SimulationTermination::kUnresolved;
   if (r.IsUsable() && r.x.cols() > 4) {
     // Bounded and decaying: the state norm over the last fifth of the run is below its peak.
     const long n = r.x.cols();

@@ -77,6 +77,91 @@ Eigen::VectorXcd Eig(const Eigen::MatrixXd& M) {
   return Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(M.cast<Cd>(), false).eigenvalues();
 }
 
+// A diagonal similarity x = D x̃ (powers of two, exact) that balances the realization (A, B, C):
+// each state's column norm (in A and C) against its row norm (in A and B), Osborne's iteration.
+// The Hamiltonian of a badly scaled loop has a norm far above its eigenvalues' scale; balanced,
+// its axis test is as sharp as the eigenvalues allow. The transfer function is unchanged.
+void Balance(Eigen::MatrixXd* A, Eigen::MatrixXd* B, Eigen::MatrixXd* C) {
+  const int n = static_cast<int>(A->rows());
+  for (int sweep = 0; sweep < 40; ++sweep) {
+    bool changed = false;
+    for (int i = 0; i < n; ++i) {
+      const double c = std::sqrt(A->col(i).squaredNorm() - (*A)(i, i) * (*A)(i, i) + C->col(i).squaredNorm());
+      const double r = std::sqrt(A->row(i).squaredNorm() - (*A)(i, i) * (*A)(i, i) + B->row(i).squaredNorm());
+      if (!(c > 0) || !(r > 0)) continue;
+      const double f = std::exp2(std::round(0.5 * std::log2(r / c)));
+      if (f == 1.0) continue;
+      A->col(i) *= f;
+      C->col(i) *= f;
+      A->row(i) /= f;
+      B->row(i) /= f;
+      changed = true;
+    }
+    if (!changed) return;
+  }
+}
+
+// The imaginary-axis eigenvalues jω (ω >= 0, sorted, into *omegas) of the Hamiltonian of the
+// delay-free loop (A, B, C, E) at level γ > σ_max(E): γ is a singular value of H(jω) exactly at
+// those ω. With R = γ²I − EᵀE > 0 and F = A + B R⁻¹ Eᵀ C:
+//   Hγ = [F, B R⁻¹ Bᵀ; −Cᵀ (I + E R⁻¹ Eᵀ) C, −Fᵀ].
+// An eigenvalue counts as imaginary if |Re λ| <= axis_tolerance · ‖Hγ‖_F. Returns !omegas.empty().
+bool HamiltonianAxisFrequencies(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& C,
+                                const Eigen::MatrixXd& E, double gamma, double axis_tolerance,
+                                std::vector<double>* omegas) {
+  const int n = static_cast<int>(A.rows()), p = static_cast<int>(B.cols());
+  const Eigen::MatrixXd R = gamma * gamma * Eigen::MatrixXd::Identity(p, p) - E.transpose() * E;
+  const Eigen::LLT<Eigen::MatrixXd> llt(R);
+  const Eigen::MatrixXd RiEt = llt.solve(E.transpose());
+  const Eigen::MatrixXd RiBt = llt.solve(B.transpose());
+  const Eigen::MatrixXd F = A + B * RiEt * C;
+  Eigen::MatrixXd H(2 * n, 2 * n);
+  H << F, B * RiBt, -C.transpose() * (Eigen::MatrixXd::Identity(E.rows(), E.rows()) + E * RiEt) * C, -F.transpose();
+  const double tol = axis_tolerance * H.norm();
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(H, false).eigenvalues();
+  omegas->clear();
+  for (int i = 0; i < ev.size(); ++i)
+    if (std::abs(ev(i).real()) <= tol) omegas->push_back(std::abs(ev(i).imag()));
+  std::sort(omegas->begin(), omegas->end());
+  return !omegas->empty();
+}
+
+// At τ = 0, the norm from a lower bound `best` attained at `best_w` (the sweep's), by the
+// Hamiltonian level-set iteration (Bruinsma and Steinbuch) on the balanced realization: at
+// γ = best (1 + 1e-10) the
+// imaginary eigenvalues of Hγ bound the intervals of ω where σ_max > γ; the gain at their
+// midpoints is the next lower bound. Stops when Hγ has none (then best <= norm <= γ: relative
+// accuracy 1e-10 whatever peak the sweep missed) or when no midpoint improves the bound.
+void LevelSetRefine(const DelayedPlant& g, const PlantOutputs& out, const Eigen::MatrixXd& K,
+                    const std::function<double(double)>& gain, double high_frequency_gain, double* best,
+                    double* best_w) {
+  Eigen::MatrixXd A = g.A + g.B2 * K, B = g.B1, C = out.C + out.D * K;
+  Balance(&A, &B, &C);
+  std::vector<double> w;
+  for (int it = 0; it < 60; ++it) {
+    const double level = *best * (1.0 + 1e-10);
+    if (!(level > high_frequency_gain * (1.0 + 1e-12)) || !std::isfinite(level)) return;
+    // A loose axis test: a false candidate costs one evaluation, a missed crossing would cost
+    // accuracy. Every ω inside an interval where σ_max > level lies between two crossings, so a
+    // midpoint of consecutive candidates there exceeds the bound.
+    if (!HamiltonianAxisFrequencies(A, B, C, out.E, level, 1e-6, &w)) return;
+    w.insert(w.begin(), 0.0);
+    double top = -1.0, top_w = 0.0;
+    for (std::size_t i = 0; i + 1 < w.size(); ++i) {
+      const double m = 0.5 * (w[i] + w[i + 1]);
+      if (!(m > 0)) continue;
+      const double f = gain(m);
+      if (f > top) {
+        top = f;
+        top_w = m;
+      }
+    }
+    if (!(top > *best)) return;  // the eigenvalues bracket nothing above the bound: it is the norm
+    *best = top;
+    *best_w = top_w;
+  }
+}
+
 }  // namespace
 
 std::string ToString(HinfNormTermination t) {
@@ -242,6 +327,23 @@ HinfNormResult DelayedHinfNormAssumingStable(const DelayedPlant& g, const PlantO
       best_w = wm;
     }
   }
+  // Without delay the Hamiltonian settles the supremum (a peak between grid points, or two
+  // peaks in one bracket, that the sweep missed): every reported norm at τ = 0 is accurate to
+  // 1e-10 relative.
+  if (tau == 0.0 && std::isfinite(best) && best > 0) {
+    const double before = best;
+    LevelSetRefine(g, out, K, gain, res.high_frequency_gain, &best, &best_w);
+    if (best > before) {
+      // Polish the new peak: it is a simple maximum of σ_max near best_w.
+      double fm = best;
+      const double wm = GoldenMax(gain, best_w * (1 - 1e-3), best_w * (1 + 1e-3), o.refine_tolerance, &fm, &evals);
+      if (fm > best) {
+        best = fm;
+        best_w = wm;
+      }
+      ++sum.refined_maxima;
+    }
+  }
   if (!std::isfinite(best)) {
     // Only possible if a root sits on the axis to working precision.
     res.stable = false;
@@ -323,6 +425,35 @@ HinfDelaySweep HinfNormOverDelays(const DelayedPlant& g, const PlantOutputs& out
     }
     sw.points.push_back(p);
   }
+  // The worst delay between grid points: golden section on the two intervals beside the worst
+  // grid point (the norm is smooth in τ inside a stable interval) to 1e-5 τ̄, so that the
+  // reported maximum does not depend on the grid's spacing beyond ~1e-10 relative.
+  if (points > 1 && sw.stable_on_grid && std::isfinite(sw.max_norm)) {
+    const double step = tau_bar / (points - 1);
+    const double centre = sw.tau_at_max_s;
+    auto norm_at = [&](double tau) {
+      return DelayedHinfNormAssumingStable(g, out, K, tau, o, sw.margin.crossing_frequencies_rad_s).norm;
+    };
+    for (int side : {-1, 1}) {
+      const double a = std::min(centre, centre + side * step), b = std::max(centre, centre + side * step);
+      if (a < 0.0 || b > tau_bar * (1 + 1e-12)) continue;
+      const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+      double lo = a, hi = std::min(b, tau_bar);
+      double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo), f1 = norm_at(x1), f2 = norm_at(x2);
+      while (hi - lo > 1e-5 * tau_bar) {
+        if (f1 > f2) {
+          hi = x2; x2 = x1; f2 = f1; x1 = hi - r * (hi - lo); f1 = norm_at(x1);
+        } else {
+          lo = x1; x1 = x2; f1 = f2; x2 = lo + r * (hi - lo); f2 = norm_at(x2);
+        }
+      }
+      const double fm = std::max(f1, f2);
+      if (fm > sw.max_norm) {
+        sw.max_norm = fm;
+        sw.tau_at_max_s = f1 > f2 ? x1 : x2;
+      }
+    }
+  }
   sw.wall_s = Now() - t0;
   return sw;
 }
@@ -336,8 +467,10 @@ HinfNormResult DelayFreeHinfNormHamiltonian(const DelayedPlant& g, const PlantOu
   HinfNormResult res;
   res.tau_s = 0.0;
   HinfNormSummary& sum = res.summary;
-  const int n = g.n(), p = g.p();
-  const Eigen::MatrixXd A = g.A + g.B2 * K, B = g.B1, C = out.C + out.D * K, E = out.E;
+  const int n = g.n();
+  Eigen::MatrixXd A = g.A + g.B2 * K, B = g.B1, C = out.C + out.D * K;
+  const Eigen::MatrixXd E = out.E;
+  Balance(&A, &B, &C);  // an exact similarity: the same transfer function, a sharper axis test
   const Eigen::VectorXcd mu = Eig(A);
   double abscissa = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) abscissa = std::max(abscissa, mu(i).real());
@@ -356,21 +489,24 @@ HinfNormResult DelayFreeHinfNormHamiltonian(const DelayedPlant& g, const PlantOu
   }
 
   // True iff the Hamiltonian for γ has an eigenvalue on the imaginary axis, i.e. γ is a singular
-  // value of H(jω) for some ω. With R = γ²I − EᵀE > 0 and F = A + B R⁻¹ Eᵀ C:
-  //   Hγ = [F, B R⁻¹ Bᵀ; −Cᵀ (I + E R⁻¹ Eᵀ) C, −Fᵀ].
+  // value of H(jω) for some ω.
+  // The eigenvalue test alone cannot tell, near the peak, a pair just on the axis from one just
+  // off it, so "γ < norm" also needs a witness: a candidate ω (or a midpoint between consecutive
+  // candidates, where σ_max exceeds γ if the candidates bound such an interval) with
+  // σ_max(H(jω)) >= γ. Then the bracket lower <= norm holds by evaluation, not by tolerance.
+  const Eigen::MatrixXcd Ac = A.cast<Cd>(), Bc = B.cast<Cd>(), Cc = C.cast<Cd>(), Ec = E.cast<Cd>();
+  auto sigma = [&](double w) {
+    const Eigen::MatrixXcd M = Cd(0.0, w) * Eigen::MatrixXcd::Identity(n, n) - Ac;
+    return SigmaMax(Cc * M.partialPivLu().solve(Bc) + Ec);
+  };
+  std::vector<double> axis;
   auto has_axis_eigenvalue = [&](double gamma, double* omega_hit) {
-    const Eigen::MatrixXd R = gamma * gamma * Eigen::MatrixXd::Identity(p, p) - E.transpose() * E;
-    const Eigen::LLT<Eigen::MatrixXd> llt(R);
-    const Eigen::MatrixXd RiEt = llt.solve(E.transpose());
-    const Eigen::MatrixXd RiBt = llt.solve(B.transpose());
-    const Eigen::MatrixXd F = A + B * RiEt * C;
-    Eigen::MatrixXd H(2 * n, 2 * n);
-    H << F, B * RiBt, -C.transpose() * (Eigen::MatrixXd::Identity(E.rows(), E.rows()) + E * RiEt) * C, -F.transpose();
-    const double tol = o.axis_tolerance * H.norm();
-    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(H, false).eigenvalues();
-    for (int i = 0; i < ev.size(); ++i)
-      if (std::abs(ev(i).real()) <= tol) {
-        if (omega_hit) *omega_hit = std::abs(ev(i).imag());
+    if (!HamiltonianAxisFrequencies(A, B, C, E, gamma, o.axis_tolerance, &axis)) return false;
+    std::vector<double> probe = axis;
+    for (std::size_t i = 0; i < axis.size(); ++i) probe.push_back(0.5 * ((i == 0 ? 0.0 : axis[i - 1]) + axis[i]));
+    for (double w : probe)
+      if (sigma(w) >= gamma) {
+        if (omega_hit) *omega_hit = w;
         return true;
       }
     return false;

@@ -14,6 +14,7 @@
 
 #include "delay_grid.h"
 #include "delay_history.h"
+#include "exponential_step.h"
 #include "fixed_point_step.h"
 #include "rk4_kernel.h"
 #include "step_forcing.h"
@@ -30,6 +31,7 @@ struct Problem {
   const Disturbance* w;
   SimulatorOptions opt;
   long steps;  // N
+  bool exponential = false;  // no delay and beyond RK4's limit: the exact discretisation
 };
 
 template <int N, int M>
@@ -108,7 +110,7 @@ class Integrator {
     long k = 0;
     bool ok = true;
     if (grid_.no_delay) {
-      ok = RunNoDelay(&k);
+      ok = pr_.exponential ? RunExponential(&k) : RunNoDelay(&k);
     } else {
       for (; k < grid_.first_fast_step && ok; ++k) ok = GenericStep(k);
       if (ok) ok = RunFast(&k);
@@ -218,6 +220,29 @@ class Integrator {
       forcing_.OfStep(k, &i0, rk_.ch, rk_.cb);
       rk_.Stages(dt_);
       rk_.Advance();
+      if (!(rk_.x.squaredNorm() <= bound2_)) {
+        *kio = k + 1;
+        return false;
+      }
+      ud_.noalias() = K_ * rk_.x;
+      Record(k + 1, rk_.x, ud_);
+    }
+    *kio = k;
+    return true;
+  }
+
+  // τ = 0 (or open loop) beyond RK4's limit: the exact step of ẋ = (A + B2 K) x + B1 w
+  // (exponential_step.h), B1 w at the start, half step and end of each step.
+  bool RunExponential(long* kio) {
+    long k = *kio;
+    long i0 = 0;
+    ExponentialStep<N> ex;
+    ex.Reset(pr_.plant->A + pr_.plant->B2 * pr_.K, dt_);
+    Vec ga = g_;  // B1 w(0)
+    for (; k < N_; ++k) {
+      forcing_.OfStep(k, &i0, rk_.ch, rk_.cb);
+      ex.Step(rk_.x, ga, rk_.ch, rk_.cb);
+      ga = rk_.cb;
       if (!(rk_.x.squaredNorm() <= bound2_)) {
         *kio = k + 1;
         return false;

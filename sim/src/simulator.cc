@@ -1,12 +1,14 @@
 #include "tausynth/sim/simulator.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "integrator.h"
+#include "tausynth/sim/delay_margin.h"
 #include "tausynth/roads/enum_string.h"
 
 namespace tausynth::sim {
@@ -34,6 +36,15 @@ std::string ToString(SimulationTermination t) {
     case SimulationTermination::kNotRun: return "not_run";
     case SimulationTermination::kCompleted: return "completed";
     case SimulationTermination::kDiverged: return "diverged";
+    case SimulationTermination::kUnresolved: return "unresolved";
+  }
+  return "unknown";
+}
+
+std::string ToString(SimulationIntegrator i) {
+  switch (i) {
+    case SimulationIntegrator::kRk4: return "rk4";
+    case SimulationIntegrator::kExponential: return "exponential";
   }
   return "unknown";
 }
@@ -41,13 +52,13 @@ std::string ToString(SimulationTermination t) {
 SimulationTermination SimulationTerminationFromString(const std::string& s) {
   return roads::EnumFromString(s,
                                {SimulationTermination::kNotRun, SimulationTermination::kCompleted,
-                                SimulationTermination::kDiverged},
+                                SimulationTermination::kDiverged, SimulationTermination::kUnresolved},
                                ToString, "SimulationTermination");
 }
 
 std::string SimulationResult::BriefReport() const {
   std::ostringstream s;
-  s << "simulation " << ToString(termination) << ": " << steps << " steps";
+  s << "simulation " << ToString(termination) << ": " << steps << " " << ToString(integrator) << " steps";
   if (substeps) s << " (+" << substeps << " breakpoint sub-steps)";
   if (delay_iterations) s << ", " << delay_iterations << " delay iterations";
   s << ", t_end = " << t_end_s << " s, " << wall_s << " s wall";
@@ -106,12 +117,40 @@ SimulationResult Simulate(const DelayedPlant& plant, const PlantOutputs& outputs
     if (!w.is_periodic() && (w.samples().cols() - 1) < 2 * steps * static_cast<long>(rr))
       throw std::invalid_argument("Simulate: w: the samples do not cover [0, duration]");
   }
-  Problem pr{&plant, &outputs, K, tau_s, &w, options, std::max(0L, steps)};
+  // The fastest rate of the loop (simulator.h, "Stiff loops").
+  const bool no_delay = !(tau_s > 0.0) || K.isZero(0.0);
+  const double rho = std::max(plant.A.eigenvalues().cwiseAbs().maxCoeff(),
+                              (plant.A + plant.B2 * K).eigenvalues().cwiseAbs().maxCoeff());
+  const bool beyond = options.dt_s * rho > kRk4ResolvedLimit;
+  Problem pr{&plant, &outputs, K, tau_s, &w, options, std::max(0L, steps), no_delay && beyond};
   SimulationResult res;
   if (plant.m() == 1)
     DispatchN<1>(pr, &res);
   else
     DispatchN<Eigen::Dynamic>(pr, &res);
+  res.integrator = pr.exponential ? SimulationIntegrator::kExponential : SimulationIntegrator::kRk4;
+  res.fastest_rate_per_s = rho;
+  res.rk4_step_limit_s = rho > 0 ? kRk4ResolvedLimit / rho : std::numeric_limits<double>::infinity();
+  if (!no_delay && beyond) {
+    // RK4 with an explicit delayed input at dt ρ > limit: growth may be the method's. It is the
+    // loop's only if the exact delay-margin analysis finds the loop unstable at τ.
+    bool unstable = false;
+    if (res.termination == SimulationTermination::kDiverged) {
+      DelayMarginOptions mo;
+      mo.tau_max_s = tau_s;
+      const DelayMarginResult dm = ComputeDelayMargin(plant, K, mo);
+      unstable = dm.summary.IsUsable() && (!dm.stable_at_zero || tau_s >= dm.delay_margin_s);
+    }
+    if (!unstable) {
+      std::ostringstream s;
+      s << "the step does not resolve the loop: dt * rho = " << options.dt_s * rho << " > " << kRk4ResolvedLimit
+        << " (rho = " << rho << " 1/s, the fastest eigenvalue of A and A + B2 K); with a delay the "
+        << "integrator is RK4, which needs dt <= " << res.rk4_step_limit_s << " s";
+      if (res.termination == SimulationTermination::kDiverged) s << " (" << res.message << ")";
+      res.termination = SimulationTermination::kUnresolved;
+      res.message = s.str();
+    }
+  }
   return res;
 }
 

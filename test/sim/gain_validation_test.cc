@@ -39,7 +39,7 @@ TEST(GainValidation, ControllerIPassesAtItsDesignPoint) {
   EXPECT_TRUE(v.passed());
   // The true norm over [0, 26 ms] is well below the certified γ = 11 (the conservatism).
   EXPECT_NEAR(v.max_hinf_norm, 6.3018, 1e-3);
-  ASSERT_EQ(v.grid.size(), 11u);
+  ASSERT_EQ(v.grid.size(), 21u);
   EXPECT_DOUBLE_EQ(v.grid.front().tau_s, 0.0);
   EXPECT_DOUBLE_EQ(v.grid.back().tau_s, 0.026);
   double worst = 0.0;
@@ -47,7 +47,9 @@ TEST(GainValidation, ControllerIPassesAtItsDesignPoint) {
     EXPECT_TRUE(pt.stable) << pt.tau_s;
     worst = std::max(worst, pt.norm);
   }
-  EXPECT_DOUBLE_EQ(worst, v.max_hinf_norm);
+  // The maximum is the grid's worst point refined between its neighbours: never below it.
+  EXPECT_GE(v.max_hinf_norm, worst);
+  EXPECT_LE(v.max_hinf_norm, worst * (1 + 1e-3));
 }
 
 TEST(GainValidation, ControllerIFailsBeyondItsDelayMargin) {

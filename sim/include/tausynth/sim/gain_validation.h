@@ -5,7 +5,10 @@
 ///  - the exact delay margin of u(t) = K x(t − τ) exceeds τ̄ (and the loop is stable at τ = 0);
 ///  - the true H∞ norm of the delayed loop from w to the performance output z is <= γ at every τ
 ///    of a grid over [0, τ̄], every grid point being stable;
-///  - the response to the bump of Eq. (30) at τ = τ̄ completes and decays.
+///  - the response to the bump of Eq. (30) at τ = τ̄ completes and decays. That run must resolve
+///    the loop (simulator.h, "Stiff loops"): without delay a stiff loop is stepped exactly; with
+///    a delay the step follows the fastest rate. A run that cannot resolve the loop is reported
+///    as such (bump_resolved = false), which says nothing against the gain.
 
 #include <string>
 #include <vector>
@@ -20,8 +23,9 @@ namespace tausynth::sim {
 /// Options of ValidateGain.
 struct GainValidationOptions {
   /// Delays of the H∞ grid: equally spaced over [0, τ̄], both ends included (only τ = 0 when
-  /// τ̄ = 0). Must be >= 2.
-  int grid_points = 11;
+  /// τ̄ = 0). Must be >= 2. 21, as synth's true figures (EvaluateTrueNorm), so that a design
+  /// reports one max norm: both are HinfNormOverDelays over the same grid.
+  int grid_points = 21;
   /// Length of the bump-response run at τ = τ̄, s; the bump of Eq. (30) lasts 0.16 s at the
   /// paper's speed, so the default leaves the loop several seconds to settle. Must be finite
   /// and > 0.
@@ -42,10 +46,19 @@ struct GainValidation {
   bool stable_on_grid = false;          ///< every grid point stable (without z: the margin test)
   bool hinf_within_gamma = false;       ///< max norm <= γ (1 + hinf_tolerance); true without z
   bool bump_bounded = false;            ///< bump response at τ = τ̄ completed and decays
+  /// The bump run resolved the loop (its termination is not "unresolved"); true without a run.
+  bool bump_resolved = true;
+  std::string bump_termination = "not_run";  ///< SimulationTermination of the bump run
+  std::string bump_integrator;               ///< SimulationIntegrator of the bump run ("" without)
+  double bump_dt_s = 0.0;                    ///< its step, s (0 without a run)
+  double bump_fastest_rate_per_s = 0.0;      ///< ρ of the loop (simulator.h), 1/s
   std::vector<HinfDelayPoint> grid;     ///< the H∞ grid (empty without z)
 
   /// Every criterion holds.
   bool passed() const { return margin_exceeds_tau_bar && stable_on_grid && hinf_within_gamma && bump_bounded; }
+  /// Every criterion that could be decided holds, and one could not (the bump run did not
+  /// resolve the loop): the validation is inconclusive, not failed.
+  bool inconclusive() const { return !bump_resolved && margin_exceeds_tau_bar && stable_on_grid && hinf_within_gamma; }
 };
 
 /// Validates the gain K (m x n) of the loop ẋ = A x + B1 w + B2 u(t − τ), u = K x, at the delay

@@ -7,11 +7,18 @@
 /// stable; elsewhere the result says "unstable". The supremum is taken over a dense log grid,
 /// a linear grid that resolves the e^{−jωτ} ripple, extra points around the rightmost roots,
 /// ω = 0 (the DC gain) and ω → ∞ (σ_max(E)); every local maximum of the grid is refined by
-/// golden-section search.
+/// golden-section search. At τ = 0 the Hamiltonian level-set iteration (Bruinsma and Steinbuch)
+/// then settles the supremum to 1e-10 relative, whatever peak the grid missed.
+///
+/// Every norm that tausynth reports (analyze, design's validation and true figures, check,
+/// sweep, search) comes from DelayedHinfNormAssumingStable with the default options and the
+/// crossing frequencies of the delay-margin analysis as hints, and every maximum over [0, τ̄] from
+/// HinfNormOverDelays; coarser options are for inner search loops only.
 ///
 /// An independent delay-free check: at τ = 0 the norm of (A + B2K, B1, C + DK, E) by bisection
 /// on γ with the Hamiltonian test (γ is a singular value of H(jω) iff jω is an eigenvalue of the
-/// Hamiltonian matrix built for γ).
+/// Hamiltonian matrix built for γ), each "below the norm" confirmed by a frequency where σ_max
+/// reaches γ.
 
 #include <limits>
 #include <string>
@@ -127,9 +134,10 @@ struct HinfDelayPoint {
 /// The norm over a τ grid.
 struct HinfDelaySweep {
   std::vector<HinfDelayPoint> points;
-  /// Max norm over the grid; +infinity if some grid point is unstable.
+  /// Max norm over [0, τ̄]: over the grid, the worst point refined by golden section in τ
+  /// between its neighbours (to 1e-5 τ̄); +infinity if some grid point is unstable.
   double max_norm = std::numeric_limits<double>::infinity();
-  double tau_at_max_s = 0.0;
+  double tau_at_max_s = 0.0;  ///< where max_norm is attained (between grid points after refinement)
   bool stable_on_grid = false;  ///< every grid point stable
   DelayMarginResult margin;     ///< the stability analysis used, over [0, τ̄]
   double wall_s = 0.0;
@@ -147,7 +155,9 @@ struct HamiltonianHinfOptions {
   double relative_tolerance = 1e-9;
   /// Bisection steps allowed. >= 1.
   int max_iterations = 200;
-  /// An eigenvalue λ of the Hamiltonian counts as imaginary if |Re λ| <= axis_tolerance · ‖H‖_F. In (0, 1e-2).
+  /// An eigenvalue λ of the Hamiltonian counts as imaginary if |Re λ| <= axis_tolerance · ‖H‖_F
+  /// (of the balanced realization); γ counts as below the norm only with a witness, σ_max(H(jω))
+  /// >= γ at such an ω or between two of them. In (0, 1e-2).
   double axis_tolerance = 1e-9;
   bool IsValid(std::string* why) const;
 };

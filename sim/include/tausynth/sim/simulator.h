@@ -19,6 +19,19 @@
 ///    there, are cubic (4-point Lagrange) interpolants.
 /// After the last breakpoint a tight loop with fixed-size Eigen types (n <= 8) and no allocation
 /// takes over.
+///
+/// Stiff loops. RK4 resolves a mode λ only while dt |λ| is well inside its stability region
+/// (|dt λ| < 2.8 on the real axis). The fastest rate ρ = max |λ| over the eigenvalues of A and
+/// of A + B2 K is computed first, and dt ρ is compared with kRk4ResolvedLimit:
+///  - without delay (τ = 0, or K = 0) the loop ẋ = M x + B1 w is linear and time-invariant, and a
+///    loop beyond the limit is stepped exactly instead: x_{k+1} = e^{M dt} x_k + Γ0 B1 w_k +
+///    Γ½ B1 w_{k+½} + Γ1 B1 w_{k+1}, the Γ from one matrix exponential (Van Loan's block form),
+///    exact for the linear part and for a w that is quadratic over the step (the three samples
+///    RK4 uses); no step-size limit from the loop's speed;
+///  - with a delay the delayed input stays explicit, so a loop beyond the limit cannot be
+///    trusted at this dt: the run reports kUnresolved, unless it diverged and the exact
+///    delay-margin analysis says that the loop is unstable at τ (then kDiverged is the truth).
+/// The choice is reported (SimulationResult::integrator, fastest_rate_per_s).
 
 #include <cstdint>
 #include <string>
@@ -66,12 +79,27 @@ struct SimulatorOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// RK4 is trusted while dt ρ <= this (ρ the fastest rate of A and A + B2 K, 1/s): a mode at the
+/// limit is damped by RK4 within 2% of its exact factor e^{−1} per step, and it lies well
+/// inside the stability region (2.8). The paper's loops at dt = 1 ms are far below it.
+inline constexpr double kRk4ResolvedLimit = 1.0;
+
 /// How a simulation ended.
 enum class SimulationTermination {
-  kNotRun,     ///< not started
-  kCompleted,  ///< reached the end
-  kDiverged,   ///< the state became non-finite or exceeded divergence_bound; results up to then
+  kNotRun,      ///< not started
+  kCompleted,   ///< reached the end
+  kDiverged,    ///< the state became non-finite or exceeded divergence_bound, and the loop is
+                ///< unstable (or the step resolves it, so the growth is the loop's); results up to then
+  kUnresolved,  ///< the step does not resolve the loop (dt ρ > kRk4ResolvedLimit with a delay, and
+                ///< the loop is not known to be unstable at τ): the run cannot be trusted at this dt
 };
+
+/// Which integrator stepped the run.
+enum class SimulationIntegrator {
+  kRk4,          ///< classical RK4 with the Hermite history (simulator.h, "Method")
+  kExponential,  ///< exact discretisation of ẋ = M x + B1 w (no delay), w quadratic per step
+};
+std::string ToString(SimulationIntegrator i);
 std::string ToString(SimulationTermination t);
 /// Throws std::invalid_argument for an unknown name.
 SimulationTermination SimulationTerminationFromString(const std::string& s);
@@ -80,6 +108,11 @@ SimulationTermination SimulationTerminationFromString(const std::string& s);
 struct SimulationResult {
   SimulationTermination termination = SimulationTermination::kNotRun;
   std::string message;
+  SimulationIntegrator integrator = SimulationIntegrator::kRk4;  ///< the integrator used
+  /// ρ: the largest |λ| over the eigenvalues of A and A + B2 K, 1/s; dt ρ is what decides.
+  double fastest_rate_per_s = 0.0;
+  /// The largest step RK4 resolves, kRk4ResolvedLimit / ρ, s (+infinity when ρ = 0).
+  double rk4_step_limit_s = 0.0;
   long steps = 0;             ///< grid steps taken
   long substeps = 0;          ///< extra sub-steps at derivative breakpoints
   long delay_iterations = 0;  ///< fixed-point passes for τ < dt (0 when τ >= dt)
@@ -98,7 +131,7 @@ struct SimulationResult {
 /// Runs the simulation. Throws std::invalid_argument (naming the argument or field) if the plant
 /// or outputs are invalid, K is not m x n or not finite, τ < 0 or not finite, w has the wrong
 /// size p, the options are invalid, or sampled w does not fit the step (spacing, coverage).
-/// Divergence is a status, not an exception.
+/// Divergence and an unresolved loop are statuses, not exceptions.
 SimulationResult Simulate(const DelayedPlant& plant, const PlantOutputs& outputs,
                           const Eigen::MatrixXd& K, double tau_s, const Disturbance& w,
                           const SimulatorOptions& options);
