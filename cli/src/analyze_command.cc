@@ -131,7 +131,9 @@ int RunAnalyze(const AnalyzeOptions& o) {
     const bool stable = margin.IsStableAt(tau) || (tau == 0 && margin.stable_at_zero);
     row["stable"] = stable;
     if (stable && has_z) {
-      const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(g, config.plant.performance, K, tau);
+      // The one norm routine of every report (hinf_norm.h), with the crossing frequencies as hints.
+      const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(g, config.plant.performance, K, tau, {},
+                                                                        margin.crossing_frequencies_rad_s);
       row["norm"] = NumberOrNull(h.norm);
       row["peak_omega_rad_s"] = NumberOrNull(h.peak_omega_rad_s);
     } else {

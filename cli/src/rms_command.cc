@@ -87,7 +87,7 @@ int RunProfileRms(const RmsOptions& o, const Config& config, const Eigen::Matrix
     for (const auto& row : results) {
       std::printf("  tau = %s:", Ms(row["tau_s"].get<double>(), 1).c_str());
       if (!row["stable"].get<bool>()) std::printf(" unstable loop: no RMS");
-      else if (row["closed_loop"].is_null()) std::printf(" diverged");
+      else if (row["closed_loop"].is_null()) std::printf(" %s", row["termination"].get<std::string>().c_str());
       else for (const auto& n : out.names) std::printf(" %s %.6g", n.c_str(), row["closed_loop"][n].get<double>());
       std::printf("\n");
     }

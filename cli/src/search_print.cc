@@ -47,7 +47,12 @@ void PrintSearch(const nlohmann::json& j) {
   if (!j["design"].is_null()) std::printf("design: %s\n", DesignBrief(j["design"]).c_str());
   if (!j["conservatism"].is_null()) {
     const auto& c = j["conservatism"];
-    std::printf("conservatism: tau_bar / delay margin = %s, gamma / true norm = %s", c["tau_bar_over_delay_margin"].dump().c_str(),
+    // An infinite delay margin has the ratio 0 in the JSON; the text says what it means.
+    const bool every_delay = c.contains("delay_margin_s") && c["delay_margin_s"].is_null() &&
+                             c.contains("tau_bar_over_delay_margin") && c["tau_bar_over_delay_margin"] == 0.0;
+    std::printf("conservatism: %s, gamma / true norm = %s",
+                every_delay ? "delay margin none (stable for every delay)"
+                            : ("tau_bar / delay margin = " + c["tau_bar_over_delay_margin"].dump()).c_str(),
                 c["gamma_over_true_norm"].dump().c_str());
     if (c.contains("tau_bar_over_true_limit"))
       std::printf(", tau_bar / (delay where the true norm reaches gamma) = %s", c["tau_bar_over_true_limit"].dump().c_str());

@@ -136,6 +136,9 @@ int RunSimulate(const SimulateOptions& o) {
   j["K"] = MatrixToJson(K);
   j["termination"] = termination;
   j["message"] = verdict.empty() ? r.message : verdict;
+  j["integrator"] = sim::ToString(r.integrator);
+  j["fastest_rate_per_s"] = NumberOrNull(r.fastest_rate_per_s);
+  j["rk4_step_limit_s"] = NumberOrNull(r.rk4_step_limit_s);
   j["stable"] = st.stable;
   j["spectral_abscissa"] = NumberOrNull(st.spectral_abscissa);
   j["delay_margin_s"] = NumberOrNull(st.delay_margin_s);
@@ -154,14 +157,18 @@ int RunSimulate(const SimulateOptions& o) {
     EmitJson(j, "", true);
   } else {
     if (o.common.output_path.empty()) std::fputs(csv.str().c_str(), stdout);
-    std::fprintf(stderr, "simulate: %s road, tau = %s, %s; %ld steps\n", road.type.c_str(), Ms(o.tau_s).c_str(),
-                 termination.c_str(), r.steps);
+    std::fprintf(stderr, "simulate: %s road, tau = %s, %s; %ld %s steps of %s (fastest rate of the loop %s 1/s)\n",
+                 road.type.c_str(), Ms(o.tau_s).c_str(), termination.c_str(), r.steps,
+                 sim::ToString(r.integrator).c_str(), Ms(dt).c_str(), FormatNumber(r.fastest_rate_per_s).c_str());
     if (!verdict.empty()) std::fprintf(stderr, "  DIVERGING: %s\n", verdict.c_str());
+    else if (r.termination == sim::SimulationTermination::kUnresolved)
+      std::fprintf(stderr, "  UNRESOLVED: %s\n", r.message.c_str());
     else if (!r.IsUsable()) std::fprintf(stderr, "  DIVERGED: %s\n", r.message.c_str());
     for (int i = 0; i < r.metrics.q(); ++i)
       std::fprintf(stderr, "  %-12s rms %.6g  peak %.6g %s\n", config.plant.physical.names[i].c_str(), r.metrics.rms[i],
                    r.metrics.peak_abs[i], config.plant.physical.units.empty() ? "" : config.plant.physical.units[i].c_str());
   }
+  if (r.termination == sim::SimulationTermination::kUnresolved) return kExitUnresolved;
   return r.IsUsable() && verdict.empty() ? kExitOk : kExitNotCertified;
 }
 
@@ -172,11 +179,14 @@ void AddSimulateCommand(CLI::App& app, CommandRunner* run) {
   CLI::App* sub = app.add_subcommand("simulate",
       "Time response on a bump, random road or profile, as CSV\n"
       "Time response with u(t) = K x(t - tau) (zero history, fixed step RK4 with exact handling of a\n"
-      "fractional delay) on a road, as CSV: t_s, zr_m, w_m_per_s, then the plant's outputs.\n"
+      "fractional delay) on a road, as CSV: t_s, zr_m, w_m_per_s, then the plant's outputs. A loop\n"
+      "faster than RK4 resolves at --dt (dt x fastest rate > 1) is stepped exactly without delay\n"
+      "(matrix exponential; JSON \"integrator\": \"exponential\"); with a delay it is \"unresolved\".\n"
       "The run's termination (JSON \"termination\", and the summary on stderr) is \"completed\",\n"
       "\"diverged\" (a value overflowed: results up to then) or \"diverging\" (it reached the end, but the\n"
       "closed loop is unstable at this delay - a characteristic root in the right half-plane - or the\n"
-      "response grows exponentially). Exit 0 if completed, 1 if diverged or diverging.\n"
+      "response grows exponentially), or \"unresolved\" (the step does not resolve the loop: give a\n"
+      "smaller --dt). Exit 0 if completed, 1 if diverged or diverging, 4 if unresolved.\n"
       "Example: tausynth simulate -c data/quarter_car.toml --road bump --tau 0.024 -o bump.csv");
   CommonFlagsSpec spec;
   spec.output_help = "write the CSV time series to this file (atomically; default: stdout)";

@@ -192,7 +192,8 @@ FiniteHorizonRmsResult Evaluate(const DelayedPlant& plant, const PlantOutputs& o
   } else {
     r.termination = FiniteHorizonTermination::kDiverged;
     r.message = std::to_string(r.diverged) + " of " + std::to_string(2 * N) +
-                " runs diverged: the loop grows past the divergence bound within T";
+                " runs diverged: the loop grows past the divergence bound within T, or (a stiff loop "
+                "with a delay) the step does not resolve it";
     r.mean_square.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
   r.rms = r.mean_square.cwiseSqrt();

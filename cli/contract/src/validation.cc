@@ -15,7 +15,11 @@ nlohmann::json ValidationToJson(const sim::GainValidation& v) {
           {"stable_on_grid", v.stable_on_grid},
           {"hinf_within_gamma", v.hinf_within_gamma},
           {"bump_bounded", v.bump_bounded},
+          {"bump", {{"termination", v.bump_termination}, {"resolved", v.bump_resolved},
+                    {"integrator", v.bump_integrator}, {"dt_s", v.bump_dt_s},
+                    {"fastest_rate_per_s", NumberOrNull(v.bump_fastest_rate_per_s)}}},
           {"passed", v.passed()},
+          {"conclusive", v.passed() || !v.inconclusive()},
           {"hinf", g}};
 }
 

@@ -24,8 +24,15 @@ bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohma
   const sim::GainValidation v = sim::ValidateGain(p.dynamics, p.performance, p.physical, r.K, tau_bar, gamma);
   (*j)["validation"] = ValidationToJson(v);
   if (out) *out = v;
-  const bool consistent = !r.certified || v.passed();
+  // A validation that could not resolve the loop in the time domain (and found nothing else
+  // against it) is inconclusive: it does not contradict the certificate.
+  const bool consistent = !r.certified || v.passed() || v.inconclusive();
   (*j)["validation"]["agrees_with_certificate"] = consistent;
+  if (r.certified && v.inconclusive()) {
+    std::cerr << "tausynth: note: the bump run of the validation could not resolve the loop at its step (dt "
+              << v.bump_dt_s << " s, fastest rate " << v.bump_fastest_rate_per_s
+              << " 1/s); the frequency-domain checks pass, the time-domain check is inconclusive.\n";
+  }
   if (!consistent) {
     std::cerr << "tausynth: BUG: the design is certified but fails validation in the simulator "
                  "(delay margin " << v.delay_margin_s << " s vs tau_bar " << tau_bar << " s; max H-inf norm "

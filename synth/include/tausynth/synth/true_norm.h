@@ -15,8 +15,8 @@
 namespace tausynth::synth {
 
 /// The true figures of a gain K at (γ, τ̄) from sim: the exact delay margin, the max norm over
-/// [0, τ̄] (points equally spaced delays, ≥ 2, the worst refined by golden section; +∞ if the
-/// loop is unstable somewhere on [0, τ̄]), and the true limit at γ (the first delay at which the
+/// [0, τ̄] (sim::HinfNormOverDelays over `points` equally spaced delays, ≥ 2, the worst refined
+/// between its neighbours; +∞ if the loop is unstable somewhere on [0, τ̄]), and the true limit at γ (the first delay at which the
 /// norm reaches γ, by a 40-point scan up to the delay margin and bisection to 1e-7; NaN for γ ≤ 0
 /// or NaN). The ratios are τ̄ / limit and γ / max norm. Throws std::invalid_argument for a plant without an
 /// H∞ channel or mis-sized K.

@@ -400,32 +400,11 @@ TrueNormFigures EvaluateTrueNorm(const Plant& plant, const MatrixXd& K, double g
     f.max_norm = kInf;
     f.tau_at_max_s = kNaN;
   } else {
-    std::vector<double> taus(points);
-    double best = -kInf;
-    size_t w = 0;
-    for (int i = 0; i < points; ++i) {
-      taus[i] = tau_bar * i / (points - 1);
-      const double s = norm(taus[i]);
-      if (s > best) {
-        best = s;
-        w = i;
-      }
-    }
-    double arg = taus[w];
-    if (tau_bar > 0.0) {
-      for (int side : {-1, 1}) {
-        const long j = static_cast<long>(w) + side;
-        if (j < 0 || j >= points) continue;
-        double fm = 0.0;
-        const double t = GoldenMax(norm, std::min(taus[w], taus[j]), std::max(taus[w], taus[j]), &fm);
-        if (fm > best) {
-          best = fm;
-          arg = t;
-        }
-      }
-    }
-    f.max_norm = best;
-    f.tau_at_max_s = arg;
+    // sim's one maximum over [0, τ̄] (the grid, the worst delay refined between its neighbours):
+    // the same figure as the validation's.
+    const sim::HinfDelaySweep sw = sim::HinfNormOverDelays(sp.g, sp.z, K, tau_bar, tau_bar > 0.0 ? points : 1);
+    f.max_norm = sw.stable_on_grid ? sw.max_norm : kInf;
+    f.tau_at_max_s = sw.stable_on_grid ? sw.tau_at_max_s : kNaN;
   }
   if (std::isfinite(gamma) && gamma > 0.0 && dm.summary.IsUsable() && dm.stable_at_zero) {
     // The first delay where the norm reaches γ: a scan up to the delay margin (the norm grows

@@ -1,14 +1,15 @@
 #pragma once
 // Error types of the command line and the exit codes of DESIGN.md:
 // 0 = ok; 1 = ran, but not certified or a check failed; 2 = bad usage, config or input;
-// 3 = internal error.
+// 3 = internal error; 4 = `simulate`: the step does not resolve the loop (the run cannot be
+// trusted at this --dt; a smaller --dt can).
 
 #include <stdexcept>
 #include <string>
 
 namespace tausynth::contract {
 
-enum ExitCode : int { kExitOk = 0, kExitNotCertified = 1, kExitBadInput = 2, kExitInternal = 3 };
+enum ExitCode : int { kExitOk = 0, kExitNotCertified = 1, kExitBadInput = 2, kExitInternal = 3, kExitUnresolved = 4 };
 
 /// Bad input in a file: names the file, the line (0 when unknown) and the key.
 class InputError : public std::runtime_error {

@@ -19,7 +19,8 @@
 namespace tausynth::contract {
 
 /// Validate a design in sim and attach `validation`; returns false when a certified design fails
-/// validation (a bug: printed loudly on stderr).
+/// validation (a bug: printed loudly on stderr). A validation whose bump run could not resolve
+/// the loop while every other criterion holds is inconclusive, not a failure (a note on stderr).
 bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohmann::json* j,
                       sim::GainValidation* out = nullptr);
 
