@@ -401,7 +401,9 @@ HinfDelaySweep HinfNormOverDelays(const DelayedPlant& g, const PlantOutputs& out
 
   HinfDelaySweep sw;
   DelayMarginOptions mo = o.margin;
-  mo.tau_max_s = tau_bar > 0 ? tau_bar : 1.0;
+  // Only stability on [0, τ̄] and the crossing frequencies (independent of the range) are used:
+  // a range beyond τ̄ lists crossings for nothing (a fast loop has ω τ / 2π of them).
+  mo.tau_max_s = tau_bar > 0 ? tau_bar : 1e-3;
   sw.margin = ComputeDelayMargin(g, K, mo);
   sw.stable_on_grid = true;
   sw.max_norm = 0.0;

@@ -19,7 +19,9 @@ LoopStability DelayedLoopStability(const DelayedPlant& g, const Eigen::MatrixXd&
   LoopStability s;
   s.tau_s = tau_s;
   DelayMarginOptions mo;
-  mo.tau_max_s = std::max(1.0, 1.5 * tau_s);
+  // The range only has to reach τ (the margin does not depend on it); a fast loop lists ω τ / 2π
+  // crossings over a long one.
+  mo.tau_max_s = std::max(1e-3, 1.5 * tau_s);
   const DelayMarginResult margin = ComputeDelayMargin(g, K, mo);
   s.delay_margin_s = margin.delay_margin_s;
 

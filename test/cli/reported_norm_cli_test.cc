@@ -99,7 +99,7 @@ TEST(ReportedNormCli, SimulateSaysUnresolvedWithItsOwnExitCode) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["termination"], "unresolved");
   EXPECT_EQ(j["integrator"], "rk4");
-  EXPECT_NEAR(j["rk4_step_limit_s"].get<double>(), 1e-5, 1e-9);
+  EXPECT_NEAR(j["rk4_step_limit_s"].get<double>(), 1.0 / 1.01e5, 1e-12);  // 1 / max |eig(A + B2 K)|
   // A step that resolves it completes.
   const CliResult fine = RunCli(dir, "simulate -c " + cfg + " --road bump --tau 0.002 --dt 5e-6 --t-end 0.2 --json -o " +
                                          dir.File("f.csv"));

@@ -391,7 +391,9 @@ TrueNormFigures EvaluateTrueNorm(const Plant& plant, const MatrixXd& K, double g
   f.gamma = gamma;
   f.tau_bar_s = tau_bar;
   sim::DelayMarginOptions mo;
-  mo.tau_max_s = std::max(tau_bar, 1.0);
+  // The margin and the crossing frequencies do not depend on the range; a fast loop would list
+  // ω τ / 2π crossings over a long one.
+  mo.tau_max_s = std::max(tau_bar, 1e-3);
   const sim::DelayMarginResult dm = sim::ComputeDelayMargin(sp.g, K, mo);
   f.delay_margin_s = dm.stable_at_zero ? dm.delay_margin_s : 0.0;
   const std::vector<double>& hints = dm.crossing_frequencies_rad_s;
