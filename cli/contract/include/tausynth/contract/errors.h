@@ -1,8 +1,9 @@
 #pragma once
 // Error types of the command line and the exit codes of DESIGN.md:
 // 0 = ok; 1 = ran, but not certified or a check failed; 2 = bad usage, config or input;
-// 3 = internal error; 4 = incomplete: the results are written, but part of the output could not be
-// made (reproduce: the figures, when python3 or matplotlib is missing).
+// 3 = internal error; 4 = incomplete: what could be made is written, but part of the result could
+// not be obtained (reproduce: the figures, when python3 or matplotlib is missing; simulate: the
+// step does not resolve the loop, so the run cannot be trusted at this --dt).
 
 #include <stdexcept>
 #include <string>
