@@ -1,5 +1,7 @@
 #include "tausynth/synth/plant.h"
 
+#include "modelling/plant_scaling.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -68,10 +70,17 @@ std::vector<FixedMode> UnstabilisableModes(const Plant& plant, double tol) {
   return FixedModes(plant, Eigen::MatrixXd(0, plant.n()), tol);
 }
 
-std::vector<FixedMode> FixedModes(const Plant& plant, const Eigen::MatrixXd& seen, double tol) {
-  ThrowIfInvalid(plant);
-  if (seen.rows() > 0 && (seen.cols() != plant.n() || !seen.allFinite()))
+std::vector<FixedMode> FixedModes(const Plant& original, const Eigen::MatrixXd& seen_original, double tol) {
+  ThrowIfInvalid(original);
+  if (seen_original.rows() > 0 && (seen_original.cols() != original.n() || !seen_original.allFinite()))
     throw std::invalid_argument("FixedModes: the feedback's matrix must be finite with n columns");
+  // In balanced coordinates (x = T x̃, u = S ũ: a similarity, so the eigenvalues and the ranks of
+  // the PBH matrices are those of the plant): a relative tolerance on σ_min means the same on a
+  // plant whose states are scaled by 10^±3 as on a well-scaled one.
+  const PlantScaling sc = PlantScaling::Balance(original);
+  const Plant plant = sc.ToScaled(original);
+  const Eigen::MatrixXd seen =
+      seen_original.rows() > 0 ? Eigen::MatrixXd(seen_original * sc.state.asDiagonal()) : seen_original;
   std::vector<FixedMode> out;
   const int n = plant.n();
   Eigen::EigenSolver<Eigen::MatrixXd> es(plant.A, false);

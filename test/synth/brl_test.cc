@@ -96,7 +96,10 @@ TEST(Brl, UnstabilisablePlantGivesACleanStatus) {
   DesignResult r;
   ASSERT_NO_THROW(r = Design(p, "brl", 10.0, 0.0, DesignOptions()));
   EXPECT_FALSE(r.certified);
-  EXPECT_NE(r.summary.termination, SolveTermination::kNotRun);
+  // Diagnosed before any solve (the PBH test, plant.h): no solve runs, and the reason names the mode.
+  EXPECT_EQ(r.summary.termination, SolveTermination::kNotRun);
+  EXPECT_EQ(r.summary.solves, 0);
+  EXPECT_NE(r.diagnosis.find("uncontrollable from u"), std::string::npos) << r.diagnosis;
   EXPECT_FALSE(r.summary.message.empty());
 }
 

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "gaussian_plant.h"
+#include "plant_families.h"
 #include "tausynth/synth/design.h"
 #include "tausynth/synth/plant.h"
 #include "tausynth/synth/search.h"
@@ -128,6 +129,20 @@ TEST(FixedModes, ControllablePlantsAreNeverDiagnosed) {
     EXPECT_TRUE(FixedModes(p, Rnd(m, n, &rng)).empty()) << "seed " << seed;
   }
   EXPECT_GT(unstable_plants, 50);  // the test is not only about stable plants
+}
+
+TEST(FixedModes, TheCampaignFamiliesAreNeverDiagnosed) {
+  // Every family of the random-plant campaign is stabilisable (the BRL certifies each one);
+  // the badly scaled family (states scaled by 10^±3) once gave a false diagnosis when the PBH
+  // test's relative tolerance was taken in the plant's own coordinates.
+  int checked = 0;
+  for (testing::Family f : testing::AllFamilies())
+    for (int i = 0; i < 12; ++i) {
+      const testing::FamilyPlant fp = testing::DrawPlant(f, i);
+      EXPECT_EQ(DescribeUnstabilisable(UnstabilisableModes(fp.plant)), "") << fp.name();
+      ++checked;
+    }
+  EXPECT_EQ(checked, 84);
 }
 
 TEST(FixedModes, AGivenGainThatDoesNotSeeAnUnstableModeKeepsIt) {
