@@ -108,7 +108,12 @@ inline CampaignCounts RunCampaign(int first, int count, bool verbose) {
       std::uniform_real_distribution<double> U(0.0, 1.0);
       double omega = p.A.eigenvalues().cwiseAbs().maxCoeff();
       if (!(omega > 0.0)) omega = std::max(p.A.norm(), 1e-3);
-      const double gamma = opt * (1.5 + 1.5 * U(rng));
+      // The level the points below are placed at: the Riccati optimum; with D12 rank-deficient
+      // that reference only bounds the infimum from above, and where its regularised bisection
+      // ends far above the certified BRL optimum (cheap_control_5: 2^60 against 3.44), the BRL's
+      // γ is the better bound (and γ stays within the range a design accepts, kMaxGamma).
+      const double ref = !attainable && brl.certified && opt > 1e3 * brl.gamma ? brl.gamma : opt;
+      const double gamma = ref * (1.5 + 1.5 * U(rng));
       const double tau = (0.02 + 0.18 * U(rng)) / std::max(omega, 0.1);
       ++c.theorem1_tried;
       const DesignResult t1 = Design(p, "theorem1", gamma, tau, o);
@@ -119,7 +124,7 @@ inline CampaignCounts RunCampaign(int first, int count, bool verbose) {
       }
       line += t1.certified ? " t1 certified" : " t1 not certified";
       // 3. A stabilising gain and its fixed-gain max-τ̄ search.
-      const DesignResult stab = Design(p, "brl", 2.0 * opt, 0.0, o);
+      const DesignResult stab = Design(p, "brl", 2.0 * ref, 0.0, o);
       if (stab.certified) {
         const TrueNormFigures at0 = EvaluateTrueNorm(p, stab.K, 0.0, 0.0, 2);
         if (std::isfinite(at0.max_norm) && at0.max_norm > 0.0 && at0.delay_margin_s > 0.0) {
