@@ -98,6 +98,7 @@ DesignResult TargetMargin(const Method& m, MethodCall c, DesignResult r) {
   const double reached = CertificateMargin(r);
   DesignResult best;
   bool have = false;
+  const double lo_start = r.gamma;
   double lo = r.gamma, hi = std::numeric_limits<double>::infinity();
   auto probe = [&](double g) {
     c.gamma = g;
@@ -115,23 +116,21 @@ DesignResult TargetMargin(const Method& m, MethodCall c, DesignResult r) {
   for (double u = 1e-3; !have && u < 1e3 && !c.stop.StopRequested(); u *= 4.0) probe(r.gamma * (1.0 + u));
   for (int k = 0; k < 40 && have && hi - lo > o.min_gamma_tolerance * hi && !c.stop.StopRequested(); ++k)
     probe(0.5 * (lo + hi));
-  const double wall_s = before_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The result (the point that reaches the target, else the min-γ point) carries the call's
+  // counts and time; a stop before the bracket closed is the stop's status, never converged.
+  DesignResult out = have ? std::move(best) : std::move(r);
   char b[200];
-  if (!have) {
-    r.summary.wall_time_s = wall_s;
+  if (have)
+    std::snprintf(b, sizeof b, "; certificate margin >= %g from gamma %.6g (the min-gamma point %.6g has %.3g)", target,
+                  out.gamma, lo_start, reached);
+  else
     std::snprintf(b, sizeof b, "; no gamma up to %.6g reached the certificate margin %g (at %.6g: %.3g)", lo, target,
-                  r.gamma, reached);
-    r.summary.message += b;
-    r.summary.SetCounts(total);
-    return r;
-  }
-  std::snprintf(b, sizeof b, "; certificate margin >= %g from gamma %.6g (the min-gamma point %.6g has %.3g)", target,
-                best.gamma, r.gamma, reached);
-  best.summary.message += b;
-  best.summary.SetCounts(total);
-  best.summary.wall_time_s = wall_s;
-  if (c.stop.StopRequested() && hi - lo > o.min_gamma_tolerance * hi) MarkStopped(c.stop, &best.summary);
-  return best;
+                  lo_start, reached);
+  out.summary.message += b;
+  out.summary.SetCounts(total);
+  out.summary.wall_time_s = before_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (c.stop.StopRequested() && !(have && hi - lo <= o.min_gamma_tolerance * hi)) MarkStopped(c.stop, &out.summary);
+  return out;
 }
 
 }  // namespace

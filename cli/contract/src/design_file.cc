@@ -181,7 +181,7 @@ nlohmann::json DesignToJson(const synth::DesignResult& r) {
   for (const auto& [name, M] : r.certificate) cert[name] = MatrixToJson(M);
   j["certificate"] = cert;
   nlohmann::json checks = nlohmann::json::array();
-  double worst_scaled = -INFINITY, worst_rel = -INFINITY;
+  double worst_rel = -INFINITY;
   for (const auto& c : r.checks) {
     checks.push_back({{"name", c.name}, {"size", c.size}, {"max_eig_raw", NumberOrNull(c.max_eig_raw)},
                       {"max_eig_relative", NumberOrNull(c.max_eig_relative)},
@@ -189,12 +189,11 @@ nlohmann::json DesignToJson(const synth::DesignResult& r) {
                       {"rounding_bound", NumberOrNull(c.rounding_bound)}, {"proven", c.proven}, {"required", c.required},
                       {"coordinates", c.coordinates}, {"passed", c.passed}});
     if (!c.required) continue;  // the margin is the proof's
-    worst_scaled = std::max(worst_scaled, c.max_eig_scaled);
     worst_rel = std::max(worst_rel, c.max_eig_relative);
   }
   j["checks"] = checks;
   // The certificate margin recomputed from the matrices: how far the worst inequality is from 0.
-  j["certificate_margin"] = {{"scaled", NumberOrNull(r.checks.empty() ? NAN : -worst_scaled)},
+  j["certificate_margin"] = {{"scaled", NumberOrNull(synth::CertificateMargin(r))},
                              {"relative", NumberOrNull(r.checks.empty() ? NAN : -worst_rel)}};
   j["gain_consistency"] = NumberOrNull(r.gain_consistency);
   j["certificate_message"] = r.certificate_message;
