@@ -57,6 +57,10 @@ int RunDesign(DesignCommandOptions o) {
   } else if (!delay_free && !(tau_bar > 0)) {
     throw InputError(config.path, config.design.tau_bar_line, "design.tau_bar",
                      method + " needs tau_bar > 0 s (got " + Fmt(tau_bar) + "); give --tau-bar, or method brl for no delay");
+  } else if (delay_free && tau_bar > 0 && !o.common.quiet) {
+    // The config serves every method; a delay-free one does not use its tau_bar, and says so.
+    std::fprintf(stderr, "tausynth: note: %s is delay-free: [design] tau_bar = %s s (%s:%d) is not used; the design "
+                 "claims tau_bar = 0\n", method.c_str(), Fmt(tau_bar).c_str(), config.path.c_str(), config.design.tau_bar_line);
   }
   CheckSolverFlags(o.solver, given, method);
   o.solver.paper_seeds = !o.no_paper_seeds;
@@ -67,29 +71,40 @@ int RunDesign(DesignCommandOptions o) {
   const double min_margin = opts.min_certificate_margin;
   if (!o.common.quiet) {
     // The first starts, one line each; after that the heartbeat below says what runs.
+    // The heading comes with the first start's line, so that a call refused before any solve
+    // (the memory limit) prints its error alone.
     auto count = std::make_shared<int>(0);
-    opts.on_start = [count](const std::string& start, const synth::DesignResult& r) {
+    const std::string heading = "design: " + method + ", " +
+                                (o.min_gamma ? std::string("minimising gamma") : "gamma = " + std::to_string(gamma)) +
+                                " at " + (delay_free ? std::string("no delay") : "tau_bar = " + Ms(tau_bar, 3)) + " ...";
+    opts.on_start = [count, heading](const std::string& start, const synth::DesignResult& r) {
+      if (*count == 0) std::fprintf(stderr, "%s\n", heading.c_str());
       if (++*count > 12) return;
       std::fprintf(stderr, "  start %s: %s (solver margin %.3g, %s, %.2f s)\n", start.c_str(),
                    r.certified ? "certified" : "not certified", r.margin.relative,
                    synth::ToString(r.summary.termination).c_str(), r.summary.wall_time_s);
     };
-    std::fprintf(stderr, "design: %s, %s at %s ...\n", method.c_str(),
-                 o.min_gamma ? "minimising gamma" : ("gamma = " + std::to_string(gamma)).c_str(),
-                 delay_free ? "no delay" : ("tau_bar = " + Ms(tau_bar, 3)).c_str());
   }
   // Progress at least every 5 s, its solve count the summary's.
   ProgressReporter progress("design", o.common.quiet);
   opts.progress = progress.Sink();
   const synth::DesignResult r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
                                             : synth::Design(plant, method, gamma, tau_bar, opts);
-  progress.Finish();
   nlohmann::json j = Envelope("design", config, {o.solver.seed});
   j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
   nlohmann::json d = DesignToJson(r);
   bool consistent = true;
-  if (!o.no_validate) consistent = AttachValidation(config, r, &d);
-  if (!o.no_validate && r.certified) d["conservatism"] = TrueNormJson(config, r);
+  // The validation and the true figures can take seconds on a lightly damped loop: the
+  // heartbeat says so.
+  if (!o.no_validate) {
+    progress.Stage("validating the gain in the simulator (delay margin, H-inf norm over [0, tau_bar], bump run)");
+    consistent = AttachValidation(config, r, &d);
+  }
+  if (!o.no_validate && r.certified) {
+    progress.Stage("the gain's true figures (worst-case norm over [0, tau_bar], where it reaches gamma)");
+    d["conservatism"] = TrueNormJson(config, r);
+  }
+  progress.Finish();
   if (min_margin > 0.0)
     d["margin_target"] = {{"min_margin", min_margin}, {"met", synth::MeetsMarginTarget(r, min_margin)}};
   d["warnings"] = DesignWarnings(config.plant, r, o.min_gamma, d.value("validation", nlohmann::json()));

@@ -20,6 +20,8 @@ void CheckSolverFlags(const SolverSettings& f, const GivenFlags& given, const st
   if (given("--random-starts")) CheckIntRange(f.random_starts, 0, 1000, "--random-starts");
   if (given("--ipopt-print-level")) CheckIntRange(f.print_level, 0, 12, "--ipopt-print-level");
   if (given("--time-limit")) CheckNonNegative(f.time_limit_s, "--time-limit", "s (0 = none)");
+  if (given("--memory-limit") && !(*f.memory_limit_gb > 0.0 && std::isfinite(*f.memory_limit_gb)))
+    throw UsageError("--memory-limit: expected GB > 0, got " + std::to_string(*f.memory_limit_gb));
   if (given("--order")) CheckIntRange(f.order, 0, 12, "--order");
   if (given("--pieces")) CheckIntRange(f.pieces, 0, 64, "--pieces");
   if (given("--solver") && f.solver != "barrier" && f.solver != "ipopt")
@@ -42,6 +44,9 @@ void AddSolverFlags(CLI::App* sub, SolverSettings* f, bool* no_paper_seeds) {
                   "wall-clock limit in s (0 = none, the default; Ipopt's own share is CPU time): design ends with\n"
                   "termination time_limit and"
                   " the best point so far; search: of the whole search (the bracket so far); sweep: of each point");
+  sub->add_option("--memory-limit", f->memory_limit_gb,
+                  "GB one backend solve may need, > 0 (default 4.29 = 4 GiB, or half the RAM if less): each\n"
+                  "solve's memory is estimated before it runs and a larger one is refused (exit 2) with its figure");
   sub->add_option("--solver", f->solver,
                   "barrier (default: LMI log-barrier Newton, Theorem 1 by alternating convex steps) or ipopt\n"
                   "(Ipopt on the nonlinear program: each LMI G < 0 as G + t I + S S^T = 0 over Cholesky factors\n"

@@ -45,7 +45,7 @@ CLI::Validator NonNegativeInteger() {
         if (digits) std::strtoull(v.c_str(), nullptr, 10);
         return digits && errno != ERANGE ? std::string() : "must be a whole number in [0, 2^64), got '" + v + "'";
       },
-      "N >= 0");
+      "");  // no text beside the type name: the help says ">= 0"
 }
 
 }  // namespace tausynth::cli

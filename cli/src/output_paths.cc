@@ -23,6 +23,9 @@ bool SameFile(const std::string& a, const std::string& b) {
 
 void CheckOutputPath(const std::string& path, const std::string& flag, const std::vector<std::string>& inputs) {
   if (path.empty()) return;
+  // "-" is neither a file name nor stdout here: without the flag the result goes to stdout.
+  if (path == "-")
+    throw UsageError(flag + " -: give a file name; leave " + flag + " out to write to stdout (--json for JSON)");
   for (const std::string& in : inputs)
     if (SameFile(path, in)) throw UsageError(flag + " " + path + ": is an input of this command (" + in + "); refusing to overwrite it");
   struct stat st;

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -23,28 +24,45 @@ synth::ProgressSink ProgressReporter::Sink() {
     if (e.kind == "solve") ++solves_;
     if (e.kind == "probe") ++probes_;
     std::lock_guard<std::mutex> lock(mu_);
+    if (e.kind == "stage" && !solved_) solved_ = std::chrono::steady_clock::now();
     if (e.kind == "iteration") {
       iteration_ = e.detail;
     } else {
       stage_ = e.detail;
       iteration_.clear();
     }
-    if (std::isfinite(e.best)) best_ = e.best;
+    if (std::isfinite(e.best) && !e.best_name.empty()) {
+      auto it = std::find_if(best_.begin(), best_.end(), [&](const auto& b) { return b.first == e.best_name; });
+      if (it == best_.end()) best_.emplace_back(e.best_name, e.best);
+      else it->second = e.best;
+    }
   };
 }
 
+void ProgressReporter::Stage(const std::string& what) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!solved_) solved_ = std::chrono::steady_clock::now();
+  stage_ = what;
+  iteration_.clear();
+}
+
 std::string ProgressReporter::Line() {
-  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  const auto now = std::chrono::steady_clock::now();
+  const double el = std::chrono::duration<double>((solved_ ? *solved_ : now) - t0_).count();
   char head[160];
   std::snprintf(head, sizeof head, "%s: %d solves", label_.c_str(), solves_.load());
   std::string s = head;
   if (probes_.load() > 0) s += ", " + std::to_string(probes_.load()) + " probes";
-  char t[48];
-  std::snprintf(t, sizeof t, ", %.1f s", el);
+  char t[96];
+  if (solved_)
+    std::snprintf(t, sizeof t, ", %.1f s, then %.1f s checking the result", el,
+                  std::chrono::duration<double>(now - *solved_).count());
+  else
+    std::snprintf(t, sizeof t, ", %.1f s", el);
   s += t;
-  if (std::isfinite(best_)) {
-    char b[64];
-    std::snprintf(b, sizeof b, "; best certified so far %.6g", best_);
+  for (const auto& [name, value] : best_) {
+    char b[96];
+    std::snprintf(b, sizeof b, "; best %s so far %.6g%s", name.c_str(), value, name == "certified tau_bar" ? " s" : "");
     s += b;
   }
   if (!stage_.empty()) s += "; last: " + stage_;

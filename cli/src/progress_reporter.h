@@ -9,8 +9,11 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "tausynth/synth/stop_token.h"
 
@@ -29,6 +32,11 @@ class ProgressReporter {
   // Stops the heartbeat and prints the last line ("design: 62 solves, 14.1 s"), unless quiet.
   void Finish();
   int solves() const { return solves_.load(); }
+  // What runs now when no solver event says it (e.g. "validating the gain"), shown by the
+  // heartbeat until the next event.
+  // The first stage (or an event of kind "stage") ends the solving: the last line then gives the
+  // solving time, which the result's wall time reports, and the stage's time beside it.
+  void Stage(const std::string& what);
 
  private:
   void Beat();
@@ -39,12 +47,15 @@ class ProgressReporter {
   std::string label_;
   bool quiet_, tty_;
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  std::optional<std::chrono::steady_clock::time_point> solved_;  // when the first stage began
   std::atomic<int> solves_{0}, probes_{0};
   std::mutex mu_;
   std::condition_variable cv_;
   bool done_ = false;
   std::string stage_, iteration_;  // the latest non-iteration event, and the latest iteration
-  double best_ = std::numeric_limits<double>::quiet_NaN();
+  // The latest best value of each kind (synth::ProgressEvent::best_name), printed by name: a
+  // bessel_legendre design's inner τ̄ cover and its outer γ are different quantities.
+  std::vector<std::pair<std::string, double>> best_;
   std::thread heartbeat_;
 };
 

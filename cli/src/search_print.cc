@@ -23,26 +23,33 @@ void PrintSearch(const nlohmann::json& j) {
       std::snprintf(b, sizeof b, "%.6g", v.get<double>());
       return std::string(b);
     };
+    bool from_right = false;
     for (const auto& p : j["points"]) {
       const auto& c = p["conservatism"];
+      const nlohmann::json on = p.value("certified_tau_bar_s", nlohmann::json());
+      const bool wider = p["certified"].get<bool>() && on.is_number() && on.get<double>() > p["tau_bar_s"].get<double>();
+      from_right = from_right || wider;
       std::printf("%12s %12s %10s %14s %14s\n", Ms(p["tau_bar_s"].get<double>(), 2).c_str(), num(p["gamma_min"]).c_str(),
-                  p["certified"].get<bool>() ? "yes" : "no",
+                  p["certified"].get<bool>() ? (wider ? "yes*" : "yes") : "no",
                   c.is_null() || c["delay_margin_s"].is_null() ? "-" : Ms(c["delay_margin_s"].get<double>(), 1).c_str(),
                   c.is_null() ? "-" : num(c["max_true_hinf_norm"]).c_str());
     }
+    if (from_right)
+      std::printf("* the design of a larger tau_bar (certified on [0, certified_tau_bar_s] in the JSON, so here too): "
+                  "gamma_min is nondecreasing in tau_bar\n");
     if (j.value("diagnosis", nlohmann::json()).is_string())
       std::printf("not certified, no solve run: %s\n", j["diagnosis"].get<std::string>().c_str());
     return;
   }
   const bool tau = q == "tau_bar";
-  auto show = [&](const nlohmann::json& v) {
-    if (v.is_null()) return std::string("none");
-    return tau ? Ms(v.get<double>(), 3) : std::to_string(v.get<double>());
-  };
-  std::printf("%s (%s, %s): best certified %s, not found beyond %s; %s, %d probes, %d NLP solves, %.2f s\n",
-              tau ? "largest tau_bar" : "smallest gamma", j["condition"].get<std::string>().c_str(),
-              j["algorithm"].get<std::string>().c_str(), show(j["best_certified"]).c_str(),
-              show(j["not_found_beyond"]).c_str(), j["termination"].get<std::string>().c_str(),
+  auto show = [&](const nlohmann::json& v) { return tau ? Ms(v.get<double>(), 3) : std::to_string(v.get<double>()); };
+  // Either end of the bracket may be missing: say which, never "not found beyond none".
+  const std::string best = j["best_certified"].is_null() ? "no certified point" : "best certified " + show(j["best_certified"]);
+  const std::string bound = j["not_found_beyond"].is_null() ? "no uncertified point"
+                                                            : "not found beyond " + show(j["not_found_beyond"]);
+  std::printf("%s (%s, %s): %s, %s; %s, %d probes, %d NLP solves, %.2f s\n", tau ? "largest tau_bar" : "smallest gamma",
+              j["condition"].get<std::string>().c_str(), j["algorithm"].get<std::string>().c_str(), best.c_str(),
+              bound.c_str(), j["termination"].get<std::string>().c_str(),
               j["probe_count"].get<int>(), j["solves"].get<int>(), j["wall_s"].get<double>());
   if (j["termination"] != "converged" && j["message"].is_string())
     std::printf("note: %s\n", j["message"].get<std::string>().c_str());

@@ -151,6 +151,7 @@ int RunSimulate(const SimulateOptions& o) {
                                                {"peak_abs", NumberOrNull(r.metrics.peak_abs[i])}};
   j["metrics"] = metrics;
   j["csv"] = o.common.output_path;
+  j["road_note"] = road.note.empty() ? nlohmann::json(nullptr) : nlohmann::json(road.note);
 
   if (!o.common.output_path.empty()) WriteFileAtomic(o.common.output_path, csv.str());
   if (o.common.json) {
@@ -160,6 +161,7 @@ int RunSimulate(const SimulateOptions& o) {
     std::fprintf(stderr, "simulate: %s road, tau = %s, %s; %ld %s steps of %s (fastest rate of the loop %s 1/s)\n",
                  road.type.c_str(), Ms(o.tau_s).c_str(), termination.c_str(), r.steps,
                  sim::ToString(r.integrator).c_str(), Ms(dt).c_str(), FormatNumber(r.fastest_rate_per_s).c_str());
+    if (!road.note.empty()) std::fprintf(stderr, "  note: %s\n", road.note.c_str());
     if (!verdict.empty()) std::fprintf(stderr, "  DIVERGING: %s\n", verdict.c_str());
     else if (r.termination == sim::SimulationTermination::kUnresolved)
       std::fprintf(stderr, "  UNRESOLVED: %s\n", r.message.c_str());

@@ -3,6 +3,8 @@
 
 #include "tausynth/synth/design.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -135,6 +137,12 @@ DesignResult TargetMargin(const Method& m, MethodCall c, DesignResult r) {
 
 }  // namespace
 
+double DefaultMemoryLimitBytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  const double half = pages > 0 && page > 0 ? 0.5 * static_cast<double>(pages) * static_cast<double>(page) : 4e9;
+  return std::min(4.0 * 1024 * 1024 * 1024, half);
+}
+
 double CertificateMargin(const DesignResult& r) {
   double worst = -std::numeric_limits<double>::infinity();
   bool any = false;
@@ -168,6 +176,7 @@ bool DesignOptions::IsValid(std::string* why) const {
   if (!(min_certificate_margin >= 0.0) || !std::isfinite(min_certificate_margin))
     return fail("options.min_certificate_margin must be >= 0 and finite");
   if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) return fail("options.time_limit_s must be >= 0");
+  if (!(memory_limit_bytes > 0.0)) return fail("options.memory_limit_bytes must be > 0");
   if (order < 0 || order > 12) return fail("options.order must be in [0, 12]");
   if (pieces < 0) return fail("options.pieces must be >= 0");
   if (max_pieces < 1) return fail("options.max_pieces must be >= 1");
@@ -318,7 +327,7 @@ DesignResult DesignMinGamma(const Problem& problem, const std::string& method, d
   MethodCall c = CallOf(problem, counted.get(), warm_start);
   c.tau_bar_s = CheckTau(m.info(), tau_bar_s);
   if (auto d = Diagnosed(problem, method, kNaN, c.tau_bar_s, options, nullptr)) return *d;
-  return counted.Counted(TargetMargin(m, c, Completed(m.MinGamma(c), *c.plant)));
+  return counted.Counted(TargetMargin(m, c, Completed(m.CertifiedMinGamma(c), *c.plant)));
 }
 
 DesignResult Certify(const Problem& problem, const std::string& method, const Controller& controller, double gamma,
@@ -391,7 +400,7 @@ DesignResult DesignMinGamma(const Plant& plant, const std::string& method, doubl
   c.stop = CallStop(options);
   c.warm = warm_start;
   if (auto d = Diagnosed(Problem::Of(plant), method, kNaN, c.tau_bar_s, options, nullptr)) return *d;
-  return counted.Counted(TargetMargin(m, c, Completed(m.MinGamma(c), *c.plant)));
+  return counted.Counted(TargetMargin(m, c, Completed(m.CertifiedMinGamma(c), *c.plant)));
 }
 
 DesignResult Certify(const Plant& plant, const std::string& method, const Eigen::MatrixXd& K, double gamma,

@@ -246,6 +246,12 @@ const std::vector<BadInput> kCases = {
     {"DesignGammaWithMinGamma", "design -c {qc} --min-gamma --gamma 5 -o {out}", "--gamma: has no effect with --min-gamma"},
     {"DesignNegativeSeed", "design -c {qc} --seed -3 -o {out}", "--seed: must be a whole number in [0, 2^64), got '-3'"},
     {"DesignOutputIsTheConfig", "design -c {qc} -o {qc}", "-o {qc}: is an input of this command"},
+    {"DesignOutputDash", "design -c {qc} -o -", "-o -: give a file name; leave -o out to write to stdout"},
+    {"DesignMemoryLimitZero", "design -c {qc} --memory-limit 0 -o {out}", "--memory-limit: expected GB > 0"},
+    {"DesignMemoryLimitTooSmall", "design -c {qc} --memory-limit 1e-6 -o {out}",
+     "more than the 1e-06 GB memory limit; raise it (tausynth: --memory-limit GB)"},
+    {"SearchMemoryLimitTooSmall", "search -c {qc} --max-tau-bar --gamma 11 --memory-limit 1e-6 -o {out}",
+     "more than the 1e-06 GB memory limit"},
     // search.
     {"SearchNegativeTauBar", "search -c {qc} --min-gamma --tau-bar -0.01 -o {out}", "--tau-bar: must be a delay >= 0 s, got -0.01"},
     {"SearchZeroGamma", "search -c {qc} --max-tau-bar --gamma 0 -o {out}", "--gamma: must be a finite number in (0, 1e+12]"},

@@ -91,6 +91,26 @@ TEST(Config, WrongMatrixSizes) {
                    "must be m x n = 1x4");
 }
 
+TEST(Config, MatricesAreUsedAsWrittenNeverTransposedOrDefaulted) {
+  // A 1 x n row for an n x 1 column is refused with the way to write a column.
+  ExpectInputError("[plant]\ntype = \"matrices\"\nA = [[0.0, 1.0], [2.0, 3.0]]\nB2 = [[0.0, 1.0]]\n", 4, "plant.B2",
+                   "a column is written");
+  ExpectInputError("[plant]\ntype = \"matrices\"\nA = [[0.0, 1.0], [2.0, 3.0]]\nB2 = [[0.0], [1.0]]\n"
+                   "B1 = [[1.0, 0.0]]\nC1 = [[1.0, 0.0]]\nD12 = [[0.0]]\n",
+                   5, "plant.B1", "a column is written");
+  // With C1 (an H-infinity channel), B1 and D12 are required: no silent zeros.
+  ExpectInputError("[plant]\ntype = \"matrices\"\nA = [[0.0, 1.0], [2.0, 3.0]]\nB2 = [[0.0], [1.0]]\n"
+                   "C1 = [[1.0, 0.0]]\nD12 = [[0.0]]\n",
+                   1, "plant.B1", "missing");
+  ExpectInputError("[plant]\ntype = \"matrices\"\nA = [[0.0, 1.0], [2.0, 3.0]]\nB2 = [[0.0], [1.0]]\n"
+                   "B1 = [[1.0], [0.0]]\nC1 = [[1.0, 0.0]]\n",
+                   1, "plant.D12", "missing");
+  // D12 as a 1 x q row for a q x 1 column is refused too.
+  ExpectInputError("[plant]\ntype = \"matrices\"\nA = [[0.0, 1.0], [2.0, 3.0]]\nB2 = [[0.0], [1.0]]\n"
+                   "B1 = [[1.0], [0.0]]\nC1 = [[1.0, 0.0], [0.0, 1.0]]\nD12 = [[0.0, 1.0]]\n",
+                   7, "plant.D12", "must be q x m = 2x1");
+}
+
 TEST(Config, UnknownRoadType) {
   ExpectInputError("[plant]\ntype = \"quarter_car\"\n[road]\ntype = \"cobbles\"\n", 4, "road.type",
                    "unknown road type");

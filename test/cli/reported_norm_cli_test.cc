@@ -92,6 +92,7 @@ TEST(ReportedNormCli, SimulateSaysUnresolvedWithItsOwnExitCode) {
                                     "B1 = [[1.0]]\n"
                                     "B2 = [[1.0]]\n"
                                     "C1 = [[1.0]]\n"
+                                    "D12 = [[0.0]]\n"
                                     "[gain]\n"
                                     "K = [[-1000.0]]\n");
   const CliResult r = RunCli(dir, "simulate -c " + cfg + " --road bump --tau 0.002 --json -o " + dir.File("s.csv"));

@@ -89,7 +89,7 @@ TEST(Search, FrontierIsMonotoneAndStartsAtTheBrl) {
     EXPECT_EQ(f.points[i].design.method, "theorem1");
     // A larger τ̄ never certifies a smaller γ than the delay-free optimum; the frontier rises.
     EXPECT_GT(f.points[i].design.gamma, f.points[0].design.gamma);
-    EXPECT_GE(f.points[i].design.gamma, f.points[i - 1].design.gamma * (1 - 1e-3));
+    EXPECT_GE(f.points[i].design.gamma, f.points[i - 1].design.gamma);
   }
 }
 

@@ -66,34 +66,38 @@ void LoadMatrices(const TomlReader& plant, const TomlReader& weights, PlantConfi
   g.A = plant.Matrix("A");
   const int n = static_cast<int>(g.A.rows());
   if (g.A.rows() != g.A.cols()) plant.Fail("A", "must be square (n x n), is " + ShapeOf(g.A));
+  // Every matrix is used as written: a shape that does not fit is refused with the shape it needs
+  // (a column is written [[b1], [b2], ...]; a 1 x n row is not read as n x 1).
+  auto column_hint = [](const Eigen::MatrixXd& M, int n) {
+    return M.rows() == 1 && M.cols() == n && n > 1 ? std::string(" (a column is written [[b1], [b2], ...])") : std::string();
+  };
   g.B2 = plant.Matrix("B2");
-  if (g.B2.rows() != n) {
-    // A column vector written as one row is a common slip: accept a 1 x n row for n x 1.
-    if (g.B2.rows() == 1 && g.B2.cols() == n && n > 1) g.B2.transposeInPlace();
-    else plant.Fail("B2", "must have n = " + std::to_string(n) + " rows (n x m), is " + ShapeOf(g.B2));
-  }
+  if (g.B2.rows() != n)
+    plant.Fail("B2", "must have n = " + std::to_string(n) + " rows (n x m), is " + ShapeOf(g.B2) + column_hint(g.B2, n));
   const int m = static_cast<int>(g.B2.cols());
+  // The H-infinity channel w -> z needs all of B1, C1 and D12, each given (zeros written out where
+  // meant: D12 = 0 is cheap control, not a default). Without C1 the plant is a pure stability
+  // problem, and B1 (optional then) is only where a road enters in simulate.
+  const bool hinf = plant.Has("C1");
+  if (hinf)
+    for (const char* k : {"B1", "D12"})
+      if (!plant.Has(k))
+        plant.Fail(k, std::string("missing: C1 is given, so the H-infinity channel needs ") + k +
+                          " too (write its zeros if it has none: B1 n x p, D12 q x m)");
   if (plant.Has("B1")) {
     g.B1 = plant.Matrix("B1");
-    if (g.B1.rows() != n) {
-      if (g.B1.rows() == 1 && g.B1.cols() == n && n > 1) g.B1.transposeInPlace();
-      else plant.Fail("B1", "must have n = " + std::to_string(n) + " rows (n x p), is " + ShapeOf(g.B1));
-    }
+    if (g.B1.rows() != n)
+      plant.Fail("B1", "must have n = " + std::to_string(n) + " rows (n x p), is " + ShapeOf(g.B1) + column_hint(g.B1, n));
   } else {
-    g.B1 = Eigen::MatrixXd::Zero(n, 1);  // pure stability: no disturbance
+    g.B1 = Eigen::MatrixXd::Zero(n, 1);  // pure stability (no C1): no disturbance
   }
   Eigen::MatrixXd C1, D12;
-  if (plant.Has("C1")) {
+  if (hinf) {
     C1 = plant.Matrix("C1");
     if (C1.cols() != n) plant.Fail("C1", "must have n = " + std::to_string(n) + " columns (q x n), is " + ShapeOf(C1));
-    if (plant.Has("D12")) {
-      D12 = plant.Matrix("D12");
-      if (D12.rows() != C1.rows() && D12.rows() == 1 && D12.cols() == C1.rows() && m == 1) D12.transposeInPlace();
-      if (D12.rows() != C1.rows() || D12.cols() != m)
-        plant.Fail("D12", "must be q x m = " + std::to_string(C1.rows()) + "x" + std::to_string(m) + ", is " + ShapeOf(D12));
-    } else {
-      D12 = Eigen::MatrixXd::Zero(C1.rows(), m);
-    }
+    D12 = plant.Matrix("D12");
+    if (D12.rows() != C1.rows() || D12.cols() != m)
+      plant.Fail("D12", "must be q x m = " + std::to_string(C1.rows()) + "x" + std::to_string(m) + ", is " + ShapeOf(D12));
   } else {
     if (plant.Has("D12")) plant.Fail("D12", "given without C1");
     C1.resize(0, n);

@@ -46,6 +46,11 @@ synth::DesignOptions MakeDesignOptions(const Config& config, const SolverSetting
   if (!(f.time_limit_s >= 0.0) || !std::isfinite(f.time_limit_s))
     throw UsageError("--time-limit: expected seconds >= 0 (0 = none), got " + Fmt(f.time_limit_s));
   o.time_limit_s = f.time_limit_s;
+  if (f.memory_limit_gb) {
+    if (!(*f.memory_limit_gb > 0.0) || !std::isfinite(*f.memory_limit_gb))
+      throw UsageError("--memory-limit: expected GB > 0, got " + Fmt(*f.memory_limit_gb));
+    o.memory_limit_bytes = *f.memory_limit_gb * 1e9;
+  }
   o.brl_seed = f.brl_seed;
   if (f.solver == "ipopt") {
     o.backend = synth::Backend::kIpopt;

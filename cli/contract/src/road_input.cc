@@ -113,6 +113,20 @@ RoadInput MakeRoadInput(const Config& config, const std::string& type_in, double
   } else {
     throw UsageError("--road: unknown road type '" + r.type + "' (expected bump, random or profile)");
   }
+  const std::string section = config.road.type == "fitted" ? "random" : config.road.type;
+  if (!type_in.empty() && config.road.line > 0 && type_in != section) {
+    const RoadConfig d;
+    char b[400];
+    if (r.type == "bump")
+      std::snprintf(b, sizeof b, "the bump's default parameters a = %g m, l = %g m, v0 = %g m/s (Eq. 30)",
+                    d.bump_height_m, d.bump_length_m, d.bump_speed_m_s);
+    else
+      std::snprintf(b, sizeof b, "the random road's default parameters Sg0 = %g m^3, n1 = %g, n2 = %g, Omega0 = %g rad/m, "
+                    "v0 = %g m/s, l = %g m, Nf = %d, T = %g s (Eqs. 31-32)", d.psd.Sg0_m3, d.psd.n1, d.psd.n2,
+                    d.psd.Omega0_rad_per_m, d.speed_m_s, d.segment_length_m, d.harmonics, d.duration_s);
+    r.note = "--road " + r.type + " overrides the [road] section at " + config.path + ":" + std::to_string(config.road.line) +
+             " (type \"" + config.road.type + "\"), whose keys are for that road: this run uses " + b;
+  }
   return r;
 }
 

@@ -60,6 +60,13 @@ nlohmann::json SearchToJson(const Config& config, const SearchRequest& req, cons
   j["probes"] = probes;
   if (s.design) {
     nlohmann::json d = DesignToJson(*s.design);
+    if (req.progress) {
+      // The validation and the true figures can take seconds: the caller's progress says so.
+      synth::ProgressEvent ev;
+      ev.kind = "stage";
+      ev.detail = "validating the best design in the simulator and its true figures";
+      req.progress(ev);
+    }
     if (req.validate) AttachValidation(config, *s.design, &d);
     j["conservatism"] = DelayMarginConservatism(d);
     // The ratios against the gain's true figures: τ̄ over the delay where the true norm reaches γ
@@ -112,6 +119,9 @@ nlohmann::json Frontier(const Config& config, const SearchRequest& req, const st
     if (req.validate && r.certified) AttachValidation(config, r, &d);
     nlohmann::json pt = {{"tau_bar_s", p.tau_bar_s}, {"gamma_min", NumberOrNull(r.gamma)}, {"certified", r.certified},
                          {"method", r.method}};
+    // The interval [0, certified_tau_bar_s] the point's design is certified on: beyond tau_bar_s
+    // where the right neighbour's design stands for a point (the frontier is nondecreasing).
+    pt["certified_tau_bar_s"] = NumberOrNull(r.tau_bar_s);
     pt["conservatism"] = DelayMarginConservatism(d);
     pt["design"] = d;
     points.push_back(pt);
@@ -132,7 +142,7 @@ nlohmann::json Frontier(const Config& config, const SearchRequest& req, const st
 std::string FrontierCsv(const nlohmann::json& f) {
   std::ostringstream s;
   s.precision(10);
-  s << "tau_bar_s,gamma_min,certified,method,delay_margin_s,true_hinf_max,tau_bar_over_delay_margin,gamma_over_true_norm\n";
+  s << "tau_bar_s,gamma_min,certified,method,delay_margin_s,true_hinf_max,tau_bar_over_delay_margin,gamma_over_true_norm,certified_tau_bar_s\n";
   for (const auto& p : f["points"]) {
     auto num = [](const nlohmann::json& v) { return v.is_null() ? std::string("") : v.dump(); };
     const auto& c = p["conservatism"];
@@ -140,7 +150,8 @@ std::string FrontierCsv(const nlohmann::json& f) {
       << "," << p["method"].get<std::string>() << "," << (c.is_null() ? "" : num(c["delay_margin_s"])) << ","
       << (c.is_null() ? "" : num(c["max_true_hinf_norm"])) << ","
       << (c.is_null() ? "" : num(c["tau_bar_over_delay_margin"])) << ","
-      << (c.is_null() ? "" : num(c["gamma_over_true_norm"])) << "\n";
+      << (c.is_null() ? "" : num(c["gamma_over_true_norm"])) << ","
+      << num(p.value("certified_tau_bar_s", nlohmann::json())) << "\n";
   }
   return s.str();
 }

@@ -258,6 +258,8 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
       for (const auto& p : s.probes) pw.push_back(p.wall_s);
       timing["probe_wall_s"] = pw;
     }
+  } catch (const synth::MemoryLimitError&) {
+    throw;  // the grid's problem is too large for the limit: the sweep stops with exit 2
   } catch (const std::invalid_argument& e) {
     line["certified"] = false;
     line["method"] = method;

@@ -19,6 +19,7 @@ TomlReader::TomlReader(std::string file, std::string section, const toml::table*
       section_line_(section_line) {}
 
 std::string TomlReader::FullKey(const std::string& key) const {
+  if (key.empty()) return section_;  // the section itself: "weights", not "weights."
   return section_.empty() ? key : section_ + "." + key;
 }
 

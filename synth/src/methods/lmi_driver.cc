@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
+#include "backends/memory_estimate.h"
 #include "tausynth/synth/certificate.h"
 
 namespace tausynth::synth {
@@ -69,6 +71,18 @@ double JacobiWorst(const LmiProblem& lmi, const Eigen::VectorXd& x, std::vector<
 BackendSummary RunSolve(const LmiProblem& lmi, const Eigen::VectorXd& x0, const DesignOptions& o,
                         const StopToken& stop, Eigen::VectorXd* x, const SolveTweaks& t) {
   const std::unique_ptr<LmiBackend> backend = MakeBackend(lmi, SettingsOf(o));
+  // Before the solve: a problem that would not fit the memory limit is refused with its figure.
+  const SolveMemory need = EstimateSolveMemory(lmi, o.backend);
+  if (need.bytes > o.memory_limit_bytes) {
+    char b[400];
+    std::snprintf(b, sizeof b,
+                  "the %s solve needs about %.3g GB (%ld scalars, largest block %ld x %ld), more than the %.3g GB "
+                  "memory limit; raise it (tausynth: --memory-limit GB), or make the problem smaller (a lower "
+                  "Bessel-Legendre order, fewer states)",
+                  ToString(o.backend).c_str(), need.bytes / 1e9, need.variables, need.largest_block, need.largest_block,
+                  o.memory_limit_bytes / 1e9);
+    throw MemoryLimitError(need.bytes, o.memory_limit_bytes, b);
+  }
   const BackendCapabilities caps = backend->capabilities();
   SolveRequest req;
   req.stop = stop;

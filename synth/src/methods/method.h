@@ -69,8 +69,15 @@ class Method {
   virtual SearchSummary MinGammaSearch(const Problem& problem, double tau_bar_s, const SearchOptions& options,
                                        const StopToken& stop) const;
   // One point of the frontier at τ̄ > 0 from the last certified point (may be null). Default:
-  // MinGamma, then γ backed off a little by MaxMargin while not certified (up to 3 times).
+  // CertifiedMinGamma, then γ backed off a little by MaxMargin while not certified (up to 3 times).
   virtual DesignResult FrontierPoint(const MethodCall& call, int* solves) const;
+
+  // The smallest certified γ at τ̄ as every entry point reports it (`design --min-gamma`, `search
+  // --min-gamma`, the frontier): MinGamma for a convex method or a given controller (its
+  // optimum); for a non-convex method the search's answer, MinGamma from call.warm as the first
+  // estimate and then the certified bracket of MaxMargin probes (design_search.cc), since the
+  // min-γ solve alone stops where its own starts stall. The summary counts every probe.
+  DesignResult CertifiedMinGamma(const MethodCall& call) const;
 
   // The certificate of a stored design, from its matrices alone, with this method's claim
   // rules. Throws StoredDesignError (naming the field) for a design whose fields cannot make

@@ -16,6 +16,7 @@
 #include <limits>
 #include <memory>
 
+#include "methods/lmi_driver.h"
 #include "methods/method.h"
 #include "search/search_engine.h"
 
@@ -153,10 +154,13 @@ SearchSummary Method::MaxTauBar(const Problem& problem, double gamma, const Sear
   return run.Finish(s, info().name);
 }
 
-SearchSummary Method::MinGammaSearch(const Problem& problem, double tau_bar_s, const SearchOptions& o,
-                                     const StopToken& stop) const {
+namespace {
+
+// The default min-γ search of a method, its first estimate continued from `warm` (may be null).
+SearchSummary MinGammaBracket(const Method& m, const Problem& problem, double tau_bar_s, const SearchOptions& o,
+                              const StopToken& stop, const DesignResult* warm) {
   SearchRun run(o, SearchQuantity::kGamma, tau_bar_s, stop);
-  DesignProber prober(*this, problem, o, &run);
+  DesignProber prober(m, problem, o, &run);
   // A first estimate from the min-γ solve (γ² as a variable), then a certified bracket.
   const DesignOptions estimate_options = run.ProbeOptions(o.design);
   MethodCall c;
@@ -167,7 +171,8 @@ SearchSummary Method::MinGammaSearch(const Problem& problem, double tau_bar_s, c
   c.controller = o.fixed_controller ? &*o.fixed_controller : nullptr;
   c.options = &estimate_options;
   c.stop = stop;
-  const DesignResult first = MinGamma(c);
+  c.warm = warm;
+  const DesignResult first = m.MinGamma(c);
   run.Count(first.summary.solves, first.summary.newton_steps);
   const double g0 = std::isfinite(first.gamma) && first.gamma > 0 ? first.gamma : 100.0;
   if (first.certified) run.SetBest(first, g0);
@@ -191,7 +196,7 @@ SearchSummary Method::MinGammaSearch(const Problem& problem, double tau_bar_s, c
   bo.abs_tol = 0.0;
   bo.rel_tol = o.gamma_relative_tolerance;
   bo.algorithm = o.algorithm;
-  const int rounds = cold || info().convex ? 0 : o.improvement_rounds;
+  const int rounds = cold || m.info().convex ? 0 : o.improvement_rounds;
   BracketSearchSummary s =
       stop.StopRequested()
           ? BracketSearchSummary{}
@@ -210,13 +215,39 @@ SearchSummary Method::MinGammaSearch(const Problem& problem, double tau_bar_s, c
     s.has_certified = true;
     s.best_certified = g0;
   }
-  SearchSummary out = run.Finish(s, info().name);
+  SearchSummary out = run.Finish(s, m.info().name);
   out.estimate = first;
   return out;
 }
 
+}  // namespace
+
+SearchSummary Method::MinGammaSearch(const Problem& problem, double tau_bar_s, const SearchOptions& o,
+                                     const StopToken& stop) const {
+  return MinGammaBracket(*this, problem, tau_bar_s, o, stop, nullptr);
+}
+
+DesignResult Method::CertifiedMinGamma(const MethodCall& call) const {
+  if (info().convex || call.gain || call.controller) return MinGamma(call);
+  // The search's defaults (search.h: relative tolerance 1e-3, 3 improvement rounds), its probes
+  // under the call's stop and progress; so `design --min-gamma` is `search --min-gamma`.
+  SearchOptions o;
+  o.method = info().name;
+  o.design = call.O();
+  const Problem own = call.problem ? Problem() : Problem::Of(call.P());
+  const Problem& problem = call.problem ? *call.problem : own;
+  const SearchSummary s = MinGammaBracket(*this, problem, call.tau_bar_s, o, call.stop, call.warm);
+  DesignResult r = s.design ? *s.design : s.estimate ? *s.estimate : DesignResult();
+  r.summary.solves = s.solves;
+  r.summary.newton_steps = static_cast<int>(s.newton_steps);
+  r.summary.wall_time_s = s.wall_s;
+  if (s.has_bound) r.summary.solver_min_gamma = s.not_found_beyond;
+  MarkStopped(call.stop, &r.summary);
+  return r;
+}
+
 DesignResult Method::FrontierPoint(const MethodCall& call, int* solves) const {
-  DesignResult r = MinGamma(call);
+  DesignResult r = CertifiedMinGamma(call);
   *solves += r.summary.solves;
   // If the min-γ point is not certified, back off γ a little (up to 3 times).
   for (int k = 0; k < 3 && !r.certified && std::isfinite(r.gamma) && r.gamma > 0 && !call.stop.StopRequested(); ++k) {

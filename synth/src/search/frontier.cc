@@ -4,6 +4,7 @@
 // or, for a given gain, its certificate at a tiny τ̄ (every certificate for a given gain needs
 // τ̄ > 0).
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "diagnosis.h"
 #include "methods/lmi_driver.h"
@@ -25,6 +27,50 @@ std::string FrontierSummary::BriefReport() const {
                 certified_points, points.size(), solves, wall_s);
   return buf;
 }
+
+namespace {
+
+// γ_min(τ̄) is nondecreasing: a controller certified on [0, τ̄₂] is certified on every
+// [0, τ̄₁] ⊂ [0, τ̄₂] at the same γ (the claim is for every constant delay in the interval). The
+// forward pass of a local method can stall above its right neighbour; then, from the largest τ̄
+// down, a point above its certified right neighbour is solved again from that neighbour's design
+// (a continuation from the right), and if that is not better the neighbour's design stands for
+// it (its design keeps its own τ̄_s, the interval it is certified on). τ̄ = 0 is the delay-free
+// optimum, never above.
+void Monotone(const Method& m, const Plant& plant, const Eigen::MatrixXd* K, const DesignOptions& d,
+              const StopToken& stop, FrontierSummary* out) {
+  std::vector<size_t> order(out->points.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](size_t a, size_t b) { return out->points[a].tau_bar_s < out->points[b].tau_bar_s; });
+  for (size_t k = order.size(); k-- > 1;) {
+    FrontierPoint& right = out->points[order[k]];
+    FrontierPoint& here = out->points[order[k - 1]];
+    if (!(here.tau_bar_s > 0.0) || !right.design.certified) continue;
+    if (here.design.certified && here.design.gamma <= right.design.gamma) continue;
+    const bool was_certified = here.design.certified;
+    bool improved = false;
+    if (!stop.StopRequested()) {
+      MethodCall c;
+      c.plant = &plant;
+      c.gain = K;
+      c.options = &d;
+      c.stop = stop;
+      c.tau_bar_s = here.tau_bar_s;
+      c.warm = &right.design;
+      int spent = 0;
+      DesignResult again = m.FrontierPoint(c, &spent);
+      if (again.certified && again.gamma <= right.design.gamma) {
+        here.design = std::move(again);
+        improved = true;
+      }
+    }
+    if (!improved) here.design = right.design;
+    if (!was_certified) ++out->certified_points;
+  }
+}
+
+}  // namespace
 
 FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars_s, const SearchOptions& o,
                          const std::function<void(int, int)>& progress) {
@@ -113,6 +159,7 @@ FrontierSummary Frontier(const Plant& plant, const std::vector<double>& tau_bars
     out.points.push_back({tau, std::move(r)});
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(tau_bars_s.size()));
   }
+  Monotone(m, plant, K ? &*K : nullptr, d, stop, &out);
   out.solves = solves->load();
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

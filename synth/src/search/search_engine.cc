@@ -50,6 +50,7 @@ BracketProbe SearchRun::Record(double value, const std::string& kind, const Prob
     ev.done = static_cast<int>(probes_.size());
     ev.certified = out.certified;
     ev.best = best_ ? best_value_ : std::numeric_limits<double>::quiet_NaN();
+    ev.best_name = q_ == SearchQuantity::kTauBar ? "certified tau_bar" : "certified gamma";
     ev.elapsed_s = elapsed_s();
     o_.design.progress(ev);
   }

@@ -30,6 +30,7 @@
 #include <functional>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -136,6 +137,23 @@ struct TrueNormOptions {
 };
 
 /// Options of every entry point.
+/// The default memory limit of a solve: 4 GiB or half the machine's physical memory, whichever
+/// is smaller (the limit `tausynth simulate` uses for its runs).
+double DefaultMemoryLimitBytes();
+
+/// A solve whose estimated memory exceeds DesignOptions::memory_limit_bytes (a bad input: the
+/// problem is too large for the limit, exit 2 in the CLI). what() gives both figures in GB.
+class MemoryLimitError : public std::invalid_argument {
+ public:
+  MemoryLimitError(double needed_bytes, double limit_bytes, const std::string& what)
+      : std::invalid_argument(what), needed_bytes_(needed_bytes), limit_bytes_(limit_bytes) {}
+  double needed_bytes() const { return needed_bytes_; }
+  double limit_bytes() const { return limit_bytes_; }
+
+ private:
+  double needed_bytes_, limit_bytes_;
+};
+
 struct DesignOptions {
   /// The backend the user chose: kBarrier (the default: the LMIs by the log-barrier method, a
   /// bilinear condition by alternating its convex halves) or kIpopt (the slack-factor NLP over
@@ -185,6 +203,12 @@ struct DesignOptions {
   double time_limit_s = 0.0;
   /// Cancellation (and a deadline of its own) for the call; time_limit_s narrows it.
   StopToken stop;
+  /// Memory a single backend solve may need, in bytes (> 0): each solve's need is estimated
+  /// from its problem's structure before it runs (the coefficient matrices of its blocks and its
+  /// Newton matrix; for Ipopt the slack-factor NLP and its factor), and a larger one throws
+  /// MemoryLimitError instead of swapping or ending in std::bad_alloc. Default
+  /// DefaultMemoryLimitBytes().
+  double memory_limit_bytes = DefaultMemoryLimitBytes();
   /// Called after every start's solve with its label and result (progress of long designs). May
   /// be empty.
   std::function<void(const std::string& start, const DesignResult& result)> on_start;

@@ -90,8 +90,11 @@ struct ProgressEvent {
   int total = 0;
   /// Whether the event's unit of work was certified (kind "start", "probe", "point").
   bool certified = false;
-  /// The best certified value so far where the work knows one (τ̄ in s or γ), else NaN.
+  /// The best value so far where the work knows one, else NaN, and what it is (best_name):
+  /// "certified tau_bar" (s) or "certified gamma" (a search's probes), "true norm" (the
+  /// true-norm gain search's worst-case norm of its best gain, not a certificate).
   double best = std::numeric_limits<double>::quiet_NaN();
+  std::string best_name;
   /// Seconds since the event's call started.
   double elapsed_s = 0.0;
 };

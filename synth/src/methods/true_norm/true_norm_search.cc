@@ -486,6 +486,7 @@ TrueNormGain MinimizeTrueNorm(const Problem& problem, double tau_bar, const std:
         ev.detail = b;
         ev.done = out.local_solves;
         ev.best = out.found ? out.max_norm : kNaN;
+        ev.best_name = "true norm";
         ev.elapsed_s = Since(t0);
         progress(ev);
       }

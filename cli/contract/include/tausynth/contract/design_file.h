@@ -6,6 +6,7 @@
 /// back for its re-verification.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -38,6 +39,9 @@ struct SolverSettings {
   std::string solver = "barrier";
   /// --time-limit in s (0 = none): of the design; search: of the whole search; sweep: of each point.
   double time_limit_s = 0.0;
+  /// --memory-limit in GB (> 0): the most one backend solve may need (estimated before it runs);
+  /// unset = synth::DefaultMemoryLimitBytes() (4 GiB or half the RAM).
+  std::optional<double> memory_limit_gb;
   /// bessel_legendre: the order N and the number of pieces (0 = automatic); −1 = [design] order /
   /// pieces of the config.
   int order = -1;

@@ -19,6 +19,9 @@ struct RoadInput {
   Eigen::VectorXd zr_m;        ///< road elevation sampled on the output grid (for the CSV)
   double default_duration_s;   ///< bump: 3 s; random: T; profile: its length / v0
   uint64_t seed = 0;           ///< random road only
+  /// Set when `type` overrides a [road] section of another type: the road then takes its own
+  /// default parameters (named here, with their values), not that section's; for the user.
+  std::string note;
 };
 
 /// Build the road for a plant with p disturbances, sampled at dt/2 (the simulator needs the
