@@ -14,12 +14,10 @@
 #include "tausynth/contract/validation_policy.h"
 #include "command_support.h"
 #include "tausynth/contract/errors.h"
+#include "tausynth/contract/gain_analysis.h"
 #include "tausynth/contract/gain_source.h"
 #include "tausynth/contract/output.h"
 #include "output_paths.h"
-#include "tausynth/sim/characteristic_roots.h"
-#include "tausynth/sim/delay_margin.h"
-#include "tausynth/sim/hinf_norm.h"
 
 namespace tausynth::cli {
 namespace {
@@ -36,8 +34,6 @@ struct AnalyzeOptions {
   std::string method;  ///< empty: [design] method if bessel_legendre, else theorem1
   SolverSettings solver;
 };
-
-nlohmann::json Complex(std::complex<double> z) { return {{"re", z.real()}, {"im", z.imag()}}; }
 
 int RunAnalyze(const AnalyzeOptions& o) {
   const GivenFlags& given = o.common.given;
@@ -66,83 +62,14 @@ int RunAnalyze(const AnalyzeOptions& o) {
     if (given("--gamma")) gamma = CheckGamma(o.gamma, "--gamma");
     CheckSolverFlags(o.solver, given, method);
   }
-  const sim::DelayedPlant& g = config.plant.dynamics;
-
-  // The delay margin does not depend on the range; the range sets where intervals are listed.
-  sim::DelayMarginOptions mo;
-  mo.tau_max_s = 1.0;
-  sim::DelayMarginResult margin = sim::ComputeDelayMargin(g, K, mo);
-  double tau_max = o.tau_max_s;
-  if (!given("--tau-max")) {
-    tau_max = 1.0;
-    if (std::isfinite(margin.delay_margin_s) && margin.delay_margin_s > 0) tau_max = std::max(tau_max, 2.0 * margin.delay_margin_s);
-    for (double t : o.tau_s) tau_max = std::max(tau_max, t);
-  }
-  if (tau_max != mo.tau_max_s) {
-    mo.tau_max_s = tau_max;
-    margin = sim::ComputeDelayMargin(g, K, mo);
-  }
-
-  std::vector<double> taus = o.tau_s;
-  if (taus.empty()) {
-    const double hi = std::isfinite(margin.delay_margin_s) && margin.delay_margin_s > 0 ? margin.delay_margin_s : tau_max;
-    taus = Linspace(0.0, hi, given("--points") ? o.points : 11);
-    if (taus.size() > 1) taus.back() = hi * 0.999;  // stay inside the stable interval
-  }
-
+  GainAnalysisRequest ar;
+  ar.tau_s = o.tau_s;
+  if (given("--tau-max")) ar.tau_max_s = o.tau_max_s;
+  if (given("--points")) ar.points = o.points;
   nlohmann::json j = Envelope("analyze", config);
-  j["K"] = MatrixToJson(K);
-  j["tau_max_s"] = tau_max;
-  j["delay_margin_s"] = std::isfinite(margin.delay_margin_s) ? nlohmann::json(margin.delay_margin_s) : nlohmann::json(nullptr);
-  nlohmann::json intervals = nlohmann::json::array();
-  for (const auto& iv : margin.stable_intervals_s) intervals.push_back({iv[0], iv[1]});
-  j["stable_intervals_s"] = intervals;
-  j["unstable_roots_at_zero"] = margin.unstable_roots_at_zero;
-  j["zero_frequency_root"] = margin.zero_frequency_root;
-  nlohmann::json crossings = nlohmann::json::array();
-  for (const auto& c : margin.crossings)
-    crossings.push_back({{"tau_s", c.tau_s}, {"omega_rad_s", c.omega_rad_s}, {"k", c.k}, {"direction", c.direction}});
-  j["crossings"] = crossings;
-  j["margin_summary"] = {{"termination", sim::ToString(margin.summary.termination)},
-                         {"message", margin.summary.message}};
-
-  // Cross-check: the rightmost characteristic roots just below and above the margin.
-  const sim::CharacteristicRootsResult at0 = sim::RightmostRoots(g, K, 0.0);
-  nlohmann::json poles = nlohmann::json::array();
-  Eigen::MatrixXd Acl = g.A + g.B2 * K;
-  Eigen::VectorXcd eig = Acl.eigenvalues();
-  for (int i = 0; i < eig.size(); ++i) poles.push_back(Complex(eig[i]));
-  j["closed_loop_poles_at_zero"] = poles;
-  nlohmann::json ol = nlohmann::json::array();
-  Eigen::VectorXcd eigA = g.A.eigenvalues();
-  for (int i = 0; i < eigA.size(); ++i) ol.push_back(Complex(eigA[i]));
-  j["open_loop_poles"] = ol;
-  if (std::isfinite(margin.delay_margin_s) && margin.delay_margin_s > 0) {
-    const double lo = 0.99 * margin.delay_margin_s, hi = 1.01 * margin.delay_margin_s;
-    const auto rlo = sim::RightmostRoots(g, K, lo), rhi = sim::RightmostRoots(g, K, hi);
-    j["roots_check"] = {{"tau_below_s", lo}, {"abscissa_below", rlo.spectral_abscissa},
-                        {"tau_above_s", hi}, {"abscissa_above", rhi.spectral_abscissa},
-                        {"agrees", rlo.spectral_abscissa < 0 && rhi.spectral_abscissa > 0}};
-  }
-
-  nlohmann::json hinf = nlohmann::json::array();
+  j.update(AnalyzeGainJson(config, K, ar));
+  const nlohmann::json& hinf = j["hinf"];
   const bool has_z = config.plant.performance.q() > 0;
-  for (double tau : taus) {
-    nlohmann::json row = {{"tau_s", tau}};
-    const bool stable = margin.IsStableAt(tau) || (tau == 0 && margin.stable_at_zero);
-    row["stable"] = stable;
-    if (stable && has_z) {
-      // The one norm routine of every report (hinf_norm.h), with the crossing frequencies as hints.
-      const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(g, config.plant.performance, K, tau, {},
-                                                                        margin.crossing_frequencies_rad_s);
-      row["norm"] = NumberOrNull(h.norm);
-      row["peak_omega_rad_s"] = NumberOrNull(h.peak_omega_rad_s);
-    } else {
-      row["norm"] = nullptr;
-    }
-    hinf.push_back(row);
-  }
-  j["hinf"] = hinf;
 
   int code = kExitOk;
   if (o.certify) code = CertifyGainJson(config, K, tau_bar, gamma, &j, method, o.solver);
@@ -150,13 +77,14 @@ int RunAnalyze(const AnalyzeOptions& o) {
   EmitJson(j, o.common.output_path, o.common.json);
   if (!o.common.json) {
     std::printf("gain K = %s\n", MatrixToJson(K).dump().c_str());
+    const nlohmann::json& dm = j["delay_margin_s"];
     std::printf("closed loop at tau = 0: %s (%d unstable root(s))\n",
-                margin.stable_at_zero ? "stable" : "not stable", margin.unstable_roots_at_zero);
-    std::printf("delay margin: %s\n", std::isfinite(margin.delay_margin_s) ? Ms(margin.delay_margin_s, 3).c_str()
-                                                                            : "none (stable for every delay)");
-    std::printf("stable intervals in [0, %s]:", Ms(tau_max, 1).c_str());
-    if (margin.stable_intervals_s.empty()) std::printf(" none");
-    for (const auto& iv : margin.stable_intervals_s) std::printf(" [%s, %s]", Ms(iv[0], 3).c_str(), Ms(iv[1], 3).c_str());
+                j["stable_at_zero"].get<bool>() ? "stable" : "not stable", j["unstable_roots_at_zero"].get<int>());
+    std::printf("delay margin: %s\n", dm.is_number() ? Ms(dm.get<double>(), 3).c_str() : "none (stable for every delay)");
+    std::printf("stable intervals in [0, %s]:", Ms(j["tau_max_s"].get<double>(), 1).c_str());
+    if (j["stable_intervals_s"].empty()) std::printf(" none");
+    for (const auto& iv : j["stable_intervals_s"])
+      std::printf(" [%s, %s]", Ms(iv[0].get<double>(), 3).c_str(), Ms(iv[1].get<double>(), 3).c_str());
     std::printf("\n");
     if (has_z) {
       std::printf("H-inf norm w -> z of the delayed loop:\n");

@@ -11,6 +11,7 @@
 #include "command_support.h"
 #include "design_flags.h"
 #include "tausynth/contract/design_file.h"
+#include "tausynth/contract/design_report.h"
 #include "tausynth/contract/validation_policy.h"
 #include "tausynth/contract/design_warnings.h"
 #include "tausynth/contract/errors.h"
@@ -84,16 +85,15 @@ int RunDesign(DesignCommandOptions o) {
   const synth::DesignResult r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
                                             : synth::Design(plant, method, gamma, tau_bar, opts);
   progress.Finish();
-  nlohmann::json j = Envelope("design", config, {o.solver.seed});
-  j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
-  nlohmann::json d = DesignToJson(r);
-  bool consistent = true;
-  if (!o.no_validate) consistent = AttachValidation(config, r, &d);
-  if (!o.no_validate && r.certified) d["conservatism"] = TrueNormJson(config, r);
-  if (min_margin > 0.0)
-    d["margin_target"] = {{"min_margin", min_margin}, {"met", synth::MeetsMarginTarget(r, min_margin)}};
-  d["warnings"] = DesignWarnings(config.plant, r, o.min_gamma, d.value("validation", nlohmann::json()));
-  j.update(d);
+  DesignReportOptions ro;
+  ro.seed = o.solver.seed;
+  ro.validate = !o.no_validate;
+  ro.min_gamma = o.min_gamma;
+  ro.min_margin = min_margin;
+  const DesignReport report = MakeDesignReport(config, r, ro);
+  const nlohmann::json& j = report.file;
+  const nlohmann::json& d = report.file;
+  const bool consistent = report.consistent;
   EmitJson(j, o.common.output_path, o.common.json);
   PrintWarnings(d["warnings"], o.common.quiet);
   if (!o.common.json) {
@@ -123,7 +123,7 @@ int RunDesign(DesignCommandOptions o) {
     }
   }
   // The margin target (--min-margin, [design] min_margin): a certified design below it fails.
-  const bool below_target = r.certified && !synth::MeetsMarginTarget(r, min_margin);
+  const bool below_target = report.below_target;
   if (below_target && !o.common.json)
     std::printf("margin target: certificate margin %.6g below --min-margin %g%s\n", synth::CertificateMargin(r),
                 min_margin, o.min_gamma ? "" : " (at this gamma; a larger gamma, or --min-gamma --min-margin, reaches more)");

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include <CLI/CLI.hpp>
 
@@ -68,22 +67,6 @@ void PrintCertifySummary(const nlohmann::json& j) {
                 k["tau_bar_over_true_limit"].dump().c_str(), k["true_max_hinf_norm"].dump().c_str(),
                 k["gamma_over_true_norm"].dump().c_str());
   }
-}
-
-std::string DesignBrief(const nlohmann::json& d) {
-  std::ostringstream s;
-  s << d["method"].get<std::string>() << " gamma=" << d["gamma"].dump() << " tau_bar=" << d["tau_bar_s"].dump()
-    << " s: " << (d["certified"].get<bool>() ? "CERTIFIED" : "not certified") << ", " << MarginText(d)
-    << ", K = " << (d["K"].empty() ? std::string("none (no gain designed)") : d["K"].dump());
-  return s.str();
-}
-
-std::string MarginText(const nlohmann::json& d) {
-  // The one margin users gate on (check --min-margin): the certificate's, recomputed from the
-  // matrices; the solver's own figures follow as details.
-  const nlohmann::json cm = d.contains("certificate_margin") ? d["certificate_margin"]["scaled"] : nlohmann::json();
-  return "certificate margin " + cm.dump() + " (solver margin raw " + d["margin"]["raw"].dump() + ", relative " +
-         d["margin"]["relative"].dump() + ")";
 }
 
 }  // namespace tausynth::cli

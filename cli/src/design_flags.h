@@ -1,5 +1,6 @@
 #pragma once
-// The solver flags shared by design, search and sweep, and the one-line texts of designs.
+// The solver flags shared by design, search and sweep, and the summary of a certify run
+// (the one-line texts of designs: tausynth/contract/design_text.h).
 
 #include <string>
 
@@ -8,6 +9,7 @@
 #include "command_support.h"
 #include "flag_checks.h"
 #include "tausynth/contract/design_file.h"
+#include "tausynth/contract/design_text.h"
 #include "contract_names.h"
 
 namespace CLI {
@@ -25,10 +27,5 @@ void CheckSolverFlags(const SolverSettings& flags, const GivenFlags& given, cons
 void AddSolverFlags(CLI::App* sub, SolverSettings* flags, bool* no_paper_seeds);
 
 void PrintCertifySummary(const nlohmann::json& j);
-/// One-line text summary of a design for the terminal.
-std::string DesignBrief(const nlohmann::json& design);
-/// "certificate margin M (solver margin raw R, relative Q)": M is certificate_margin.scaled, the
-/// margin `check` recomputes and --min-margin gates on.
-std::string MarginText(const nlohmann::json& design);
 
 }  // namespace tausynth::cli

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "tausynth/contract/errors.h"
+#include "tausynth/contract/ipopt_turn.h"
 #include "tausynth/contract/output.h"
 #include "tausynth/contract/sha256.h"
 #include "tausynth/contract/design_file.h"
@@ -21,14 +22,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// Ipopt, with Debian's MUMPS as its linear solver, is not re-entrant: two solves at once in one
-// process crash (measured: a segfault within a second with --jobs 2). The Ipopt backend's solves
-// therefore take turns; the barrier backend (the default) and the validation run concurrently.
-std::mutex& IpoptMutex() {
-  static std::mutex m;
-  return m;
-}
 
 // The JSON of a search's summary without its wall-clock fields (those go to "timing").
 nlohmann::json SearchJson(const synth::SearchSummary& s) {
@@ -210,7 +203,8 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
   nlohmann::json timing = nlohmann::json::object();
   try {
     const synth::Plant plant = ToSynthPlant(c.plant);
-    const synth::DesignOptions opts = MakeDesignOptions(c, o.solver);
+    synth::DesignOptions opts = MakeDesignOptions(c, o.solver);
+    opts.stop = o.stop;
     std::unique_lock<std::mutex> ipopt_turn(IpoptMutex(), std::defer_lock);
     if (opts.backend == synth::Backend::kIpopt) ipopt_turn.lock();
     if (mode == "design") {
@@ -231,6 +225,7 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
       so.design = opts;
       // The search's limit is the point's (--time-limit: of each point).
       so.time_limit_s = opts.time_limit_s;
+      so.stop = o.stop;
       so.design.time_limit_s = 0.0;
       if (grid.fixed_gain()) so.fixed_gain = *c.gain;
       so.method = grid.design_method();
@@ -279,12 +274,12 @@ void SolveSweepPoints(const SweepGrid& grid, const std::vector<long>& indices, c
   std::exception_ptr error;
   auto worker = [&]() {
     try {
-      while (!stop.load()) {
+      while (!stop.load() && !o.stop.StopRequested()) {
         const size_t k = next.fetch_add(1);
         if (k >= indices.size()) return;
         const nlohmann::json line = SolveSweepPoint(grid, indices[k], o, header);
         std::lock_guard<std::mutex> lock(mu);
-        if (stop.load()) return;
+        if (stop.load() || o.stop.StopRequested()) return;  // a stopped point is not finished
         on_line(indices[k], line);
       }
     } catch (...) {

@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tausynth/contract/config.h"
+#include "tausynth/synth/stop_token.h"
 #include "tausynth/contract/design_file.h"
 
 namespace tausynth::contract {
@@ -95,6 +96,9 @@ class SweepGrid {
 struct SweepRunOptions {
   SolverSettings solver;
   bool validate = true;
+  /// Cancellation (Python's Ctrl-C): the running points end within one backend iteration and
+  /// their lines are dropped (a stopped point is not finished); no further point starts.
+  synth::StopToken stop;
 };
 /// {"solver", "max_iterations", "random_starts", "seed", "brl_seed", "paper_seeds", "validate"}.
 nlohmann::json OptionsJson(const SweepRunOptions& o);

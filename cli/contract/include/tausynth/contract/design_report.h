@@ -1,0 +1,35 @@
+#pragma once
+/// \file design_report.h
+/// The design file of one design (what `tausynth design -o` writes and Python's save()): the
+/// envelope, the embedded plant, the design's fields (design_file.h), its validation in the
+/// simulator and the true figures of the gain (validation_policy.h), the margin target and the
+/// warnings (design_warnings.h).
+
+#include <cstdint>
+
+#include <nlohmann/json.hpp>
+
+#include "tausynth/contract/config.h"
+#include "tausynth/synth/design.h"
+
+namespace tausynth::contract {
+
+struct DesignReportOptions {
+  std::uint64_t seed = 1;    ///< the seed of the random starts (the envelope's "seeds")
+  bool validate = true;      ///< validate in sim and attach the conservatism figures
+  bool min_gamma = false;    ///< the design minimised gamma (for the warnings)
+  double min_margin = 0.0;   ///< the margin target (> 0: "margin_target" is attached)
+};
+
+struct DesignReport {
+  nlohmann::json file;       ///< the whole design file
+  /// False when a certified design fails its validation (a bug, printed on stderr).
+  bool consistent = true;
+  /// Certified, but its certificate margin is below the target.
+  bool below_target = false;
+};
+
+/// The design file of `r`, designed on `config`'s plant.
+DesignReport MakeDesignReport(const Config& config, const synth::DesignResult& r, const DesignReportOptions& options);
+
+}  // namespace tausynth::contract

@@ -1,0 +1,28 @@
+// The design file of one design (design_report.h).
+
+#include "tausynth/contract/design_report.h"
+
+#include "tausynth/contract/design_file.h"
+#include "tausynth/contract/design_warnings.h"
+#include "tausynth/contract/output.h"
+#include "tausynth/contract/validation_policy.h"
+
+namespace tausynth::contract {
+
+DesignReport MakeDesignReport(const Config& config, const synth::DesignResult& r, const DesignReportOptions& o) {
+  DesignReport out;
+  nlohmann::json j = Envelope("design", config, {o.seed});
+  j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
+  nlohmann::json d = DesignToJson(r);
+  if (o.validate) out.consistent = AttachValidation(config, r, &d);
+  if (o.validate && r.certified) d["conservatism"] = TrueNormJson(config, r);
+  if (o.min_margin > 0.0)
+    d["margin_target"] = {{"min_margin", o.min_margin}, {"met", synth::MeetsMarginTarget(r, o.min_margin)}};
+  d["warnings"] = DesignWarnings(config.plant, r, o.min_gamma, d.value("validation", nlohmann::json()));
+  j.update(d);
+  out.below_target = r.certified && !synth::MeetsMarginTarget(r, o.min_margin);
+  out.file = std::move(j);
+  return out;
+}
+
+}  // namespace tausynth::contract
