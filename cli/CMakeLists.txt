@@ -32,3 +32,9 @@ install(TARGETS tausynth RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # and installed in share/tausynth/, the two places the executable looks (figure_plotter.h).
 configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_figures.py ${CMAKE_CURRENT_BINARY_DIR}/plot_figures.py COPYONLY)
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/plot_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/tausynth)
+
+# The Python module (cli/python/): `import tausynth`.
+option(TAUSYNTH_BUILD_PYTHON "Build the Python module (pybind11, numpy)" ON)
+if(TAUSYNTH_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -13,9 +13,7 @@ namespace tausynth::cli {
 void PrintSearch(const nlohmann::json& j) {
   const std::string q = j["quantity"].get<std::string>();
   if (q == "frontier") {
-    std::printf("gamma_min(tau_bar) (%s): %d of %zu points certified, %d solves, %.2f s\n",
-                j["condition"].get<std::string>().c_str(), j["certified_points"].get<int>(), j["points"].size(),
-                j["solves"].get<int>(), j["wall_s"].get<double>());
+    std::printf("%s\n", SearchBrief(j).c_str());
     std::printf("%12s %12s %10s %14s %14s\n", "tau_bar", "gamma_min", "certified", "delay margin", "true norm");
     auto num = [](const nlohmann::json& v) {
       if (!v.is_number()) return std::string("-");
@@ -34,16 +32,7 @@ void PrintSearch(const nlohmann::json& j) {
       std::printf("not certified, no solve run: %s\n", j["diagnosis"].get<std::string>().c_str());
     return;
   }
-  const bool tau = q == "tau_bar";
-  auto show = [&](const nlohmann::json& v) {
-    if (v.is_null()) return std::string("none");
-    return tau ? Ms(v.get<double>(), 3) : std::to_string(v.get<double>());
-  };
-  std::printf("%s (%s, %s): best certified %s, not found beyond %s; %s, %d probes, %d NLP solves, %.2f s\n",
-              tau ? "largest tau_bar" : "smallest gamma", j["condition"].get<std::string>().c_str(),
-              j["algorithm"].get<std::string>().c_str(), show(j["best_certified"]).c_str(),
-              show(j["not_found_beyond"]).c_str(), j["termination"].get<std::string>().c_str(),
-              j["probe_count"].get<int>(), j["solves"].get<int>(), j["wall_s"].get<double>());
+  std::printf("%s\n", SearchBrief(j).c_str());
   if (j["termination"] != "converged" && j["message"].is_string())
     std::printf("note: %s\n", j["message"].get<std::string>().c_str());
   if (!j["design"].is_null()) std::printf("design: %s\n", DesignBrief(j["design"]).c_str());

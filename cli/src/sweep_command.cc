@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <memory>
 #include <set>
-#include <sys/stat.h>
 #include <thread>
 
 #include "app.h"
@@ -23,6 +22,7 @@
 #include "tausynth/contract/errors.h"
 #include "tausynth/contract/output.h"
 #include "output_paths.h"
+#include "tausynth/contract/sweep_file.h"
 #include "tausynth/contract/sweep_io.h"
 #include "tausynth/contract/method_rules.h"
 #include "tausynth/contract/sweep_plan.h"
@@ -47,11 +47,6 @@ int AvailableCores() {
   cpu_set_t set;
   if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
   return std::max(1u, std::thread::hardware_concurrency());
-}
-
-bool FileHasBytes(const std::string& path) {
-  struct stat st;
-  return ::stat(path.c_str(), &st) == 0 && st.st_size > 0;
 }
 
 int RunSweep(SweepOptions o) {
@@ -102,39 +97,11 @@ int RunSweep(SweepOptions o) {
 
   // What an earlier run of this sweep finished (--resume).
   const std::string& out = o.common.output_path;
-  std::set<long> finished;
-  long finished_certified = 0;
-  JsonlFile previous;
-  std::unique_ptr<JsonlAppender> file;
-  if (!out.empty() && FileHasBytes(out)) {
-    if (!o.resume)
-      throw UsageError("-o " + out + ": the file exists; give --resume to continue that sweep, or remove the file");
-    file = std::make_unique<JsonlAppender>(out);  // locked before it is read: nobody appends in between
-    previous = ReadJsonl(out);
-    for (const JsonlLine& l : previous.lines) {
-      const nlohmann::json& j = l.value;
-      if (!j.contains("grid_hash") || !j.contains("point"))
-        throw InputError(out, l.line, "grid_hash", "not a line of a tausynth.sweep/2 sweep: cannot resume it");
-      if (j["grid_hash"] != grid.grid_hash())
-        throw InputError(out, l.line, "grid_hash",
-                         "the file belongs to another sweep (" + j["grid_hash"].dump() + ", this config's grid is " +
-                             grid.grid_hash() + ": another grid, plant, method, mode or [gain]); cannot resume it");
-      if (StringOr(j, "options_hash") != header["options_hash"].get<std::string>())
-        throw InputError(out, l.line, "options_hash",
-                         "the file was made with other options (" + (j.contains("options") ? j["options"].dump() : "?") +
-                             ", now " + header["options"].dump() + "); resume with the same --solver, --seed, "
-                             "--random-starts, --max-iter, --no-paper-seeds, --no-validate");
-      const nlohmann::json& p = j["point"];
-      const long index = p.is_object() && p.contains("index") && p["index"].is_number_integer() ? p["index"].get<long>() : -1;
-      if (index < 0 || index >= grid.size() || p != grid.Point(index))
-        throw InputError(out, l.line, "point", "point " + p.dump() + " is not in this grid");
-      if (!shard.Contains(index))
-        throw InputError(out, l.line, "point", "point " + std::to_string(index) + " is not in shard " + o.shard);
-      if (!finished.insert(index).second)
-        throw InputError(out, l.line, "point", "point " + std::to_string(index) + " is in the file twice");
-      finished_certified += BoolOr(j, "certified");
-    }
-  }
+  SweepFile sf = OpenSweepFile(out, o.resume, grid, header, shard, o.shard);
+  const std::set<long>& finished = sf.finished;
+  const long finished_certified = sf.finished_certified;
+  const JsonlFile& previous = sf.previous;
+  std::unique_ptr<JsonlAppender>& file = sf.file;
   std::vector<long> todo;
   for (long i : mine)
     if (!finished.count(i)) todo.push_back(i);
@@ -152,11 +119,6 @@ int RunSweep(SweepOptions o) {
     std::fprintf(stderr, "; %d thread%s\n", jobs, jobs > 1 ? "s" : "");
   }
 
-  if (!out.empty()) {
-    if (!file) file = std::make_unique<JsonlAppender>(out);
-    file->Truncate(previous.complete_bytes);
-    if (previous.missing_newline) file->Append("\n");
-  }
   SweepProgress progress(static_cast<long>(mine.size()), static_cast<long>(finished.size()), finished_certified,
                          o.common.quiet);
   try {

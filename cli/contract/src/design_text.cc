@@ -2,7 +2,10 @@
 
 #include "tausynth/contract/design_text.h"
 
+#include <cstdio>
 #include <sstream>
+
+#include "tausynth/contract/common.h"
 
 namespace tausynth::contract {
 
@@ -20,6 +23,28 @@ std::string MarginText(const nlohmann::json& d) {
   const nlohmann::json cm = d.contains("certificate_margin") ? d["certificate_margin"]["scaled"] : nlohmann::json();
   return "certificate margin " + cm.dump() + " (solver margin raw " + d["margin"]["raw"].dump() + ", relative " +
          d["margin"]["relative"].dump() + ")";
+}
+
+std::string SearchBrief(const nlohmann::json& j) {
+  char b[512];
+  const std::string q = j["quantity"].get<std::string>();
+  if (q == "frontier") {
+    std::snprintf(b, sizeof b, "gamma_min(tau_bar) (%s): %d of %zu points certified, %d solves, %.2f s",
+                  j["condition"].get<std::string>().c_str(), j["certified_points"].get<int>(), j["points"].size(),
+                  j["solves"].get<int>(), j["wall_s"].get<double>());
+    return b;
+  }
+  const bool tau = q == "tau_bar";
+  auto show = [&](const nlohmann::json& v) {
+    if (v.is_null()) return std::string("none");
+    return tau ? Ms(v.get<double>(), 3) : std::to_string(v.get<double>());
+  };
+  std::snprintf(b, sizeof b, "%s (%s, %s): best certified %s, not found beyond %s; %s, %d probes, %d NLP solves, %.2f s",
+                tau ? "largest tau_bar" : "smallest gamma", j["condition"].get<std::string>().c_str(),
+                j["algorithm"].get<std::string>().c_str(), show(j["best_certified"]).c_str(),
+                show(j["not_found_beyond"]).c_str(), j["termination"].get<std::string>().c_str(),
+                j["probe_count"].get<int>(), j["solves"].get<int>(), j["wall_s"].get<double>());
+  return b;
 }
 
 }  // namespace tausynth::contract

@@ -1,0 +1,156 @@
+// The design commands of the module: the plant, design, certify, the searches, the frontier and
+// check, each through the file contract as the command line runs them (cli/src/*_command.cc).
+
+#include "call.h"
+#include "request.h"
+#include "tausynth/contract/design_check.h"
+#include "tausynth/contract/design_file.h"
+#include "tausynth/contract/design_report.h"
+#include "tausynth/contract/design_text.h"
+#include "tausynth/contract/output.h"
+#include "tausynth/contract/search_json.h"
+#include "tausynth/contract/validation_policy.h"
+#include "tausynth/sim/quarter_car.h"
+
+namespace tausynth::python {
+namespace {
+
+using nlohmann::json;
+
+// {"kind": "matrices", A, B1, B2, C1, D12} | {"kind": "quarter_car", "quarter_car": {ms, ...},
+// alpha, beta} | {"kind": "config", "config_path"} -> {"plant": the design file's plant object,
+// "design": the config's [design] values, "gain": [gain] K or null}.
+json PlantCommand(const json& req, const CallContext&) {
+  contract::Config c = contract::DefaultConfig();
+  const std::string kind = req.at("kind");
+  if (kind == "config") {
+    c = contract::LoadConfig(req.at("config_path").get<std::string>());
+  } else if (kind == "quarter_car") {
+    for (auto it = req.at("quarter_car").begin(); it != req.at("quarter_car").end(); ++it)
+      contract::SetQuarterCarParam(it.key(), it.value().get<double>(), &c.plant.quarter_car);
+    std::string why;
+    if (!c.plant.quarter_car.IsValid(&why)) throw std::invalid_argument(why + " (SI units: kg, N/m, N s/m)");
+    c.plant.alpha = req.at("alpha");
+    c.plant.beta = req.at("beta");
+    c.plant.dynamics = sim::QuarterCarPlant(c.plant.quarter_car);
+    c.plant.physical = sim::QuarterCarOutputs(c.plant.quarter_car);
+    c.plant.performance = sim::QuarterCarPerformance(c.plant.quarter_car, c.plant.alpha, c.plant.beta);
+  } else {
+    json p = {{"type", "matrices"}};
+    for (const char* key : {"A", "B1", "B2", "C1", "D12"}) p[key] = req.at(key);
+    c.plant = contract::PlantFromJson(p, "plant");
+  }
+  json out;
+  out["plant"] = contract::PlantToJson(c.plant);
+  out["design"] = {{"method", c.design.method}, {"gamma", c.design.gamma}, {"tau_bar_s", c.design.tau_bar_s},
+                   {"order", c.design.order}, {"pieces", c.design.pieces}, {"min_margin", c.design.min_margin}};
+  out["gain"] = c.gain ? contract::MatrixToJson(*c.gain) : json(nullptr);
+  return out;
+}
+
+// As `tausynth design`: {"file": the design file, "brief": its one-line text, "consistent",
+// "below_target"}.
+json DesignCommand(const json& req, const CallContext& ctx) {
+  const contract::Config config = ConfigOf(req);
+  const contract::SolverSettings s = SolverOf(req);
+  const std::string method = req.at("method");
+  const bool min_gamma = req.value("min_gamma", false);
+  const synth::Plant plant = contract::ToSynthPlant(config.plant);
+  synth::DesignOptions opts = contract::MakeDesignOptions(config, s);
+  if (req.contains("min_margin") && req["min_margin"].is_number()) opts.min_certificate_margin = req["min_margin"];
+  opts.stop = ctx.stop;
+  opts.progress = ctx.progress;
+  IpoptTurn turn(s);
+  const synth::DesignResult r = min_gamma ? synth::DesignMinGamma(plant, method, req.at("tau_bar"), opts)
+                                          : synth::Design(plant, method, req.at("gamma"), req.at("tau_bar"), opts);
+  turn.Release();
+  if (ctx.stop.StopRequested()) return json(nullptr);  // interrupted: nothing to report
+  contract::DesignReportOptions ro;
+  ro.seed = s.seed;
+  ro.validate = req.value("validate", true);
+  ro.min_gamma = min_gamma;
+  ro.min_margin = opts.min_certificate_margin;
+  const contract::DesignReport report = contract::MakeDesignReport(config, r, ro);
+  return {{"file", report.file}, {"brief", contract::DesignBrief(report.file)}, {"consistent", report.consistent},
+          {"below_target", report.below_target}};
+}
+
+// As `tausynth analyze --certify`: the certificate of a given gain.
+json CertifyCommand(const json& req, const CallContext&) {
+  const contract::Config config = ConfigOf(req);
+  const contract::SolverSettings s = SolverOf(req);
+  json j = contract::Envelope("certify", config, {s.seed});
+  IpoptTurn turn(s);
+  contract::CertifyGainJson(config, MatrixOf(req, "K"), req.at("tau_bar"), req.at("gamma"), &j, req.at("method"), s);
+  return j;
+}
+
+contract::SearchRequest SearchRequestOf(const json& req, const CallContext& ctx) {
+  contract::SearchRequest r;
+  if (req.contains("K") && !req["K"].is_null()) r.K = MatrixOf(req, "K");
+  r.gamma = req.value("gamma", r.gamma);
+  r.tau_bar_s = req.value("tau_bar", r.tau_bar_s);
+  r.tau_bar_max_s = req.value("tau_bar_max", r.tau_bar_max_s);
+  r.points = req.value("points", r.points);
+  r.tol_s = req.value("tol", r.tol_s);
+  r.rel_tol = req.value("rel_tol", r.rel_tol);
+  if (!synth::FromString(req.value("algorithm", std::string("nlopt")), &r.algorithm))
+    throw std::invalid_argument("algorithm: expected 'nlopt' or 'bisection'");
+  r.method = req.value("method", r.method);
+  r.solver = SolverOf(req);
+  r.validate = req.value("validate", true);
+  r.progress = ctx.progress;
+  r.stop = ctx.stop;
+  return r;
+}
+
+// As `tausynth search --max-tau-bar / --min-gamma / --frontier`.
+json SearchCommand(const std::string& what, const json& req, const CallContext& ctx) {
+  const contract::Config config = ConfigOf(req);
+  const contract::SearchRequest r = SearchRequestOf(req, ctx);
+  json j = contract::Envelope("search", config, {r.solver.seed});
+  IpoptTurn turn(r.solver);
+  j.update(what == "max_tau_bar" ? contract::SearchMaxTauBar(config, r)
+           : what == "min_gamma" ? contract::SearchMinGamma(config, r)
+                                 : contract::Frontier(config, r));
+  turn.Release();
+  if (ctx.stop.StopRequested()) return json(nullptr);
+  j["plant"] = contract::PlantToJson(config.plant);
+  return j;
+}
+
+// As `tausynth check`: the report, with the counts.
+json CheckCommand(const json& req, const CallContext&) {
+  contract::CheckRequest c;
+  c.design_path = req.at("path");
+  c.config_path = req.value("config_path", std::string());
+  c.min_margin = req.value("min_margin", 0.0);
+  c.validate = req.value("validate", false);
+  c.eps = req.value("eps", c.eps);
+  const contract::CheckOutcome out = contract::RunChecks(c);
+  json j = out.report;
+  j["passed_count"] = out.passed - out.allowed;
+  j["failed_count"] = out.failed;
+  return j;
+}
+
+// The command line's one-line summary of a design or a search (design_text.h).
+json BriefCommand(const json& req, const CallContext&) {
+  const json& d = req.at("design");
+  return d.contains("quantity") ? contract::SearchBrief(d) : contract::DesignBrief(d);
+}
+
+}  // namespace
+
+void RegisterDesignCommands() {
+  Register("plant", PlantCommand);
+  Register("design", DesignCommand);
+  Register("certify", CertifyCommand);
+  Register("search_max_tau_bar", [](const json& r, const CallContext& c) { return SearchCommand("max_tau_bar", r, c); });
+  Register("search_min_gamma", [](const json& r, const CallContext& c) { return SearchCommand("min_gamma", r, c); });
+  Register("frontier", [](const json& r, const CallContext& c) { return SearchCommand("frontier", r, c); });
+  Register("check", CheckCommand);
+  Register("brief", BriefCommand);
+}
+
+}  // namespace tausynth::python
