@@ -71,3 +71,17 @@ set_tests_properties(ci_examples PROPERTIES TIMEOUT 300)
 add_test(NAME vehicle_plants_up_to_date
   COMMAND ${_tausynth_python3} ${PROJECT_SOURCE_DIR}/scripts/make_vehicle_plants.py --check)
 set_tests_properties(vehicle_plants_up_to_date PROPERTIES TIMEOUT 60)
+
+# The Python module's tests (test/python/test_*.py, pytest from Debian's python3-pytest), one ctest
+# per file, against the package in build/python and this build's `tausynth` (for the comparisons
+# with the command line).
+if(TAUSYNTH_BUILD_PYTHON)
+  file(GLOB _py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(_t ${_py_tests})
+    get_filename_component(_name ${_t} NAME_WE)
+    add_test(NAME python_${_name}
+      COMMAND ${_tausynth_python3} -m pytest -q -p no:cacheprovider ${_t})
+    set_tests_properties(python_${_name} PROPERTIES TIMEOUT 300 LABELS python
+      ENVIRONMENT "PYTHONPATH=${TAUSYNTH_PYTHON_DIR};TAUSYNTH_BINARY=$<TARGET_FILE:tausynth>;TAUSYNTH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -92,7 +92,7 @@ int RunDesign(DesignCommandOptions o) {
   ro.min_margin = min_margin;
   const DesignReport report = MakeDesignReport(config, r, ro);
   const nlohmann::json& j = report.file;
-  const nlohmann::json& d = report.file;
+  nlohmann::json d = report.file;  // non-const: a missing "validation" (--no-validate) reads as null
   const bool consistent = report.consistent;
   EmitJson(j, o.common.output_path, o.common.json);
   PrintWarnings(d["warnings"], o.common.quiet);

@@ -1,0 +1,103 @@
+"""The module's results equal the command line's on the same inputs: the gain, the verdict and the
+margins to 1e-9 relative (the same libraries run the same computation), for design, certify,
+analyze and a fixed-gain search; and the repr is the CLI's one-line summary."""
+
+import json
+
+import numpy as np
+import pytest
+
+import tausynth as ts
+from conftest import QUARTER_CAR, cli_json, rel_close, run_cli
+
+CONTROLLER_I = [[-3292.0, -6361.0, -10125.0, -20.0]]
+GAIN_TEXT = "-3292,-6361,-10125,-20"
+
+
+def assert_same_design(py, j):
+    assert py.certified == j["certified"]
+    assert py.method == j["method"]
+    assert rel_close(py.K, np.array(j["K"]))
+    assert rel_close(py.certificate_margin, j["certificate_margin"]["scaled"])
+    assert rel_close(py.margin.raw, j["margin"]["raw"]) and rel_close(py.margin.relative, j["margin"]["relative"])
+    assert set(py.matrices) == set(j["certificate"])
+    for k, M in py.matrices.items():
+        assert rel_close(M, np.array(j["certificate"][k])), k
+
+
+def test_design_theorem1_from_config_equals_cli(tmp_path):
+    out = tmp_path / "cli.json"
+    r = run_cli("design", "-c", QUARTER_CAR, "-o", out)
+    j = json.loads(out.read_text())
+    d = ts.design(ts.Plant.from_config(QUARTER_CAR))
+    assert d.certified and d.gamma == 11.0 and d.tau_bar == 0.026
+    assert_same_design(d, j)
+    assert rel_close(d.validation.delay_margin, j["validation"]["delay_margin_s"])
+    assert rel_close(d.validation.max_hinf_norm, j["validation"]["max_hinf_norm"])
+    assert d.validation.stable_on_grid == j["validation"]["stable_on_grid"]
+    assert rel_close(d.conservatism.true_max_hinf_norm, j["conservatism"]["true_max_hinf_norm"])
+    # repr is the line the CLI prints first.
+    assert repr(d) == r.stdout.splitlines()[0]
+    # to_dict has the contract's keys.
+    dd = d.to_dict()
+    assert "tau_bar_s" in dd and dd["schema"] == j["schema"] and dd["plant"] == j["plant"]
+
+
+def test_design_brl_and_options_equal_cli(tmp_path):
+    out = tmp_path / "cli.json"
+    run_cli("design", "--method", "brl", "--tau-bar", "0", "--gamma", "9", "--seed", "3", "--random-starts", "1",
+            "--max-iter", "200", "-o", out)
+    j = json.loads(out.read_text())
+    d = ts.design(ts.Plant.quarter_car(), method="brl", tau_bar=0.0, gamma=9.0, seed=3, random_starts=1, max_iter=200)
+    assert d.method == "brl" and d.tau_bar == 0.0
+    assert_same_design(d, j)
+
+
+def test_min_gamma_and_min_margin_equal_cli(tmp_path):
+    out = tmp_path / "cli.json"
+    run_cli("design", "--min-gamma", "--tau-bar", "0.02", "--no-validate", "-o", out, expect=(0, 1))
+    j = json.loads(out.read_text())
+    d = ts.design(ts.Plant.quarter_car(), min_gamma=True, tau_bar=0.02, validate=False)
+    assert d.validation is None
+    assert_same_design(d, j)
+    assert rel_close(d.gamma, j["gamma"])
+    out2 = tmp_path / "cli2.json"
+    run_cli("design", "--min-margin", "0.5", "--no-validate", "-o", out2, expect=(0, 1))
+    j2 = json.loads(out2.read_text())
+    d2 = ts.design(ts.Plant.quarter_car(), min_margin=0.5, validate=False)
+    assert d2.to_dict()["margin_target"] == j2["margin_target"]
+    assert j2["margin_target"]["met"] is False  # 0.5 is far above what gamma 11 gives
+
+
+def test_certify_equals_analyze_certify():
+    j = cli_json("analyze", "--gain", GAIN_TEXT, "--certify", "--tau-bar", "0.05", "--gamma", "11",
+                 "--method", "bessel_legendre", "--order", "2", "--tau", "0")
+    c = ts.certify(ts.Plant.quarter_car(), CONTROLLER_I, gamma=11.0, tau_bar=0.05, method="bessel_legendre", order=2)
+    assert_same_design(c, j["certify"])
+    np.testing.assert_array_equal(c.K, CONTROLLER_I)
+    t = cli_json("analyze", "--gain", GAIN_TEXT, "--certify", "--tau-bar", "0.026", "--gamma", "11", "--tau", "0")
+    c1 = ts.certify(ts.Plant.quarter_car(), np.array(CONTROLLER_I), gamma=11.0, tau_bar=0.026)
+    assert c1.method == "fixed_gain" and c1.certified and t["certify"]["certified"]
+    assert_same_design(c1, t["certify"])
+
+
+def test_analyze_equals_cli():
+    j = cli_json("analyze", "--gain", GAIN_TEXT, "--tau", "0,0.02,0.05,0.2")
+    a = ts.analyze(ts.Plant.quarter_car(), CONTROLLER_I, taus=[0, 0.02, 0.05, 0.2])
+    assert rel_close(a.delay_margin, j["delay_margin_s"])
+    assert rel_close(a.stable_intervals, np.array(j["stable_intervals_s"]))
+    np.testing.assert_array_equal(a.taus, [0, 0.02, 0.05, 0.2])
+    norms = [np.nan if r["norm"] is None else r["norm"] for r in j["hinf"]]
+    assert np.isnan(a.hinf[3]) and not a.stable[3]  # 0.2 s is beyond the 149 ms margin
+    assert rel_close(a.hinf[:3], norms[:3])
+
+
+def test_fixed_gain_search_equals_cli():
+    j = cli_json("search", "--max-tau-bar", "--fixed-gain", "--gain", GAIN_TEXT, "--gamma", "11", "--no-paper-seeds")
+    s = ts.search_max_tau_bar(ts.Plant.quarter_car(), gamma=11.0, gain=CONTROLLER_I, paper_seeds=False)
+    assert rel_close(s.best_certified, j["best_certified"]) and rel_close(s.not_found_beyond, j["not_found_beyond"])
+    assert s.termination == j["termination"] and len(s.probes) == j["probe_count"]
+    assert_same_design(s.design, j["design"])
+    # The paper's Controller I: Theorem 1 certifies it up to about 26 ms at gamma = 11.
+    assert 0.02 < s.best_certified < 0.04 < s.not_found_beyond + 0.04
+    assert repr(s).startswith("largest tau_bar (fixed_gain, nlopt): best certified")
