@@ -148,7 +148,7 @@ json RmsCommand(const json& req, const CallContext&) {
 
 // As `tausynth road generate`: a profile of the PSD of Eq. (31) or of an ISO 8608 class.
 json RoadGenerateCommand(const json& req, const CallContext&) {
-  roads::TwoSlopePsd psd = roads::PaperRoadPsd('A');
+  roads::TwoSlopePsd psd;  // the paper's road (Section 5.2)
   if (req.contains("iso") && req["iso"].is_string()) {
     psd = roads::Iso8608Psd(roads::Iso8608ClassFromString(req["iso"].get<std::string>()));
   } else {
