@@ -12,7 +12,8 @@ from conftest import SOURCE_DIR
 
 def test_compare_methods_example(tmp_path):
     script = os.path.join(SOURCE_DIR, "data", "examples", "python", "compare_methods.py")
-    env = dict(os.environ, MPLBACKEND="Agg")
+    import tausynth
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=os.path.dirname(os.path.dirname(tausynth.__file__)))
     r = subprocess.run([sys.executable, script, "--out", str(tmp_path)], capture_output=True, text=True, env=env,
                        cwd=tmp_path, timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr
