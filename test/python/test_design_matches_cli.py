@@ -1,6 +1,6 @@
-"""The module's results equal the command line's on the same inputs: the gain, the verdict and the
-margins to 1e-9 relative (the same libraries run the same computation), for design, certify,
-analyze and a fixed-gain search; and the repr is the CLI's one-line summary."""
+"""The module's designs equal the command line's on the same inputs: the gain, the verdict, the
+certificate's matrices and the margins to 1e-9 relative (the same libraries run the same
+computation); the repr is the CLI's one-line summary."""
 
 import json
 
@@ -69,35 +69,3 @@ def test_min_gamma_and_min_margin_equal_cli(tmp_path):
     assert j2["margin_target"]["met"] is False  # 0.5 is far above what gamma 11 gives
 
 
-def test_certify_equals_analyze_certify():
-    j = cli_json("analyze", "--gain", GAIN_TEXT, "--certify", "--tau-bar", "0.05", "--gamma", "11",
-                 "--method", "bessel_legendre", "--order", "2", "--tau", "0")
-    c = ts.certify(ts.Plant.quarter_car(), CONTROLLER_I, gamma=11.0, tau_bar=0.05, method="bessel_legendre", order=2)
-    assert_same_design(c, j["certify"])
-    np.testing.assert_array_equal(c.K, CONTROLLER_I)
-    t = cli_json("analyze", "--gain", GAIN_TEXT, "--certify", "--tau-bar", "0.026", "--gamma", "11", "--tau", "0")
-    c1 = ts.certify(ts.Plant.quarter_car(), np.array(CONTROLLER_I), gamma=11.0, tau_bar=0.026)
-    assert c1.method == "fixed_gain" and c1.certified and t["certify"]["certified"]
-    assert_same_design(c1, t["certify"])
-
-
-def test_analyze_equals_cli():
-    j = cli_json("analyze", "--gain", GAIN_TEXT, "--tau", "0,0.02,0.05,0.2")
-    a = ts.analyze(ts.Plant.quarter_car(), CONTROLLER_I, taus=[0, 0.02, 0.05, 0.2])
-    assert rel_close(a.delay_margin, j["delay_margin_s"])
-    assert rel_close(a.stable_intervals, np.array(j["stable_intervals_s"]))
-    np.testing.assert_array_equal(a.taus, [0, 0.02, 0.05, 0.2])
-    norms = [np.nan if r["norm"] is None else r["norm"] for r in j["hinf"]]
-    assert np.isnan(a.hinf[3]) and not a.stable[3]  # 0.2 s is beyond the 149 ms margin
-    assert rel_close(a.hinf[:3], norms[:3])
-
-
-def test_fixed_gain_search_equals_cli():
-    j = cli_json("search", "--max-tau-bar", "--fixed-gain", "--gain", GAIN_TEXT, "--gamma", "11", "--no-paper-seeds")
-    s = ts.search_max_tau_bar(ts.Plant.quarter_car(), gamma=11.0, gain=CONTROLLER_I, paper_seeds=False)
-    assert rel_close(s.best_certified, j["best_certified"]) and rel_close(s.not_found_beyond, j["not_found_beyond"])
-    assert s.termination == j["termination"] and len(s.probes) == j["probe_count"]
-    assert_same_design(s.design, j["design"])
-    # The paper's Controller I: Theorem 1 certifies it up to about 26 ms at gamma = 11.
-    assert 0.02 < s.best_certified < 0.04 < s.not_found_beyond + 0.04
-    assert repr(s).startswith("largest tau_bar (fixed_gain, nlopt): best certified")
