@@ -5,10 +5,9 @@ computation); the repr is the CLI's one-line summary."""
 import json
 
 import numpy as np
-import pytest
 
 import tausynth as ts
-from conftest import QUARTER_CAR, cli_json, rel_close, run_cli
+from conftest import QUARTER_CAR, rel_close, run_cli
 
 CONTROLLER_I = [[-3292.0, -6361.0, -10125.0, -20.0]]
 GAIN_TEXT = "-3292,-6361,-10125,-20"

@@ -2,7 +2,6 @@
 command line's on the same inputs (to 1e-9 relative)."""
 
 import numpy as np
-import pytest
 
 import tausynth as ts
 from conftest import cli_json, rel_close
@@ -44,3 +43,14 @@ def test_fixed_gain_search_equals_cli():
     # The paper's Controller I: Theorem 1 certifies it up to about 26 ms at gamma = 11.
     assert 0.02 < s.best_certified < 0.04 < s.not_found_beyond + 0.04
     assert repr(s).startswith("largest tau_bar (fixed_gain, nlopt): best certified")
+
+
+def test_frontier_equals_cli():
+    j = cli_json("search", "--frontier", "--tau-bar-max", "0.03", "--points", "3")
+    f = ts.frontier(ts.Plant.quarter_car(), tau_bar_max=0.03, points=3)
+    np.testing.assert_array_equal(f.tau_bar, [p["tau_bar_s"] for p in j["points"]])
+    assert rel_close(f.gamma_min, [p["gamma_min"] for p in j["points"]])
+    assert list(f.certified) == [p["certified"] for p in j["points"]] and all(f.certified)
+    # gamma_min grows with the delay bound; the point at 0 is the BRL's optimum.
+    assert np.all(np.diff(f.gamma_min) > 0)
+    assert repr(f).startswith("gamma_min(tau_bar) (theorem1): 3 of 3 points certified")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import tausynth as ts
-from conftest import SOURCE_DIR, cli_json, run_cli
+from conftest import cli_json, run_cli
 
 K1 = [[-3292.0, -6361.0, -10125.0, -20.0]]
 GAIN_TEXT = "-3292,-6361,-10125,-20"
@@ -90,3 +90,13 @@ def test_sweep_lines_equal_the_clis(tmp_path):
     # Without out=, the lines come back.
     mem = ts.sweep(cfg, jobs=1, validate=False)
     assert len(mem.lines) == 2
+
+
+def test_rms_monte_carlo_equals_cli(tmp_path):
+    cfg = tmp_path / "short.toml"
+    cfg.write_text('[plant]\ntype = "quarter_car"\n[road]\ntype = "random"\nT = 5.0\nl = 100.0\nv0 = 20.0\n')
+    j = cli_json("rms", "-c", cfg, "--gain", GAIN_TEXT, "--tau", "0.02", "--method", "monte_carlo", "--runs", "3",
+                 "--seed", "7", "--threads", "1")
+    r = ts.rms(ts.Plant.from_config(cfg), K1, taus=[0.02], method="monte_carlo", runs=3, seed=7)
+    for name, v in j["results"][0]["closed_loop"].items():
+        assert r.rms[name][0] == pytest.approx(v, rel=1e-12), name

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import tausynth as ts
-from conftest import SOURCE_DIR, run_cli
+from conftest import run_cli
 
 
 def test_two_threads_solves_overlap_in_time():

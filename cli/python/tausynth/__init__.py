@@ -27,7 +27,7 @@ import numpy as np
 from . import _checks as _c
 from . import _core
 from ._results import (Analysis, CheckResult, Design, Frontier, RmsResult, Search, Simulation, SweepResult,
-                       _arrays, _call)
+                       _call)
 from . import road
 
 __version__ = _core.__version__
