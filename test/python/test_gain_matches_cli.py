@@ -4,7 +4,7 @@ command line's on the same inputs (to 1e-9 relative)."""
 import numpy as np
 
 import tausynth as ts
-from conftest import cli_json, rel_close
+from conftest import cli_json, rel_close, run_cli
 from test_design_matches_cli import assert_same_design
 
 CONTROLLER_I = [[-3292.0, -6361.0, -10125.0, -20.0]]
@@ -34,7 +34,7 @@ def test_analyze_equals_cli():
     assert rel_close(a.hinf[:3], norms[:3])
 
 
-def test_fixed_gain_search_equals_cli():
+def test_fixed_gain_search_equals_cli(tmp_path):
     j = cli_json("search", "--max-tau-bar", "--fixed-gain", "--gain", GAIN_TEXT, "--gamma", "11", "--no-paper-seeds")
     s = ts.search_max_tau_bar(ts.Plant.quarter_car(), gamma=11.0, gain=CONTROLLER_I, paper_seeds=False)
     assert rel_close(s.best_certified, j["best_certified"]) and rel_close(s.not_found_beyond, j["not_found_beyond"])
@@ -43,6 +43,11 @@ def test_fixed_gain_search_equals_cli():
     # The paper's Controller I: Theorem 1 certifies it up to about 26 ms at gamma = 11.
     assert 0.02 < s.best_certified < 0.04 < s.not_found_beyond + 0.04
     assert repr(s).startswith("largest tau_bar (fixed_gain, nlopt): best certified")
+    # The search's best design is a design file of its own: `tausynth check` re-verifies it.
+    path = tmp_path / "best.json"
+    s.design.save(path)
+    run_cli("check", path, "-q")
+    assert ts.load(path).tau_bar == s.best_certified
 
 
 def test_frontier_equals_cli():

@@ -18,13 +18,16 @@ namespace {
 using nlohmann::json;
 
 // {"kind": "matrices", A, B1, B2, C1, D12} | {"kind": "quarter_car", "quarter_car": {ms, ...},
-// alpha, beta} | {"kind": "config", "config_path"} -> {"plant": the design file's plant object,
+// alpha, beta} | {"kind": "config", "config_path"} | {"kind": "design_file", "plant": a design
+// file's plant object, "where"} -> {"plant": the design file's plant object,
 // "design": the config's [design] values, "gain": [gain] K or null}.
 json PlantCommand(const json& req, const CallContext&) {
   contract::Config c = contract::DefaultConfig();
   const std::string kind = req.at("kind");
   if (kind == "config") {
     c = contract::LoadConfig(req.at("config_path").get<std::string>());
+  } else if (kind == "design_file") {
+    c.plant = contract::PlantFromJson(req.at("plant"), req.value("where", std::string("plant")));
   } else if (kind == "quarter_car") {
     for (auto it = req.at("quarter_car").begin(); it != req.at("quarter_car").end(); ++it)
       contract::SetQuarterCarParam(it.key(), it.value().get<double>(), &c.plant.quarter_car);

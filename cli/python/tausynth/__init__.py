@@ -289,12 +289,9 @@ def load(path):
         raise ValueError("%s:%d: not JSON: %s" % (path, e.lineno, e.msg)) from None
     if not isinstance(d, dict) or "K" not in d or "method" not in d:
         raise ValueError("%s: not a design file (no 'K' or 'method')" % path)
-    plant = Plant._make(_call("plant", dict({"kind": "matrices"}, **{k: d["plant"][k] for k in ("A", "B1", "B2", "C1", "D12")}))) \
-        if isinstance(d.get("plant"), dict) and d["plant"].get("type") != "quarter_car" else None
-    if isinstance(d.get("plant"), dict) and d["plant"].get("type") == "quarter_car":
-        q = d["plant"].get("quarter_car", {})
-        w = d["plant"].get("weights", {})
-        plant = Plant.quarter_car(alpha=w.get("alpha", 21.0), beta=w.get("beta", 42.0), **q)
+    plant = None
+    if isinstance(d.get("plant"), dict):
+        plant = Plant._make(_call("plant", {"kind": "design_file", "plant": d["plant"], "where": path}))
     return Design(d, _call("brief", {"design": d}), plant)
 
 
@@ -377,7 +374,7 @@ def search_max_tau_bar(plant, gamma=None, method=None, gain=None, tol=1e-4, *, a
     """The largest tau_bar certified at gamma, as `tausynth search --max-tau-bar` (gain=K: that
     gain's certificate, a true bracket). Returns a Search (best_certified, not_found_beyond, design,
     probes)."""
-    gamma = plant._defaults["gamma"] if gamma is None and isinstance(plant, Plant) else _c.gamma(gamma)
+    gamma = _plant_arg(plant)._defaults["gamma"] if gamma is None else _c.gamma(gamma)
     j, plant = _search("search_max_tau_bar", plant, method, gain, time_limit, seed, random_starts, max_iter, solver, order,
                        pieces, paper_seeds, validate, progress, algorithm,
                        {"gamma": gamma, "tol": _c.in_range(tol, 0.0, 1.0, "tol", "s")})
@@ -389,7 +386,7 @@ def search_min_gamma(plant, tau_bar=None, method=None, gain=None, rel_tol=1e-3, 
                      validate=True, progress=None):
     """The smallest gamma certified at tau_bar (s; 0 = the delay-free optimum), as `tausynth search
     --min-gamma`. Returns a Search."""
-    tau_bar = plant._defaults["tau_bar_s"] if tau_bar is None and isinstance(plant, Plant) else _c.delay(tau_bar, "tau_bar", True)
+    tau_bar = _plant_arg(plant)._defaults["tau_bar_s"] if tau_bar is None else _c.delay(tau_bar, "tau_bar", True)
     j, plant = _search("search_min_gamma", plant, method, gain, time_limit, seed, random_starts, max_iter, solver, order,
                        pieces, paper_seeds, validate, progress, algorithm,
                        {"tau_bar": tau_bar, "rel_tol": _c.in_range(rel_tol, 0.0, 1.0, "rel_tol")})
@@ -400,8 +397,8 @@ def frontier(plant, tau_bar_max=None, points=20, method=None, gain=None, *, time
              max_iter=300, solver="barrier", order=None, pieces=None, paper_seeds=True, validate=True, progress=None):
     """gamma_min(tau_bar) at `points` points on [0, tau_bar_max] (s; default 2 x the plant's
     tau_bar), as `tausynth search --frontier`. Returns a Frontier (tau_bar, gamma_min arrays)."""
-    if tau_bar_max is None and isinstance(plant, Plant):
-        tau_bar_max = 2.0 * plant._defaults["tau_bar_s"]
+    if tau_bar_max is None:
+        tau_bar_max = 2.0 * _plant_arg(plant)._defaults["tau_bar_s"]
     j, plant = _search("frontier", plant, method, gain, time_limit, seed, random_starts, max_iter, solver, order, pieces,
                        paper_seeds, validate, progress, "nlopt",
                        {"tau_bar_max": _c.delay(tau_bar_max, "tau_bar_max", False),
@@ -455,8 +452,10 @@ def sweep(config, out=None, jobs=1, resume=False, method=None, shard="0/1", *, s
     out; resume=True continues out=. An interrupt (Ctrl-C) drops the running points and keeps every
     finished line whole."""
     config = os.fspath(config)
+    if not isinstance(shard, str):
+        raise TypeError("shard: expected a string 'I/N', got %s" % type(shard).__name__)
     req = {"config_path": config, "jobs": _c.integer(jobs, 1, 1024, "jobs"), "resume": _c.boolean(resume, "resume"),
-           "shard": shard if isinstance(shard, str) else _c.choice(shard, (), "shard"),
+           "shard": shard,
            "validate": _c.boolean(validate, "validate"),
            "solver": _solver(method or "theorem1", seed, random_starts, max_iter, time_limit, solver, None, None, paper_seeds, 0)}
     if method is not None:
