@@ -55,7 +55,7 @@ def test_gain_arguments(car):
     with pytest.raises(ValueError, match=r"taus: every delay must be in \[0, 10\] s, got -0.01"):
         ts.analyze(car, K1, taus=[0.0, -0.01])
     with pytest.raises(ValueError, match="points: not with taus"):
-        ts.analyze(car, K1, taus=[0.0], points=5)
+        ts.analyze(car, K1, taus=[0.0], points=11)
     with pytest.raises(ValueError, match=r"tau_bar: must be a delay in \(0, 10\] s, got 0"):
         ts.certify(car, K1, gamma=11.0, tau_bar=0.0)
     with pytest.raises(ValueError, match="method: expected 'theorem1' or 'bessel_legendre', got 'brl'"):

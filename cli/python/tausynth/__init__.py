@@ -315,10 +315,10 @@ def check(design, min_margin=0.0, eps=1e-7, validate=False, config=None):
     return CheckResult(_call("check", req))
 
 
-def analyze(plant, K, taus=None, tau_max=None, points=11):
+def analyze(plant, K, taus=None, tau_max=None, points=None):
     """What a gain does under delay, as `tausynth analyze`: the exact delay margin, the stable
-    intervals of tau, the true H-inf norm of the delayed loop at each tau (taus, s; default
-    `points` points up to the margin)."""
+    intervals of tau, the true H-inf norm of the delayed loop at each tau (taus, s; or `points`
+    points up to the margin, default 11)."""
     plant = _plant_arg(plant)
     req = plant._request()
     req["K"] = _gain_arg(K, plant).tolist()
@@ -326,10 +326,10 @@ def analyze(plant, K, taus=None, tau_max=None, points=11):
         req["taus"] = _c.delays(taus, "taus")
         if len(req["taus"]) == 0:
             raise ValueError("taus: give at least one delay (or None for the default grid)")
-        if points != 11:
+        if points is not None:
             raise ValueError("points: not with taus (the delays are listed)")
     else:
-        req["points"] = _c.integer(points, 1, 10000, "points")
+        req["points"] = 11 if points is None else _c.integer(points, 1, 10000, "points")
     if tau_max is not None:
         req["tau_max"] = _c.delay(tau_max, "tau_max", False)
     return Analysis(_call("analyze", req))
