@@ -14,7 +14,8 @@ def test_quarter_car_matrices_are_eq3_and_read_only():
     assert p.C1.shape == (3, 4) and p.D12.shape == (3, 1)
     # Eq. (3): row 4 over m_u; x3' = -(ks x1 + cs (x3 - x4) ... ) / ms. Spot entries of the paper's car.
     assert p.A[2, 0] == pytest.approx(-42719.6 / 972.2, rel=1e-12)
-    assert p.B2[2, 0] == pytest.approx(1 / 972.2, rel=1e-12) or p.B2[2, 0] == pytest.approx(-1 / 972.2, rel=1e-12)
+    # The force acts +1/ms on the sprung and -1/mu on the unsprung mass.
+    np.testing.assert_allclose(p.B2.ravel(), [0.0, 0.0, 1 / 972.2, -1 / 113.6], rtol=1e-12)
     # Eq. (5): z = [x3'; alpha x1; beta x2].
     assert p.C1[1, 0] == pytest.approx(21.0) and p.C1[2, 1] == pytest.approx(42.0)
     with pytest.raises(ValueError):
