@@ -78,7 +78,8 @@ def interrupt_after(seconds):
     return timer
 
 
-def test_interrupt_stops_a_long_search():
+def test_interrupt_stops_a_long_search(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
     # A Bessel-Legendre min-gamma search takes tens of seconds on the quarter car; 0.5 s in, Ctrl-C.
     events = []
     timer = interrupt_after(0.5)
@@ -89,6 +90,14 @@ def test_interrupt_stops_a_long_search():
         timer.cancel()
     # It stopped while working (events arrived), and the module is usable afterwards.
     assert events and events[-1]["elapsed_s"] < 5.0
+    # A long design (the Bessel-Legendre gain search) stops the same way, and save() never ran.
+    timer = interrupt_after(0.5)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            ts.design(ts.Plant.quarter_car(), method="bessel_legendre", gamma=11.0, tau_bar=0.04).save("never.json")
+    finally:
+        timer.cancel()
+    assert not os.path.exists("never.json")
     assert ts.design(ts.Plant.quarter_car(), method="brl", validate=False).certified
 
 
