@@ -116,16 +116,19 @@ def test_interrupt_leaves_whole_lines_and_resume_finishes(tmp_path):
     cfg = tmp_path / "sweep.toml"
     cfg.write_text(SWEEP_TOML)
     out = tmp_path / "sweep.jsonl"
-    timer = interrupt_after(1.0)
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            ts.sweep(cfg, out=out, jobs=2, validate=False)
-    finally:
-        timer.cancel()
-    text = out.read_text() if out.exists() else ""
+
+    def ctrl_c_after_the_first_point(event):
+        # Ctrl-C as soon as one point is finished (whatever the machine's speed): the signal is
+        # seen by the module's next poll, while the other thread's point is still running.
+        if event["kind"] == "point":
+            _thread.interrupt_main()
+
+    with pytest.raises(KeyboardInterrupt):
+        ts.sweep(cfg, out=out, jobs=2, validate=False, progress=ctrl_c_after_the_first_point)
+    text = out.read_text()
     lines = text.splitlines()
-    assert text == "" or text.endswith("\n")  # no partial last line
-    assert len(lines) < 12
+    assert text.endswith("\n")  # no partial last line
+    assert 1 <= len(lines) < 12
     for line in lines:
         assert json.loads(line)["solver"]["termination"] == "converged"
     assert not [f for f in os.listdir(tmp_path) if f.startswith(".")]  # no temp file left
