@@ -73,15 +73,19 @@ add_test(NAME vehicle_plants_up_to_date
 set_tests_properties(vehicle_plants_up_to_date PROPERTIES TIMEOUT 60)
 
 # The Python module's tests (test/python/test_*.py, pytest from Debian's python3-pytest), one ctest
-# per file, against the package in build/python and this build's `tausynth` (for the comparisons
-# with the command line).
+# per test function (python_<file>.<function>), against the package in build/python and this
+# build's `tausynth` (for the comparisons with the command line).
 if(TAUSYNTH_BUILD_PYTHON)
   file(GLOB _py_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(_t ${_py_tests})
     get_filename_component(_name ${_t} NAME_WE)
-    add_test(NAME python_${_name}
-      COMMAND ${_tausynth_python3} -m pytest -q -p no:cacheprovider ${_t})
-    set_tests_properties(python_${_name} PROPERTIES TIMEOUT 300 LABELS python
-      ENVIRONMENT "PYTHONPATH=${TAUSYNTH_PYTHON_DIR};TAUSYNTH_BUILD_DIR=${PROJECT_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND};TAUSYNTH_BINARY=$<TARGET_FILE:tausynth>;TAUSYNTH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+    file(STRINGS ${_t} _defs REGEX "^def test_[A-Za-z0-9_]+\\(")
+    foreach(_d ${_defs})
+      string(REGEX REPLACE "^def (test_[A-Za-z0-9_]+)\\(.*" "\\1" _fn "${_d}")
+      add_test(NAME python_${_name}.${_fn}
+        COMMAND ${_tausynth_python3} -m pytest -q -p no:cacheprovider ${_t}::${_fn})
+      set_tests_properties(python_${_name}.${_fn} PROPERTIES TIMEOUT 300 LABELS python
+        ENVIRONMENT "PYTHONPATH=${TAUSYNTH_PYTHON_DIR};TAUSYNTH_BUILD_DIR=${PROJECT_BINARY_DIR};CMAKE_COMMAND=${CMAKE_COMMAND};TAUSYNTH_BINARY=$<TARGET_FILE:tausynth>;TAUSYNTH_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+    endforeach()
   endforeach()
 endif()

@@ -52,7 +52,7 @@ def test_design_brl_and_options_equal_cli(tmp_path):
     assert_same_design(d, j)
 
 
-def test_min_gamma_and_min_margin_equal_cli(tmp_path):
+def test_min_gamma_equals_cli(tmp_path):
     out = tmp_path / "cli.json"
     run_cli("design", "--min-gamma", "--tau-bar", "0.02", "--no-validate", "-o", out, expect=(0, 1))
     j = json.loads(out.read_text())
@@ -60,6 +60,9 @@ def test_min_gamma_and_min_margin_equal_cli(tmp_path):
     assert d.validation is None
     assert_same_design(d, j)
     assert rel_close(d.gamma, j["gamma"])
+
+
+def test_min_margin_target_equals_cli(tmp_path):
     out2 = tmp_path / "cli2.json"
     run_cli("design", "--min-margin", "0.5", "--no-validate", "-o", out2, expect=(0, 1))
     j2 = json.loads(out2.read_text())

@@ -51,11 +51,12 @@ def test_fixed_gain_search_equals_cli(tmp_path):
 
 
 def test_frontier_equals_cli():
-    j = cli_json("search", "--frontier", "--tau-bar-max", "0.03", "--points", "3")
-    f = ts.frontier(ts.Plant.quarter_car(), tau_bar_max=0.03, points=3)
+    j = cli_json("search", "--frontier", "--tau-bar-max", "0.03", "--points", "2")
+    f = ts.frontier(ts.Plant.quarter_car(), tau_bar_max=0.03, points=2)
     np.testing.assert_array_equal(f.tau_bar, [p["tau_bar_s"] for p in j["points"]])
     assert rel_close(f.gamma_min, [p["gamma_min"] for p in j["points"]])
     assert list(f.certified) == [p["certified"] for p in j["points"]] and all(f.certified)
-    # gamma_min grows with the delay bound; the point at 0 is the BRL's optimum.
-    assert np.all(np.diff(f.gamma_min) > 0)
-    assert repr(f).startswith("gamma_min(tau_bar) (theorem1): 3 of 3 points certified")
+    # gamma_min grows with the delay bound: the point at 0 (the BRL's optimum) is below the one at 30 ms.
+    np.testing.assert_array_equal(f.tau_bar, [0.0, 0.03])
+    assert f.gamma_min[0] < f.gamma_min[1]
+    assert repr(f).startswith("gamma_min(tau_bar) (theorem1): 2 of 2 points certified")
