@@ -11,6 +11,7 @@
 #include "command_support.h"
 #include "design_flags.h"
 #include "tausynth/contract/design_file.h"
+#include "tausynth/contract/design_report.h"
 #include "tausynth/contract/validation_policy.h"
 #include "tausynth/contract/design_warnings.h"
 #include "tausynth/contract/errors.h"
@@ -90,25 +91,21 @@ int RunDesign(DesignCommandOptions o) {
   opts.progress = progress.Sink();
   const synth::DesignResult r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
                                             : synth::Design(plant, method, gamma, tau_bar, opts);
-  nlohmann::json j = Envelope("design", config, {o.solver.seed});
-  j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
-  nlohmann::json d = DesignToJson(r);
-  bool consistent = true;
   // The validation and the true figures can take seconds on a lightly damped loop: the
-  // heartbeat says so.
-  if (!o.no_validate) {
-    progress.Stage("validating the gain in the simulator (delay margin, H-inf norm over [0, tau_bar], bump run)");
-    consistent = AttachValidation(config, r, &d);
-  }
-  if (!o.no_validate && r.certified) {
-    progress.Stage("the gain's true figures (worst-case norm over [0, tau_bar], where it reaches gamma)");
-    d["conservatism"] = TrueNormJson(config, r);
-  }
+  // heartbeat says so, and its last line gives the solving time apart from them.
+  if (!o.no_validate)
+    progress.Stage("validating the gain in the simulator (delay margin, H-inf norm over [0, tau_bar], bump run) "
+                   "and its true figures");
+  DesignReportOptions ro;
+  ro.seed = o.solver.seed;
+  ro.validate = !o.no_validate;
+  ro.min_gamma = o.min_gamma;
+  ro.min_margin = min_margin;
+  const DesignReport report = MakeDesignReport(config, r, ro);
   progress.Finish();
-  if (min_margin > 0.0)
-    d["margin_target"] = {{"min_margin", min_margin}, {"met", synth::MeetsMarginTarget(r, min_margin)}};
-  d["warnings"] = DesignWarnings(config.plant, r, o.min_gamma, d.value("validation", nlohmann::json()));
-  j.update(d);
+  const nlohmann::json& j = report.file;
+  nlohmann::json d = report.file;  // non-const: a missing "validation" (--no-validate) reads as null
+  const bool consistent = report.consistent;
   EmitJson(j, o.common.output_path, o.common.json);
   PrintWarnings(d["warnings"], o.common.quiet);
   if (!o.common.json) {
@@ -138,7 +135,7 @@ int RunDesign(DesignCommandOptions o) {
     }
   }
   // The margin target (--min-margin, [design] min_margin): a certified design below it fails.
-  const bool below_target = r.certified && !synth::MeetsMarginTarget(r, min_margin);
+  const bool below_target = report.below_target;
   if (below_target && !o.common.json)
     std::printf("margin target: certificate margin %.6g below --min-margin %g%s\n", synth::CertificateMargin(r),
                 min_margin, o.min_gamma ? "" : " (at this gamma; a larger gamma, or --min-gamma --min-margin, reaches more)");
