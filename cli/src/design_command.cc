@@ -17,6 +17,8 @@
 #include "flag_checks.h"
 #include "tausynth/contract/method_rules.h"
 #include "tausynth/contract/output.h"
+#include "tausynth/contract/problem_config.h"
+#include "tausynth/contract/problem_results.h"
 #include "output_paths.h"
 
 namespace tausynth::cli {
@@ -59,6 +61,13 @@ int RunDesign(DesignCommandOptions o) {
                      method + " needs tau_bar > 0 s (got " + Fmt(tau_bar) + "); give --tau-bar, or method brl for no delay");
   }
   CheckSolverFlags(o.solver, given, method);
+  // [controller] and [robust]: output feedback, structure, plant sets (problem_config.h).
+  const bool problem_mode = HasProblemSections(config);
+  if (problem_mode) CheckProblemMethod(config, method, given("--method"));
+  if (config.controller.given)
+    throw InputError(config.path, config.controller.given_line, "controller",
+                     "a given controller is analysed by `analyze` and re-verified by `check`; design finds one "
+                     "(remove F, or Ac, Bc, Cc, Dc)");
   o.solver.paper_seeds = !o.no_paper_seeds;
   const synth::Plant plant = ToSynthPlant(config.plant);
   synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
@@ -81,15 +90,30 @@ int RunDesign(DesignCommandOptions o) {
   // Progress at least every 5 s, its solve count the summary's.
   ProgressReporter progress("design", o.common.quiet);
   opts.progress = progress.Sink();
-  const synth::DesignResult r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
-                                            : synth::Design(plant, method, gamma, tau_bar, opts);
+  synth::DesignResult r;
+  nlohmann::json cells;
+  if (problem_mode) {
+    const synth::Problem problem = ProblemOf(config);
+    r = o.min_gamma ? synth::DesignMinGamma(problem, method, tau_bar, opts)
+                    : synth::Design(problem, method, gamma, tau_bar, opts);
+    if (CellCount(config) > 1) r = CertifyCells(config, method, r, o.min_gamma, gamma, tau_bar, opts, &cells);
+  } else {
+    r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
+                    : synth::Design(plant, method, gamma, tau_bar, opts);
+  }
   progress.Finish();
   nlohmann::json j = Envelope("design", config, {o.solver.seed});
   j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
   nlohmann::json d = DesignToJson(r);
+  if (problem_mode) AttachProblem(config, r, cells, &d);
+  // The simulator's validation is of the nominal plant's loop u = K x(t - tau) (K = F C2 for a
+  // static output feedback); a dynamic controller's loop is not a gain, and its true figures are
+  // synth's (true_norm, worst_case).
+  const bool gain_loop = r.controller.type != synth::ControllerType::kDynamicOutput;
   bool consistent = true;
-  if (!o.no_validate) consistent = AttachValidation(config, r, &d);
-  if (!o.no_validate && r.certified) d["conservatism"] = TrueNormJson(config, r);
+  if (!o.no_validate && gain_loop) consistent = AttachValidation(config, r, &d);
+  if (!gain_loop) d["validation"] = nullptr;
+  if (!o.no_validate && r.certified && gain_loop) d["conservatism"] = TrueNormJson(config, r);
   if (min_margin > 0.0)
     d["margin_target"] = {{"min_margin", min_margin}, {"met", synth::MeetsMarginTarget(r, min_margin)}};
   d["warnings"] = DesignWarnings(config.plant, r, o.min_gamma, d.value("validation", nlohmann::json()));
@@ -108,6 +132,7 @@ int RunDesign(DesignCommandOptions o) {
                   c["true_tau_limit_s"].is_null() ? "never" : Ms(c["true_tau_limit_s"].get<double>(), 3).c_str(),
                   c["tau_bar_over_true_limit"].dump().c_str(), c["gamma_over_true_norm"].dump().c_str());
     }
+    if (problem_mode) std::printf("%s", ProblemText(d).c_str());
     if (d.contains("order")) std::printf("hierarchy: order %s, %s pieces\n", d["order"].dump().c_str(), d["pieces"].dump().c_str());
     if (!d["validation"].is_null()) {
       const auto& v = d["validation"];

@@ -34,6 +34,22 @@ std::string ShapeOf(const Eigen::MatrixXd& M) {
   return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
 }
 
+// [plant] C2 (y = C2 x, n columns) of an output-feedback controller; a direct feedthrough to y
+// (D21 from w, D22 from u) is not part of any certificate here, so it is refused.
+void LoadMeasuredOutput(const TomlReader& plant, int n, PlantConfig* out) {
+  for (const char* key : {"D21", "D22"})
+    if (plant.Has(key))
+      plant.Fail(key, "a direct feedthrough to the measured output y is not certified by any method; "
+                      "give y = C2 x only (C2 without D21, D22)");
+  if (!plant.Has("C2")) return;
+  out->C2_line = plant.LineOf("C2");
+  out->C2 = plant.Matrix("C2");
+  if (out->C2.cols() != n)
+    plant.Fail("C2", "must have n = " + std::to_string(n) + " columns (py x n, y = C2 x), is " +
+                         std::to_string(out->C2.rows()) + "x" + std::to_string(out->C2.cols()));
+  if (out->C2.rows() < 1) plant.Fail("C2", "needs at least one row (one measured output)");
+}
+
 void LoadQuarterCar(const TomlReader& plant, const TomlReader& weights, PlantConfig* out) {
   sim::QuarterCarParams& q = out->quarter_car;
   q.ms_kg = plant.Double("ms", q.ms_kg);
@@ -42,7 +58,8 @@ void LoadQuarterCar(const TomlReader& plant, const TomlReader& weights, PlantCon
   q.cs_Ns_per_m = plant.Double("cs", q.cs_Ns_per_m);
   q.kt_N_per_m = plant.Double("kt", q.kt_N_per_m);
   q.ct_Ns_per_m = plant.Double("ct", q.ct_Ns_per_m);
-  plant.RejectUnknown({"type", "ms", "mu", "ks", "cs", "kt", "ct"});
+  LoadMeasuredOutput(plant, 4, out);
+  plant.RejectUnknown({"type", "ms", "mu", "ks", "cs", "kt", "ct", "C2"});
   std::string why;
   if (!q.IsValid(&why)) {
     const std::string key = why.substr(0, why.find(' '));
@@ -99,7 +116,8 @@ void LoadMatrices(const TomlReader& plant, const TomlReader& weights, PlantConfi
     C1.resize(0, n);
     D12.resize(0, m);
   }
-  plant.RejectUnknown({"type", "A", "B1", "B2", "C1", "D12"});
+  LoadMeasuredOutput(plant, n, out);
+  plant.RejectUnknown({"type", "A", "B1", "B2", "C1", "D12", "C2"});
   out->performance.C = C1;
   out->performance.D = D12;
   CompleteMatrixPlantOutputs(out);
@@ -267,11 +285,12 @@ Config LoadConfig(const std::string& path) {
     c.sha256 = Sha256Hex(buf.str());
   }
   for (auto&& [k, v] : root) {
-    static const std::set<std::string> kSections = {"plant", "weights", "gain", "design", "simulation", "road", "sweep"};
+    static const std::set<std::string> kSections = {"plant", "weights", "gain", "design", "simulation",
+                                                   "road", "sweep", "controller", "robust"};
     const std::string key(k.str());
     if (!kSections.count(key))
       throw InputError(path, static_cast<int>(k.source().begin.line), key,
-                       "unknown section (expected plant, weights, gain, design, simulation, road, sweep)");
+                       "unknown section (expected plant, weights, gain, design, simulation, road, sweep, controller, robust)");
   }
 
   const TomlReader plant = Section(path, root, "plant");
@@ -297,6 +316,7 @@ Config LoadConfig(const std::string& path) {
                          " (one row per input), is " + ShapeOf(K));
     gain.RejectUnknown({"K"});
     c.gain = K;
+    c.gain_line = LineOfTable(root, "gain");
   }
 
   const TomlReader design = Section(path, root, "design");
@@ -413,6 +433,13 @@ Config LoadConfig(const std::string& path) {
     sweep.RejectUnknown({"gamma", "alpha", "beta", "tau_bar", "method", "mode", "fixed_gain", "tau_bar_tol",
                          "gamma_rel_tol", "ms", "mu", "ks", "cs", "kt", "ct"});
   }
+  LoadProblemSections(path, root, &c);
+  // A parameter both swept and robust would be two different things at once.
+  for (const auto& [key, values] : c.sweep.plant)
+    for (const RobustInterval& iv : c.robust.intervals)
+      if (iv.key == key)
+        throw InputError(path, iv.line, "robust." + key,
+                         "is also swept ([sweep] " + key + "): a parameter is either a sweep axis or a robust interval");
   return c;
 }
 

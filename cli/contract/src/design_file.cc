@@ -10,6 +10,7 @@
 #include "tausynth/contract/errors.h"
 #include "tausynth/contract/value_checks.h"
 #include "tausynth/contract/output.h"
+#include "tausynth/contract/problem_config.h"
 #include "tausynth/sim/quarter_car.h"
 
 namespace tausynth::contract {
@@ -21,6 +22,7 @@ synth::Plant ToSynthPlant(const PlantConfig& p) {
   s.B2 = p.dynamics.B2;
   s.C1 = p.performance.C;
   s.D12 = p.performance.D;
+  s.C2 = p.C2;  // empty: every state measured
   if (s.C1.rows() == 0) {
     // No performance output: pure stability (synth drops the z block when C1 = D12 = 0).
     s.C1 = Eigen::MatrixXd::Zero(1, s.A.rows());
@@ -75,6 +77,7 @@ nlohmann::json PlantToJson(const PlantConfig& p) {
   j["B2"] = MatrixToJson(s.B2);
   j["C1"] = MatrixToJson(s.C1);
   j["D12"] = MatrixToJson(s.D12);
+  if (s.C2.size()) j["C2"] = MatrixToJson(s.C2);  // the measured output of an output feedback
   if (p.type == "quarter_car") {
     const sim::QuarterCarParams& q = p.quarter_car;
     j["quarter_car"] = {{"ms", q.ms_kg}, {"mu", q.mu_kg}, {"ks", q.ks_N_per_m},
@@ -110,6 +113,10 @@ PlantConfig PlantFromJson(const nlohmann::json& j, const std::string& where) {
   p.performance.D = no_output ? Eigen::MatrixXd(0, p.dynamics.B2.cols()) : D12;
   std::string why;
   if (!p.dynamics.IsValid(&why)) throw InputError(where, 0, "plant", why);
+  if (j.contains("C2")) {
+    p.C2 = matrix("C2");
+    if (p.C2.cols() != n || p.C2.rows() < 1) throw InputError(where, 0, "plant.C2", "must be py x n with py >= 1");
+  }
   if (p.type == "quarter_car" && j.contains("quarter_car")) {
     const nlohmann::json& q = j["quarter_car"];
     try {
@@ -237,8 +244,23 @@ synth::StoredDesign StoredDesignFromJson(const nlohmann::json& d, const PlantCon
       throw InputError(where, 0, key, e.what());
     }
   };
-  if (!d.contains("K")) throw InputError(where, 0, "K", "missing in the design");
-  s.K = matrix(d["K"], "K");
+  // A controller other than state feedback by K: the certificate is of its closed loop; K (F C2
+  // for a static output feedback) is then only for the readers of the gain.
+  if (d.contains("controller")) {
+    const synth::Controller c = ControllerFromJson(d["controller"], where);
+    if (c.type != synth::ControllerType::kState) s.controller = c;
+    else s.K = c.K;
+  }
+  const bool dynamic = s.controller && s.controller->type == synth::ControllerType::kDynamicOutput;
+  if (!d.contains("K") && !dynamic) throw InputError(where, 0, "K", "missing in the design");
+  if (d.contains("K") && !(dynamic && d["K"].is_null())) s.K = matrix(d["K"], "K");
+  if (d.contains("robust")) {
+    const nlohmann::json& rb = d["robust"];
+    if (!rb.is_object() || !rb.contains("vertices") || !rb.contains("claim") || !rb["claim"].is_string())
+      throw InputError(where, 0, "robust", "expected an object {claim, description, vertices}");
+    s.vertices = VerticesFromJson(rb["vertices"], where);
+    s.set_claim = rb["claim"].get<std::string>();
+  }
   if (!d.contains("certificate") || !d["certificate"].is_object())
     throw InputError(where, 0, "certificate", "missing in the design (an object of matrices)");
   for (auto it = d["certificate"].begin(); it != d["certificate"].end(); ++it)
@@ -267,6 +289,13 @@ synth::StoredDesign StoredDesignFromJson(const nlohmann::json& d, const PlantCon
     s.breakpoints_s = b;
   }
   s.plant = ToSynthPlant(plant);
+  if (s.controller && s.controller->type == synth::ControllerType::kStaticOutput && s.K.size()) {
+    // K is F C2: a file whose K is not that is not one design.
+    const Eigen::MatrixXd FC2 = s.controller->StateGain(s.plant);
+    if (FC2.rows() != s.K.rows() || FC2.cols() != s.K.cols() ||
+        (FC2 - s.K).norm() > 1e-9 * std::max(1.0, FC2.norm()))
+      throw InputError(where, 0, "K", "is not F C2 of the design's static output feedback controller");
+  }
   return s;
 }
 

@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 #include <toml++/toml.h>
 
+#include "tausynth/contract/problem_config.h"
 #include "tausynth/roads/two_slope_psd.h"
 #include "tausynth/sim/delayed_plant.h"
 #include "tausynth/sim/quarter_car.h"
@@ -26,6 +27,10 @@ struct PlantConfig {
   sim::DelayedPlant dynamics;        ///< A, B1, B2 (Eq. 3 or the config's matrices)
   sim::PlantOutputs physical;        ///< outputs for simulate / rms / tables
   sim::PlantOutputs performance;     ///< z = C1 x + D12 u(t − τ) (Eq. 5); q = 0 if none given
+  /// [plant] C2: the measured output y = C2 x of an output-feedback controller (py x n); empty:
+  /// every state is measured (C2 = I, the paper's case).
+  Eigen::MatrixXd C2;
+  int C2_line = 0;
 };
 
 /// [design].
@@ -100,6 +105,9 @@ struct Config {
   SimulationConfig simulation;
   RoadConfig road;
   SweepConfig sweep;
+  ControllerConfig controller;        ///< [controller] (problem_config.h)
+  RobustConfig robust;                ///< [robust]
+  int gain_line = 0;                  ///< of the [gain] header (0 without it)
 };
 
 /// Load and validate a config; every problem is an InputError naming file, line and key.

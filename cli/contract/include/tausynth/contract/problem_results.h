@@ -1,0 +1,33 @@
+#pragma once
+/// \file problem_results.h
+/// The results of a design for a controller of [controller] over the plant set of [robust]: the
+/// certificate over cells of the box (each cell with its own common functional), the design
+/// file's `controller`, `robust`, `worst_case` and `cells` objects, and their text.
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tausynth/contract/config.h"
+#include "tausynth/synth/design.h"
+
+namespace tausynth::contract {
+
+/// The controller of `design` certified cell by cell over the [robust] box (CellCount(config)
+/// cells): at γ (min_gamma false) or the smallest γ per cell (min_gamma true; the set's γ is the
+/// largest, and a certificate at γ_c ≤ γ holds at γ). The result is certified when every cell is;
+/// its checks are the cells' ("cell<c>." prefixed), *cells_json one object per cell with its
+/// vertices, γ, order, breakpoints and certificate matrices (what `check` re-verifies).
+synth::DesignResult CertifyCells(const Config& config, const std::string& method, const synth::DesignResult& design,
+                                 bool min_gamma, double gamma, double tau_bar_s, const synth::DesignOptions& options,
+                                 nlohmann::json* cells_json);
+
+/// Adds `controller`, `robust` {claim, description, vertices, proved}, `worst_case` and `cells`
+/// to a design's JSON object (`K` null for a dynamic controller).
+void AttachProblem(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells,
+                   nlohmann::json* design);
+
+/// Text lines of those objects for the terminal.
+std::string ProblemText(const nlohmann::json& design);
+
+}  // namespace tausynth::contract

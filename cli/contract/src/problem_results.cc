@@ -1,0 +1,131 @@
+// Results over a plant set and for output feedback (problem_results.h).
+
+#include "tausynth/contract/problem_results.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "tausynth/contract/design_file.h"
+#include "tausynth/contract/output.h"
+#include "tausynth/contract/problem_config.h"
+
+namespace tausynth::contract {
+
+synth::DesignResult CertifyCells(const Config& config, const std::string& method, const synth::DesignResult& design,
+                                 bool min_gamma, double gamma, double tau_bar_s, const synth::DesignOptions& options,
+                                 nlohmann::json* cells_json) {
+  *cells_json = nlohmann::json::array();
+  if (!design.diagnosis.empty()) return design;
+  const synth::Controller& c = design.controller;
+  if (!c.IsValid(ToSynthPlant(config.plant), nullptr)) return design;
+  synth::DesignResult out = design;
+  out.certified = true;
+  out.certificate.clear();
+  out.checks.clear();
+  out.certificate_message.clear();
+  double worst_gamma = 0.0;
+  std::string failed;
+  const int n = CellCount(config);
+  for (int i = 0; i < n; ++i) {
+    const synth::Problem pb = ProblemOf(config, i);
+    const synth::DesignResult rc = min_gamma ? synth::CertifyMinGamma(pb, method, c, tau_bar_s, options)
+                                             : synth::Certify(pb, method, c, gamma, tau_bar_s, options);
+    out.summary.Accumulate(rc.summary);
+    out.summary.wall_time_s += rc.summary.wall_time_s;
+    nlohmann::json e = DesignToJson(rc);
+    nlohmann::json cell = {{"index", i},
+                           {"certified", rc.certified},
+                           {"gamma", e["gamma"]},
+                           {"order", rc.order},
+                           {"breakpoints_s", rc.breakpoints_s},
+                           {"certificate", e["certificate"]},
+                           {"certificate_margin", e["certificate_margin"]},
+                           {"certificate_message", rc.certificate_message},
+                           {"robust", PlantSetToJson(pb.set, rc.certified ? "hull" : "")}};
+    cells_json->push_back(cell);
+    for (synth::CertificateCheck k : rc.checks) {
+      k.name = "cell" + std::to_string(i) + "." + k.name;
+      out.checks.push_back(k);
+    }
+    if (!rc.certified) {
+      out.certified = false;
+      failed += (failed.empty() ? "" : ", ") + std::string("cell ") + std::to_string(i) + " (" + pb.set.description + ")";
+    } else {
+      worst_gamma = std::max(worst_gamma, rc.gamma);
+    }
+  }
+  if (min_gamma && out.certified) out.gamma = worst_gamma;
+  out.set_claim = out.certified ? "hull" : "";
+  out.certificate_message = out.certified ? "" : "not certified in " + failed;
+  if (out.true_norm && std::isfinite(out.gamma)) out.true_norm->gamma = out.gamma;
+  return out;
+}
+
+void AttachProblem(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells,
+                   nlohmann::json* d) {
+  (*d)["controller"] = ControllerToJson(r.controller, config.controller.spec);
+  if (r.controller.type == synth::ControllerType::kDynamicOutput) (*d)["K"] = nullptr;
+  if (r.worst_case) {
+    (*d)["worst_case"] = WorstCaseToJson(*r.worst_case);
+  } else if (r.true_norm) {  // one plant: its worst delay on [0, tau_bar]
+    synth::WorstCase w;
+    w.label = "nominal";
+    w.tau_s = r.true_norm->tau_at_max_s;
+    w.norm = r.true_norm->max_norm;
+    (*d)["worst_case"] = WorstCaseToJson(w);
+  } else {
+    (*d)["worst_case"] = nullptr;
+  }
+  if (!config.robust.present) return;
+  const synth::PlantSet set = BuildPlantSet(config);
+  nlohmann::json rb = PlantSetToJson(set, r.set_claim);
+  const int n = CellCount(config);
+  std::string proved;
+  if (!r.certified) proved = "nothing (not certified)";
+  else if (n > 1)
+    proved = std::to_string(n) + " cells, each with its own common functional at its corners: every plant of " +
+             set.description;
+  else if (r.set_claim == "hull")
+    proved = "one common functional at the " + std::to_string(set.vertices.size()) + " vertices: every plant of " +
+             set.description;
+  else
+    proved = "one common functional at the " + std::to_string(set.vertices.size()) + " vertices: those plants only";
+  rb["proved"] = proved;
+  rb["cells"] = n;
+  (*d)["robust"] = rb;
+  if (n > 1) (*d)["cells"] = cells;
+}
+
+std::string ProblemText(const nlohmann::json& d) {
+  std::string s;
+  char b[512];
+  if (d.contains("controller")) {
+    const auto& c = d["controller"];
+    std::snprintf(b, sizeof b, "controller: %s%s, %s\n", c["type"].get<std::string>().c_str(),
+                  c["order"].get<int>() > 0 ? (" of order " + c["order"].dump()).c_str() : "",
+                  c["matrices"].dump().c_str());
+    s += b;
+  }
+  if (d.contains("worst_case") && !d["worst_case"].is_null()) {
+    const auto& w = d["worst_case"];
+    std::snprintf(b, sizeof b, "worst case (true norm): plant %s, tau %s s, norm %s\n",
+                  w["plant"].get<std::string>().c_str(), w["tau_s"].dump().c_str(), w["norm"].dump().c_str());
+    s += b;
+  }
+  if (d.contains("robust")) {
+    std::snprintf(b, sizeof b, "plant set: %s; proved: %s\n", d["robust"]["description"].get<std::string>().c_str(),
+                  d["robust"]["proved"].get<std::string>().c_str());
+    s += b;
+  }
+  if (d.contains("cells"))
+    for (const auto& c : d["cells"]) {
+      std::snprintf(b, sizeof b, "  cell %d: %s, gamma %s (%s)\n", c["index"].get<int>(),
+                    c["certified"].get<bool>() ? "certified" : "not certified", c["gamma"].dump().c_str(),
+                    c["robust"]["description"].get<std::string>().c_str());
+      s += b;
+    }
+  return s;
+}
+
+}  // namespace tausynth::contract
