@@ -7,6 +7,7 @@
 // once, each of this sweep. A baseline gates on regressions.
 
 #include "tausynth/contract/design_check.h"
+#include "tausynth/contract/problem_config.h"
 
 #include <sys/stat.h>
 
@@ -22,6 +23,7 @@
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/errors.h"
 #include "tausynth/contract/output.h"
+#include "tausynth/contract/value_checks.h"
 #include "tausynth/contract/sweep_io.h"
 #include "tausynth/contract/sweep_plan.h"
 #include "tausynth/contract/validation.h"
@@ -118,6 +120,49 @@ std::string DescribePoint(const nlohmann::json& p) {
   return s;
 }
 
+// The cells of a plant set's certificate (problem_results.h), each re-verified from its own
+// vertices, gamma, order, breakpoints and matrices; the design's gamma must bound every cell's.
+synth::CertificateReport CheckCells(const nlohmann::json& d, const synth::StoredDesign& stored,
+                                    const synth::CertificateOptions& co, const std::string& where) {
+  const nlohmann::json& cells = d["cells"];
+  if (!cells.is_array() || cells.empty()) throw InputError(where, 0, "cells", "expected a non-empty array of cells");
+  synth::CertificateReport all;
+  all.certified = true;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const nlohmann::json& c = cells[i];
+    const std::string key = "cells[" + std::to_string(i) + "]";
+    if (!c.is_object() || !c.contains("robust") || !c["robust"].is_object() || !c.contains("gamma") ||
+        !c["gamma"].is_number() || !c.contains("certificate") || !c["certificate"].is_object())
+      throw InputError(where, 0, key, "expected {gamma, order, breakpoints_s, certificate, robust {vertices}}");
+    synth::StoredDesign s = stored;
+    s.gamma = c["gamma"].get<double>();
+    if (!(s.gamma > 0.0) || !(s.gamma <= stored.gamma * (1.0 + 1e-12)))
+      throw InputError(where, 0, key + ".gamma", "must be > 0 and at most the design's gamma " + Fmt(stored.gamma));
+    s.order = c.value("order", -1);
+    s.breakpoints_s = c.value("breakpoints_s", std::vector<double>());
+    s.matrices.clear();
+    for (auto it = c["certificate"].begin(); it != c["certificate"].end(); ++it) {
+      try {
+        s.matrices[it.key()] = MatrixFromJson(it.value(), key + ".certificate." + it.key());
+      } catch (const std::invalid_argument& e) {
+        throw InputError(where, 0, key + ".certificate." + it.key(), e.what());
+      }
+    }
+    s.vertices = VerticesFromJson(c["robust"]["vertices"], where);
+    s.set_claim = "hull";
+    const synth::CertificateReport r = synth::CheckStoredDesign(s, co);
+    for (synth::CertificateCheck k : r.checks) {
+      k.name = key + "." + k.name;
+      all.checks.push_back(k);
+    }
+    if (!r.certified) {
+      all.certified = false;
+      all.message += (all.message.empty() ? "" : "; ") + key + ": " + r.message;
+    }
+  }
+  return all;
+}
+
 CheckedDesign CheckDesign(PlantSource* plants, const JsonlLine& doc, const CheckRequest& o, bool sweep) {
   CheckedDesign out;
   const nlohmann::json& d = doc.value;
@@ -168,7 +213,13 @@ CheckedDesign CheckDesign(PlantSource* plants, const JsonlLine& doc, const Check
   co.eps_scaled = o.eps;
   synth::CertificateReport rep;
   try {
-    rep = synth::CheckStoredDesign(stored, co);
+    if (d.contains("cells")) {
+      // A plant set proved cell by cell (problem_results.h): each cell's common functional at
+      // its own corners and its own gamma (<= the design's), re-verified one by one.
+      rep = CheckCells(d, stored, co, where);
+    } else {
+      rep = synth::CheckStoredDesign(stored, co);
+    }
   } catch (const synth::StoredDesignError& e) {
     // The method's certificate cannot be made from these fields: bad input naming the field.
     throw InputError(where, 0, e.field(), e.what());
@@ -223,7 +274,10 @@ CheckedDesign CheckDesign(PlantSource* plants, const JsonlLine& doc, const Check
     std::snprintf(b, sizeof b, "%s below --min-margin %g", margin, o.min_margin);
     out.Fail("margin", b);
   }
-  if (o.validate) {
+  if (o.validate && stored.controller && stored.controller->type == synth::ControllerType::kDynamicOutput) {
+    // The simulator validates gains u = K x(t - tau); a dynamic controller's loop is not one.
+    r["validation"] = nullptr;
+  } else if (o.validate) {
     const PlantConfig& p = plant_config;
     const sim::GainValidation v = sim::ValidateGain(p.dynamics, p.performance, p.physical, K, tau_bar, gamma);
     r["validation"] = ValidationToJson(v);

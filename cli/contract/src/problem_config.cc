@@ -119,6 +119,9 @@ void LoadRobust(const std::string& file, const toml::table& root, Config* c) {
   RobustConfig& rc = c->robust;
   rc.present = true;
   rc.line = LineOf(node);
+  std::set<std::string> known(std::begin(kParams), std::end(kParams));
+  known.insert({"plant", "grid", "cells"});
+  r.RejectUnknown(known);
   const toml::table* plant_table = root.get("plant") ? root.get("plant")->as_table() : nullptr;
   for (const char* key : kParams) {
     const toml::node* v = t.get(key);
@@ -184,7 +187,7 @@ void LoadRobust(const std::string& file, const toml::table& root, Config* c) {
     }
   }
   if (rc.intervals.empty() && rc.vertex_plants.empty())
-    r.Fail("", "lists no plant: give parameter intervals (ms = { min = ..., max = ... }) or [[robust.plant]] vertices");
+    throw InputError(file, rc.line, "robust", "lists no plant: give parameter intervals (ms = { min = ..., max = ... }) or [[robust.plant]] vertices");
   const int k = static_cast<int>(rc.intervals.size());
   for (const char* key : {"grid", "cells"})
     if (r.Has(key) && k == 0) r.Fail(key, "applies to parameter intervals only");
@@ -192,9 +195,6 @@ void LoadRobust(const std::string& file, const toml::table& root, Config* c) {
   rc.cells = r.Int("cells", rc.cells);
   if (rc.grid < 2 || std::pow(rc.grid, k) > 400) r.Fail("grid", "must be >= 2, with grid^intervals <= 400 points");
   if (rc.cells < 1 || std::pow(rc.cells, k) > 64) r.Fail("cells", "must be >= 1, with cells^intervals <= 64 cells");
-  std::set<std::string> known(std::begin(kParams), std::end(kParams));
-  known.insert({"plant", "grid", "cells"});
-  r.RejectUnknown(known);
 }
 
 synth::Plant QuarterCarAt(const Config& c, const std::vector<RobustInterval>& iv, const std::vector<double>& x) {

@@ -9,6 +9,7 @@
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/output.h"
 #include "tausynth/contract/problem_config.h"
+#include "tausynth/synth/true_norm.h"
 
 namespace tausynth::contract {
 
@@ -29,8 +30,12 @@ synth::DesignResult CertifyCells(const Config& config, const std::string& method
   const int n = CellCount(config);
   for (int i = 0; i < n; ++i) {
     const synth::Problem pb = ProblemOf(config, i);
-    const synth::DesignResult rc = min_gamma ? synth::CertifyMinGamma(pb, method, c, tau_bar_s, options)
-                                             : synth::Certify(pb, method, c, gamma, tau_bar_s, options);
+    // The cell's true worst case (its corners and grid) is the floor of its min-gamma bisection:
+    // no certificate goes below it.
+    const double floor = synth::EvaluateWorstCase(pb.set, c, tau_bar_s, 5).norm;
+    const synth::DesignResult rc =
+        min_gamma ? synth::CertifyMinGamma(pb, method, c, tau_bar_s, options, nullptr, std::isfinite(floor) ? floor : 0.0)
+                  : synth::Certify(pb, method, c, gamma, tau_bar_s, options);
     out.summary.Accumulate(rc.summary);
     out.summary.wall_time_s += rc.summary.wall_time_s;
     nlohmann::json e = DesignToJson(rc);
