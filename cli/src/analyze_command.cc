@@ -8,6 +8,9 @@
 #include <iostream>
 
 #include "app.h"
+#include "tausynth/contract/problem_config.h"
+#include "tausynth/contract/problem_results.h"
+#include "tausynth/synth/true_norm.h"
 #include "design_flags.h"
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/method_rules.h"
@@ -47,7 +50,32 @@ int RunAnalyze(const AnalyzeOptions& o) {
   given.RefuseBoth("--gain", "--gain-file", "give one of them (both name the gain)");
   given.RefuseUnless(o.certify, {"--gamma", "--tau-bar", "--method", "--order", "--pieces"}, "without --certify");
   given.RefuseUnless(o.tau_s.empty(), {"--points"}, "with --tau (the delays are listed)");
-  const Eigen::MatrixXd K = RequireGain(o.gain, o.gain_file, config);
+  // [controller] (output feedback) and [robust]: the loop of the given controller, as a gain K on
+  // its augmented plant (controller.h, ClosedLoop), and its worst case over the set.
+  const bool problem_mode = HasProblemSections(config);
+  const synth::ControllerType type = config.controller.spec.type;
+  synth::Controller controller;
+  if (type == synth::ControllerType::kState) {
+    controller = synth::Controller::State(RequireGain(o.gain, o.gain_file, config));
+  } else {
+    given.RefuseUnless(false, {"--gain-file"}, "for a " + synth::ToString(type) + " controller (give it in [controller])");
+    if (given("--gain")) {
+      if (type != synth::ControllerType::kStaticOutput)
+        throw UsageError("--gain: is the gain F of a static_output controller; a dynamic_output one is given in [controller]");
+      if (config.controller.given)
+        throw UsageError("--gain: [controller] F gives the controller already (give one of them)");
+      controller = synth::Controller::StaticOutput(ParseGainString(o.gain, "--gain"));
+    } else if (config.controller.given) {
+      controller = *config.controller.given;
+    } else {
+      throw UsageError("analyze needs the controller: [controller] F (or Ac, Bc, Cc, Dc), or --gain for F");
+    }
+    std::string why;
+    if (!controller.IsValid(ToSynthPlant(config.plant), &why, &config.controller.spec))
+      throw UsageError("--gain: " + why);
+  }
+  const synth::ClosedLoop loop = synth::CloseLoop(ToSynthPlant(config.plant), controller);
+  const Eigen::MatrixXd K = loop.K;
   CheckDelays(o.tau_s, "--tau");
   if (given("--tau-max")) CheckDelay(o.tau_max_s, "--tau-max", false);
   if (given("--points")) CheckIntRange(o.points, 1, 10000, "--points");
@@ -66,7 +94,18 @@ int RunAnalyze(const AnalyzeOptions& o) {
     if (given("--gamma")) gamma = CheckGamma(o.gamma, "--gamma");
     CheckSolverFlags(o.solver, given, method);
   }
-  const sim::DelayedPlant& g = config.plant.dynamics;
+  sim::DelayedPlant g = config.plant.dynamics;
+  sim::PlantOutputs performance = config.plant.performance;
+  if (type == synth::ControllerType::kDynamicOutput) {
+    // x̄ = (x, x_c): the loop of the dynamic controller is state feedback on the augmented plant.
+    g.A = loop.plant.A;
+    g.B1 = loop.plant.B1;
+    g.B2 = loop.plant.B2;
+    const long nc = loop.plant.A.rows() - config.plant.dynamics.A.rows();
+    Eigen::MatrixXd C(performance.C.rows(), loop.plant.A.rows());
+    C << performance.C, Eigen::MatrixXd::Zero(performance.C.rows(), nc);
+    performance.C = C;
+  }
 
   // The delay margin does not depend on the range; the range sets where intervals are listed.
   sim::DelayMarginOptions mo;
@@ -92,6 +131,16 @@ int RunAnalyze(const AnalyzeOptions& o) {
 
   nlohmann::json j = Envelope("analyze", config);
   j["K"] = MatrixToJson(K);
+  if (problem_mode) j["controller"] = ControllerToJson(controller, config.controller.spec);
+  if (config.robust.present) {
+    if (problem_mode) CheckProblemMethod(config, "bessel_legendre", false);
+    const double t = o.certify ? tau_bar : config.design.tau_bar_s;
+    if (!(t > 0)) throw InputError(config.path, config.design.tau_bar_line, "design.tau_bar",
+                                   "the worst case over [robust] is over [0, tau_bar]: needs tau_bar > 0 s");
+    j["worst_case"] = WorstCaseToJson(synth::EvaluateWorstCase(BuildPlantSet(config), controller, t));
+    j["worst_case"]["tau_bar_s"] = t;
+    j["robust"] = {{"description", BuildPlantSet(config).description}};
+  }
   j["tau_max_s"] = tau_max;
   j["delay_margin_s"] = std::isfinite(margin.delay_margin_s) ? nlohmann::json(margin.delay_margin_s) : nlohmann::json(nullptr);
   nlohmann::json intervals = nlohmann::json::array();
@@ -126,14 +175,14 @@ int RunAnalyze(const AnalyzeOptions& o) {
   }
 
   nlohmann::json hinf = nlohmann::json::array();
-  const bool has_z = config.plant.performance.q() > 0;
+  const bool has_z = performance.q() > 0;
   for (double tau : taus) {
     nlohmann::json row = {{"tau_s", tau}};
     const bool stable = margin.IsStableAt(tau) || (tau == 0 && margin.stable_at_zero);
     row["stable"] = stable;
     if (stable && has_z) {
       // The one norm routine of every report (hinf_norm.h), with the crossing frequencies as hints.
-      const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(g, config.plant.performance, K, tau, {},
+      const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(g, performance, K, tau, {},
                                                                         margin.crossing_frequencies_rad_s);
       row["norm"] = NumberOrNull(h.norm);
       row["peak_omega_rad_s"] = NumberOrNull(h.peak_omega_rad_s);
@@ -145,11 +194,25 @@ int RunAnalyze(const AnalyzeOptions& o) {
   j["hinf"] = hinf;
 
   int code = kExitOk;
-  if (o.certify) code = CertifyGainJson(config, K, tau_bar, gamma, &j, method, o.solver);
+  if (o.certify && problem_mode) {
+    // The certificate of the controller's loop over the set (one plant without [robust]).
+    CheckProblemMethod(config, method, given("--method"));
+    const synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
+    const synth::DesignResult r = synth::Certify(ProblemOf(config), method, controller, gamma, tau_bar, opts);
+    nlohmann::json d = DesignToJson(r);
+    AttachProblem(config, r, nlohmann::json::array(), &d);
+    j["certified"] = r.certified;
+    j["margin"] = d["margin"];
+    j["certify"] = d;
+    code = r.certified ? kExitOk : kExitNotCertified;
+  } else if (o.certify) {
+    code = CertifyGainJson(config, K, tau_bar, gamma, &j, method, o.solver);
+  }
 
   EmitJson(j, o.common.output_path, o.common.json);
   if (!o.common.json) {
     std::printf("gain K = %s\n", MatrixToJson(K).dump().c_str());
+    if (problem_mode) std::printf("%s", ProblemText(j).c_str());
     std::printf("closed loop at tau = 0: %s (%d unstable root(s))\n",
                 margin.stable_at_zero ? "stable" : "not stable", margin.unstable_roots_at_zero);
     std::printf("delay margin: %s\n", std::isfinite(margin.delay_margin_s) ? Ms(margin.delay_margin_s, 3).c_str()

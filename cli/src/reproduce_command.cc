@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "app.h"
+#include "tausynth/contract/problem_config.h"
 #include "command_support.h"
 #include "design_flags.h"
 #include "figure_plotter.h"
@@ -122,6 +123,7 @@ int RunReproduce(const ReproduceOptions& o) {
   // Every argument is checked before the first file is written.
   const GivenFlags& given = o.common.given;
   Config config = LoadConfigOrDefault(o.common.config_path);
+  RefuseProblemSections(config, "reproduce");
   if (config.plant.type != "quarter_car") throw UsageError("reproduce: needs the quarter-car config (data/quarter_car.toml)");
   CheckIntRange(o.runs, 1, 1000000, "--runs");
   given.RefuseUnless(!o.skip_search, {"--frontier-points", "--bessel-legendre-points"}, "with --skip-search");

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "app.h"
+#include "tausynth/contract/problem_config.h"
 #include "command_support.h"
 #include "tausynth/contract/errors.h"
 #include "tausynth/contract/gain_source.h"
@@ -98,6 +99,7 @@ int RunProfileRms(const RmsOptions& o, const Config& config, const Eigen::Matrix
 int RunRms(const RmsOptions& o) {
   const GivenFlags& given = o.common.given;
   const Config config = LoadConfigOrDefault(o.common.config_path);
+  RefuseProblemSections(config, "rms");
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path, o.gain_file, config.road.profile_path});
   given.RefuseBoth("--gain", "--gain-file", "give one of them (both name the gain)");
   // The library's names of the methods (sim::TableMethod).

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app.h"
+#include "tausynth/contract/problem_config.h"
 #include "progress_reporter.h"
 #include "command_support.h"
 #include "design_flags.h"
@@ -47,6 +48,7 @@ int RunSearch(SearchCommandOptions o) {
   const char* mode = o.max_tau_bar ? "--max-tau-bar" : o.min_gamma ? "--min-gamma" : "--frontier";
   const Config config = LoadConfigOrDefault(o.common.config_path);
   RefuseDesignOnlyKeys(config, "search");
+  RefuseProblemSections(config, "search");
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path, o.gain_file});
   CheckOutputPath(o.csv_path, "--csv", {o.common.config_path, o.gain_file});
   CheckDistinctOutputs(o.common.output_path, "-o", o.csv_path, "--csv");

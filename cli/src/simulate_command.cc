@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "app.h"
+#include "tausynth/contract/problem_config.h"
 #include "command_support.h"
 #include "tausynth/contract/errors.h"
 #include "tausynth/contract/gain_source.h"
@@ -59,6 +60,7 @@ double MemoryLimitBytes() {
 int RunSimulate(const SimulateOptions& o) {
   const GivenFlags& given = o.common.given;
   const Config config = LoadConfigOrDefault(o.common.config_path);
+  RefuseProblemSections(config, "simulate");
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path, o.gain_file, config.road.profile_path});
   given.RefuseBoth("--gain", "--gain-file", "give one of them (both name the gain)");
   given.RefuseUnless(!o.open_loop, {"--gain", "--gain-file"}, "with --open-loop (u = 0)");

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "app.h"
+#include "tausynth/contract/problem_config.h"
 #include "command_support.h"
 #include "design_flags.h"
 #include "tausynth/contract/design_file.h"
@@ -64,6 +65,7 @@ int RunSweep(SweepOptions o) {
                      "without -o (the lines go to stdout already); with -o it also prints them");
   Config base = LoadConfig(o.common.config_path);
   RefuseDesignOnlyKeys(base, "sweep");
+  RefuseProblemSections(base, "sweep");
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path});
   if (!o.method.empty()) {
     if (!MethodHasRole(o.method, MethodRole::kDesign))

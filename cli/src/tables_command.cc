@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "app.h"
+#include "tausynth/contract/problem_config.h"
 #include "command_support.h"
 #include "tausynth/contract/errors.h"
 #include "tausynth/contract/gain_source.h"
@@ -29,6 +30,7 @@ struct TablesOptions {
 int RunTables(const TablesOptions& o) {
   const GivenFlags& given = o.common.given;
   const Config config = LoadConfigOrDefault(o.common.config_path);
+  RefuseProblemSections(config, "tables");
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path, o.gain_file, o.printed});
   given.RefuseBoth("--gain", "--gain-file", "give one of them (both name the gain)");
   if (config.plant.type != "quarter_car")

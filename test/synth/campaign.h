@@ -13,7 +13,8 @@
 // Every certified result is checked against the truth from sim: the exact delay margin beyond τ̄
 // and the true H∞ norm of the delayed loop on a τ grid of [0, τ̄] at most γ. A certified result
 // that fails this is a false certificate. The ctest runs a quick subset, the campaign_bench
-// executable the whole catalogue.
+// executable the whole catalogue. RunOutputFeedbackCampaign (below): output-feedback and
+// plant-set cases on the same plants.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -162,6 +163,121 @@ inline CampaignCounts RunCampaign(int first, int count, bool verbose) {
           } else {
             line += " bl none";
           }
+        }
+      }
+    } catch (const std::exception& e) {
+      ++c.errors;
+      line += std::string(" ERROR ") + e.what();
+    }
+    if (verbose) std::printf("%s\n", line.c_str());
+  }
+  return c;
+}
+
+// Output-feedback and plant-set cases (controller.h, plant_set.h) of plants [first, first +
+// count): for each plant a stabilising gain K (the BRL design at twice the delay-free level) is
+// written as
+//  a. static output feedback F = K C2⁻¹ through a random invertible C2 (K̄ = F C2 = K);
+//  b. dynamic output feedback of order 1 with D_c = F, a random stable A_c and random B_c, C_c = 0
+//     (the controller state is driven by y but does not act: the loop of a, with one more mode);
+//  c. the static controller over a plant set: the plant and A perturbed by ±2 % of ‖A‖ along a
+//     random direction, the hull of the two claimed;
+// each certified at min γ over [0, τ̄] (τ̄ = a third of the gain's delay margin, the hierarchy
+// of order 2) and checked against the truth: the true worst-case norm over the set's vertices and
+// its midpoint at most γ. A certified result that fails this is a false certificate.
+struct OutputFeedbackCounts {
+  int plants = 0, tried = 0, certified = 0, false_certificates = 0, errors = 0;
+  std::string Report() const {
+    char b[240];
+    std::snprintf(b, sizeof b, "%d plants; output feedback and plant sets: %d of %d certified; %d false certificates; %d errors",
+                  plants, certified, tried, false_certificates, errors);
+    return b;
+  }
+};
+
+inline OutputFeedbackCounts RunOutputFeedbackCampaign(int first, int count, bool verbose) {
+  OutputFeedbackCounts c;
+  const auto families = AllFamilies();
+  for (int k = first; k < first + count; ++k) {
+    const Family f = families[k % families.size()];
+    const FamilyPlant fp = DrawPlant(f, k / static_cast<int>(families.size()));
+    const Plant& p = fp.plant;
+    ++c.plants;
+    std::string line = fp.name() + ":";
+    try {
+      DesignOptions o;
+      o.random_starts = 0;
+      o.order = 2;
+      const double opt = RiccatiOptimalGamma(p);
+      const DesignResult brl = DesignMinGamma(p, "brl", 0.0, o);
+      const double ref = brl.certified && !(opt < 1e3 * brl.gamma) ? brl.gamma : opt;
+      const DesignResult stab = Design(p, "brl", 2.0 * ref, 0.0, o);
+      if (!stab.certified) {
+        line += " no stabilising gain";
+        if (verbose) std::printf("%s\n", line.c_str());
+        continue;
+      }
+      const TrueNormFigures at0 = EvaluateTrueNorm(p, stab.K, 0.0, 0.0, 2);
+      if (!(at0.delay_margin_s > 0.0)) continue;
+      const double tau = std::isfinite(at0.delay_margin_s) ? at0.delay_margin_s / 3.0 : 0.1;
+      std::mt19937_64 rng(991 + k);
+      std::normal_distribution<double> N(0.0, 1.0);
+      const int n = p.n();
+      Eigen::MatrixXd C2 = Eigen::MatrixXd::Identity(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) C2(i, j) += 0.3 * N(rng);
+      if (Eigen::FullPivLU<Eigen::MatrixXd>(C2).rank() < n) C2 = Eigen::MatrixXd::Identity(n, n);
+      Plant po = p;
+      po.C2 = C2;
+      const Eigen::MatrixXd F = stab.K * C2.inverse();
+      Eigen::MatrixXd Ac(1, 1), Bc(1, n), Cc = Eigen::MatrixXd::Zero(p.m(), 1);
+      Ac(0, 0) = -(0.5 + std::abs(N(rng))) * std::max(at0.delay_margin_s > 0 && std::isfinite(at0.delay_margin_s)
+                                                          ? 1.0 / at0.delay_margin_s : 1.0, 1e-3);
+      for (int j = 0; j < n; ++j) Bc(0, j) = N(rng);
+      Eigen::MatrixXd dA(n, n);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) dA(i, j) = N(rng);
+      dA *= 0.02 * p.A.norm() / std::max(dA.norm(), 1e-300);
+      struct Case {
+        std::string name;
+        Problem problem;
+        Controller controller;
+      };
+      std::vector<Case> cases;
+      {
+        Problem a = Problem::Of(po);
+        a.controller.type = ControllerType::kStaticOutput;
+        cases.push_back({"static", a, Controller::StaticOutput(F)});
+        Problem b = Problem::Of(po);
+        b.controller.type = ControllerType::kDynamicOutput;
+        b.controller.order = 1;
+        cases.push_back({"dynamic", b, Controller::DynamicOutput(Ac, Bc, Cc, F)});
+        Problem s = a;
+        Plant lo = po, hi = po, mid = po;
+        lo.A -= dA;
+        hi.A += dA;
+        s.set.vertices = {lo, hi};
+        s.set.vertex_labels = {"lo", "hi"};
+        s.set.interior = {mid};
+        s.set.interior_labels = {"mid"};
+        s.set.claim = PlantSet::Claim::kHull;
+        cases.push_back({"set", s, Controller::StaticOutput(F)});
+      }
+      for (const Case& cs : cases) {
+        ++c.tried;
+        const DesignResult r = CertifyMinGamma(cs.problem, "bessel_legendre", cs.controller, tau, o);
+        if (!r.certified) {
+          line += " " + cs.name + " not certified";
+          continue;
+        }
+        ++c.certified;
+        const WorstCase w = EvaluateWorstCase(cs.problem.set, cs.controller, tau, 11);
+        if (!(w.norm <= r.gamma * (1.0 + 1e-6))) {
+          ++c.false_certificates;
+          line += " FALSE " + cs.name + " (gamma " + std::to_string(r.gamma) + ", true " + std::to_string(w.norm) + " at " +
+                  w.label + ")";
+        } else {
+          line += " " + cs.name + " " + std::to_string(r.gamma) + " >= " + std::to_string(w.norm);
         }
       }
     } catch (const std::exception& e) {

@@ -1,14 +1,15 @@
-// Output feedback and plant sets on the quarter car (controller.h, plant_set.h): static output
-// feedback from y = [x1, x3], a first-order dynamic controller, a state-feedback gain over a
-// sprung-mass interval; each certificate re-checked from its matrices, each figure against sim's
-// exact norm.
+// Output feedback on the quarter car (controller.h): static output feedback u = F y(t − τ) from
+// y = [x1, x3] (suspension stroke and body speed) and a first-order dynamic controller from the
+// same y, each at min γ for τ̄ = 26 ms; each certificate re-checked from its matrices, each
+// figure against sim's exact norm. The dense search over F that the static design is compared
+// with is test/bench/output_feedback_bench.cc.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 
 #include "quarter_car_plant.h"
 #include "tausynth/synth/design.h"
+#include "tausynth/synth/stored_design.h"
 #include "tausynth/synth/true_norm.h"
 
 namespace tausynth::synth {
@@ -24,52 +25,83 @@ Plant MeasuredStrokeAndBodySpeed() {
   return p;
 }
 
-TEST(OutputFeedback, StaticFromStrokeAndBodySpeed) {
-  Problem pb = Problem::Of(MeasuredStrokeAndBodySpeed());
+// The certificate of a result rebuilt from its stored matrices alone (stored_design.h).
+bool Recheck(const Plant& p, const DesignResult& r) {
+  StoredDesign d;
+  d.method = r.method;
+  d.plant = p;
+  d.K = r.K;
+  d.gamma = r.gamma;
+  d.tau_bar_s = r.tau_bar_s;
+  d.matrices = r.certificate;
+  d.order = r.order;
+  d.breakpoints_s = r.breakpoints_s;
+  d.controller = r.controller;
+  return CheckStoredDesign(d, CertificateOptions()).certified;
+}
+
+// Static output feedback at min γ, 26 ms: certified within 2 % of its own true worst-case norm
+// (measured: γ 5.675 against 5.619, F = [-56801, -26153]), K = F C2 with the unmeasured columns
+// exactly zero.
+TEST(OutputFeedback, StaticFromStrokeAndBodySpeedCertifiedWithin2Percent) {
+  const Plant p = MeasuredStrokeAndBodySpeed();
+  Problem pb = Problem::Of(p);
   pb.controller.type = ControllerType::kStaticOutput;
-  DesignOptions o;
-  const DesignResult r = DesignMinGamma(pb, "bessel_legendre", 0.026, o);
-  std::printf("static: certified %d gamma %.5g true %.5g wall %.2f F %s\n", r.certified, r.gamma,
-              r.true_norm ? r.true_norm->max_norm : -1.0, r.summary.wall_time_s,
-              r.controller.F.size() ? (std::to_string(r.controller.F(0, 0)) + " " + std::to_string(r.controller.F(0, 1))).c_str() : "");
+  const DesignResult r = DesignMinGamma(pb, "bessel_legendre", 0.026, DesignOptions());
   ASSERT_TRUE(r.certified) << r.certificate_message;
+  ASSERT_EQ(r.controller.type, ControllerType::kStaticOutput);
+  ASSERT_EQ(r.controller.F.rows(), 1);
+  ASSERT_EQ(r.controller.F.cols(), 2);
+  EXPECT_EQ(r.K(0, 1), 0.0);
+  EXPECT_EQ(r.K(0, 3), 0.0);
+  EXPECT_DOUBLE_EQ(r.K(0, 0), r.controller.F(0, 0));
+  EXPECT_DOUBLE_EQ(r.K(0, 2), r.controller.F(0, 1));
+  const TrueNormFigures t = EvaluateTrueNorm(p, r.K, r.gamma, 0.026, 21);
+  EXPECT_GE(r.gamma, t.max_norm);
+  EXPECT_LE(r.gamma, 1.02 * t.max_norm);
+  EXPECT_GT(t.delay_margin_s, 0.026);
+  EXPECT_TRUE(Recheck(p, r));
 }
 
-TEST(OutputFeedback, DynamicFirstOrder) {
-  Problem pb = Problem::Of(MeasuredStrokeAndBodySpeed());
-  pb.controller.type = ControllerType::kDynamicOutput;
-  pb.controller.order = 1;
+// A structure mask holds its zeros exactly: F = [f1, 0] (stroke only).
+TEST(OutputFeedback, StructureMaskHoldsZerosExactly) {
+  const Plant p = MeasuredStrokeAndBodySpeed();
+  Problem pb = Problem::Of(p);
+  pb.controller.type = ControllerType::kStaticOutput;
+  pb.controller.mask = MatrixXd::Zero(1, 2);
+  pb.controller.mask(0, 1) = 1.0;  // body speed only
   DesignOptions o;
-  const DesignResult r = DesignMinGamma(pb, "bessel_legendre", 0.026, o);
-  std::printf("dynamic: certified %d gamma %.5g true %.5g wall %.2f\n", r.certified, r.gamma,
-              r.true_norm ? r.true_norm->max_norm : -1.0, r.summary.wall_time_s);
-  ASSERT_TRUE(r.certified) << r.certificate_message;
+  o.random_starts = 0;
+  const DesignResult r = Design(pb, "bessel_legendre", 12.0, 0.026, o);
+  ASSERT_EQ(r.controller.F.cols(), 2);
+  EXPECT_EQ(r.controller.F(0, 0), 0.0);
+  EXPECT_NE(r.controller.F(0, 1), 0.0);
+  if (r.certified) EXPECT_TRUE(Recheck(p, r));
+  EXPECT_TRUE(r.certified) << r.certificate_message;
 }
 
-Plant WithMass(double ms) {
-  Plant p = testing::QuarterCarPlant();
-  const double mu = 113.6, ks = 42719.6, cs = 1095.0;
-  p.A.row(2) << -ks / ms, 0, -cs / ms, cs / ms;
-  p.B2(2, 0) = 1 / ms;
-  p.C1.row(0) = p.A.row(2);
-  p.D12(0, 0) = 1 / ms;
-  (void)mu;
-  return p;
-}
-
-TEST(PlantSet, MassInterval) {
-  Problem pb;
-  pb.set.vertices = {WithMass(0.8 * 972.2), WithMass(1.2 * 972.2)};
-  pb.set.vertex_labels = {"lo", "hi"};
-  for (int i = 1; i < 4; ++i) {
-    pb.set.interior.push_back(WithMass((0.8 + 0.1 * i) * 972.2));
-    pb.set.interior_labels.push_back("i" + std::to_string(i));
-  }
+// First-order dynamic output feedback from the same y at min γ, 26 ms: certified, and its true
+// worst-case norm no worse than the static controller's (measured: γ 6.069, true 5.619).
+TEST(OutputFeedback, FirstOrderDynamicNoWorseThanStatic) {
+  const Plant p = MeasuredStrokeAndBodySpeed();
+  Problem st = Problem::Of(p);
+  st.controller.type = ControllerType::kStaticOutput;
   DesignOptions o;
-  const DesignResult r = DesignMinGamma(pb, "bessel_legendre", 0.026, o);
-  std::printf("set: certified %d gamma %.5g worst %.5g (%s) wall %.2f\n", r.certified, r.gamma,
-              r.worst_case ? r.worst_case->norm : -1.0, r.worst_case ? r.worst_case->label.c_str() : "", r.summary.wall_time_s);
+  o.random_starts = 0;
+  o.true_norm.theorem1_start = false;
+  const DesignResult s = DesignMinGamma(st, "bessel_legendre", 0.026, o);
+  ASSERT_TRUE(s.certified);
+  Problem dy = Problem::Of(p);
+  dy.controller.type = ControllerType::kDynamicOutput;
+  dy.controller.order = 1;
+  const DesignResult r = DesignMinGamma(dy, "bessel_legendre", 0.026, o);
   ASSERT_TRUE(r.certified) << r.certificate_message;
+  ASSERT_EQ(r.controller.order(), 1);
+  const WorstCase ws = EvaluateWorstCase(st.set, s.controller, 0.026);
+  const WorstCase wd = EvaluateWorstCase(dy.set, r.controller, 0.026);
+  EXPECT_LE(wd.norm, ws.norm * (1.0 + 1e-3));
+  EXPECT_GE(r.gamma, wd.norm);
+  EXPECT_TRUE(Recheck(p, r));
 }
 
 }  // namespace

@@ -26,5 +26,17 @@ TEST(RandomPlantCampaign, QuickSubsetHasNoFalseCertificateAndMeetsTheOptimum) {
   EXPECT_GE(c.bessel_legendre_certified, c.bessel_legendre_tried * 3 / 4);
 }
 
+// Output feedback (static, first-order dynamic) and a two-vertex plant set on 14 plants, two of
+// each family: no false certificate, and not vacuous.
+TEST(RandomPlantCampaign, OutputFeedbackAndPlantSetsHaveNoFalseCertificate) {
+  const OutputFeedbackCounts c = RunOutputFeedbackCampaign(0, 14, true);
+  std::printf("%s\n", c.Report().c_str());
+  EXPECT_EQ(c.plants, 14);
+  EXPECT_EQ(c.false_certificates, 0);
+  EXPECT_EQ(c.errors, 0);
+  EXPECT_GE(c.tried, 30);
+  EXPECT_GE(c.certified, c.tried / 2);
+}
+
 }  // namespace
 }  // namespace tausynth::synth::testing

@@ -33,11 +33,23 @@ synth::DesignResult CertifyCells(const Config& config, const std::string& method
     // The cell's true worst case (its corners and grid) is the floor of its min-gamma bisection:
     // no certificate goes below it.
     const double floor = synth::EvaluateWorstCase(pb.set, c, tau_bar_s, 5).norm;
-    const synth::DesignResult rc =
-        min_gamma ? synth::CertifyMinGamma(pb, method, c, tau_bar_s, options, nullptr, std::isfinite(floor) ? floor : 0.0)
-                  : synth::Certify(pb, method, c, gamma, tau_bar_s, options);
-    out.summary.Accumulate(rc.summary);
-    out.summary.wall_time_s += rc.summary.wall_time_s;
+    // The order is raised (as the design's certification does, TrueNormOptions::max_order) until
+    // the cell's gamma is within gamma_tolerance of that floor, or it certifies at gamma.
+    synth::DesignResult rc;
+    synth::DesignOptions oc = options;
+    const int top = std::max(options.order, options.true_norm.max_order);
+    for (; oc.order <= top; ++oc.order) {
+      synth::DesignResult t = min_gamma ? synth::CertifyMinGamma(pb, method, c, tau_bar_s, oc, nullptr,
+                                                                 std::isfinite(floor) ? floor : 0.0)
+                                        : synth::Certify(pb, method, c, gamma, tau_bar_s, oc);
+      out.summary.Accumulate(t.summary);
+      out.summary.wall_time_s += t.summary.wall_time_s;
+      const bool better = t.certified && (!rc.certified || t.gamma < rc.gamma);
+      if (better || oc.order == options.order) rc = std::move(t);
+      if (rc.certified && (!min_gamma || !std::isfinite(floor) ||
+                           rc.gamma <= floor * (1.0 + options.true_norm.gamma_tolerance)))
+        break;
+    }
     nlohmann::json e = DesignToJson(rc);
     nlohmann::json cell = {{"index", i},
                            {"certified", rc.certified},
@@ -120,7 +132,7 @@ std::string ProblemText(const nlohmann::json& d) {
   }
   if (d.contains("robust")) {
     std::snprintf(b, sizeof b, "plant set: %s; proved: %s\n", d["robust"]["description"].get<std::string>().c_str(),
-                  d["robust"]["proved"].get<std::string>().c_str());
+                  d["robust"].value("proved", std::string("(analysis, no claim)")).c_str());
     s += b;
   }
   if (d.contains("cells"))
