@@ -36,15 +36,22 @@ TEST(PlantSetCells, MassIntervalGainCertifiedCellByCellAboveItsTrueNormEverywher
   synth::DesignResult design;
   design.controller = synth::Controller::State(K);
   design.K = K;
+  // The target: certified over the whole interval at gamma within 3 % of the gain's true
+  // worst case over it (at its corners and grid: ms = 1166.64 kg, 26 ms).
+  const synth::WorstCase whole = synth::EvaluateWorstCase(BuildPlantSet(c), design.controller, 0.026);
+  ASSERT_TRUE(std::isfinite(whole.norm));
+  const double gamma = 1.03 * whole.norm;
   synth::DesignOptions o;
   nlohmann::json cells;
-  const synth::DesignResult r = CertifyCells(c, "bessel_legendre", design, true, 0.0, 0.026, o, &cells);
+  const synth::DesignResult r = CertifyCells(c, "bessel_legendre", design, false, gamma, 0.026, o, &cells);
   ASSERT_EQ(cells.size(), 4u);
-  for (const auto& cell : cells) std::printf("cell %s\n", cell["gamma"].dump().c_str());
+  for (const auto& cell : cells)
+    std::printf("cell %s: certified %s, order %s\n", cell["index"].dump().c_str(), cell["certified"].dump().c_str(),
+                cell["order"].dump().c_str());
+  std::printf("gamma %.6g, true worst %.6g at %s\n", gamma, whole.norm, whole.label.c_str());
   ASSERT_TRUE(r.certified) << r.certificate_message;
-  const synth::WorstCase whole = synth::EvaluateWorstCase(BuildPlantSet(c), design.controller, 0.026);
-  std::printf("gamma %.6g, true worst %.6g at %s\n", r.gamma, whole.norm, whole.label.c_str());
-  EXPECT_GE(r.gamma, whole.norm);
+  EXPECT_EQ(r.set_claim, "hull");
+  EXPECT_DOUBLE_EQ(r.gamma, gamma);
   // The true norm below the certified gamma at 50 masses inside the interval.
   for (int i = 0; i < 50; ++i) {
     const double ms = 777.76 + (1166.64 - 777.76) * (i + 0.5) / 50.0;
@@ -52,8 +59,8 @@ TEST(PlantSetCells, MassIntervalGainCertifiedCellByCellAboveItsTrueNormEverywher
     p.quarter_car.ms_kg = ms;
     p.dynamics = sim::QuarterCarPlant(p.quarter_car);
     p.performance = sim::QuarterCarPerformance(p.quarter_car, p.alpha, p.beta);
-    const synth::TrueNormFigures t = synth::EvaluateTrueNorm(ToSynthPlant(p), K, r.gamma, 0.026, 11);
-    EXPECT_LT(t.max_norm, r.gamma) << "ms " << ms;
+    const synth::TrueNormFigures t = synth::EvaluateTrueNorm(ToSynthPlant(p), K, gamma, 0.026, 11);
+    EXPECT_LT(t.max_norm, gamma) << "ms " << ms;
   }
 }
 
