@@ -1,8 +1,8 @@
-// A state-feedback gain over the sprung-mass interval ms in [0.8, 1.2] x 972.2 kg at tau_bar =
-// 26 ms, certified cell by cell (problem_results.h: each cell with its own common functional at
-// its corners, which proves the whole cell: problem_config.h, BuildPlantSet), against the true
-// norm of sim at 50 masses inside. The gain is the one `design --min-gamma` finds for the
-// interval (README, "Which controller for what").
+// A plant set certified cell by cell (problem_results.h): the published Controller I over the
+// sprung-mass interval ms in [0.8, 1.2] x 972.2 kg at tau_bar = 26 ms and gamma = 11, the box
+// split into 2 cells, each with its own common functional at its corners (which proves the whole
+// cell: problem_config.h, BuildPlantSet). Checked against the true norm of sim at 50 masses
+// inside, and cell by cell from the stored matrices as `check` does.
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -15,6 +15,8 @@
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/problem_config.h"
 #include "tausynth/contract/problem_results.h"
+#include "tausynth/sim/quarter_car.h"
+#include "tausynth/synth/stored_design.h"
 #include "tausynth/synth/true_norm.h"
 
 namespace tausynth::contract {
@@ -27,32 +29,45 @@ Config Load(const std::string& toml) {
   return LoadConfig(path);
 }
 
-TEST(PlantSetCells, MassIntervalGainCertifiedCellByCellAboveItsTrueNormEverywhere) {
+TEST(PlantSetCells, ControllerIOverTheMassIntervalCertifiedCellByCellAboveItsTrueNorm) {
   const Config c = Load(
-      "[plant]\ntype = \"quarter_car\"\n[robust]\nms = { min = 777.76, max = 1166.64 }\ngrid = 3\ncells = 4\n"
+      "[plant]\ntype = \"quarter_car\"\n[robust]\nms = { min = 777.76, max = 1166.64 }\ngrid = 3\ncells = 2\n"
       "[design]\nmethod = \"bessel_legendre\"\ntau_bar = 0.026\n");
-  Eigen::MatrixXd K(1, 4);
-  K << -98380.30341310133, -51928.19721716866, -35890.037357295645, -1429.5182064179228;
+  const Eigen::MatrixXd K = sim::PaperControllerI();
   synth::DesignResult design;
   design.controller = synth::Controller::State(K);
   design.K = K;
-  // The target: certified over the whole interval at gamma within 3 % of the gain's true
-  // worst case over it (at its corners and grid: ms = 1166.64 kg, 26 ms).
-  const synth::WorstCase whole = synth::EvaluateWorstCase(BuildPlantSet(c), design.controller, 0.026);
-  ASSERT_TRUE(std::isfinite(whole.norm));
-  const double gamma = 1.03 * whole.norm;
   synth::DesignOptions o;
+  o.order = 2;
+  o.true_norm.max_order = 2;
+  const double gamma = 11.0;
   nlohmann::json cells;
   const synth::DesignResult r = CertifyCells(c, "bessel_legendre", design, false, gamma, 0.026, o, &cells);
-  ASSERT_EQ(cells.size(), 4u);
-  for (const auto& cell : cells)
-    std::printf("cell %s: certified %s, order %s\n", cell["index"].dump().c_str(), cell["certified"].dump().c_str(),
-                cell["order"].dump().c_str());
-  std::printf("gamma %.6g, true worst %.6g at %s\n", gamma, whole.norm, whole.label.c_str());
+  ASSERT_EQ(cells.size(), 2u);
   ASSERT_TRUE(r.certified) << r.certificate_message;
   EXPECT_EQ(r.set_claim, "hull");
   EXPECT_DOUBLE_EQ(r.gamma, gamma);
+  // Each cell's vertices are its two ends; the cells meet at the middle mass.
+  EXPECT_EQ(cells[0]["robust"]["vertices"][1]["label"], "ms=972.2");
+  EXPECT_EQ(cells[1]["robust"]["vertices"][0]["label"], "ms=972.2");
+  // Each cell re-verified from its stored matrices alone.
+  for (const auto& cell : cells) {
+    synth::StoredDesign s;
+    s.method = "bessel_legendre";
+    s.plant = ToSynthPlant(c.plant);
+    s.K = K;
+    s.gamma = cell["gamma"].get<double>();
+    s.tau_bar_s = 0.026;
+    s.order = cell["order"].get<int>();
+    s.breakpoints_s = cell["breakpoints_s"].get<std::vector<double>>();
+    for (auto it = cell["certificate"].begin(); it != cell["certificate"].end(); ++it)
+      s.matrices[it.key()] = MatrixFromJson(it.value(), it.key());
+    s.vertices = VerticesFromJson(cell["robust"]["vertices"], "cells");
+    s.set_claim = "hull";
+    EXPECT_TRUE(synth::CheckStoredDesign(s, synth::CertificateOptions()).certified);
+  }
   // The true norm below the certified gamma at 50 masses inside the interval.
+  double worst = 0.0;
   for (int i = 0; i < 50; ++i) {
     const double ms = 777.76 + (1166.64 - 777.76) * (i + 0.5) / 50.0;
     PlantConfig p = c.plant;
@@ -61,7 +76,9 @@ TEST(PlantSetCells, MassIntervalGainCertifiedCellByCellAboveItsTrueNormEverywher
     p.performance = sim::QuarterCarPerformance(p.quarter_car, p.alpha, p.beta);
     const synth::TrueNormFigures t = synth::EvaluateTrueNorm(ToSynthPlant(p), K, gamma, 0.026, 11);
     EXPECT_LT(t.max_norm, gamma) << "ms " << ms;
+    worst = std::max(worst, t.max_norm);
   }
+  std::printf("gamma %.6g certified on 2 cells; true worst at 50 masses %.6g\n", gamma, worst);
 }
 
 }  // namespace
