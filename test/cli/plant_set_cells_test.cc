@@ -13,6 +13,7 @@
 #include "../common/test_temp_dir.h"
 #include "tausynth/contract/config.h"
 #include "tausynth/contract/design_file.h"
+#include "tausynth/contract/output.h"
 #include "tausynth/contract/problem_config.h"
 #include "tausynth/contract/problem_results.h"
 #include "tausynth/sim/quarter_car.h"
