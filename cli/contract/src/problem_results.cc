@@ -73,6 +73,7 @@ synth::DesignResult CertifyCells(const Config& config, const std::string& method
     }
   }
   if (min_gamma && out.certified) out.gamma = worst_gamma;
+  if (!min_gamma) out.gamma = gamma;
   out.set_claim = out.certified ? "hull" : "";
   out.certificate_message = out.certified ? "" : "not certified in " + failed;
   if (out.true_norm && std::isfinite(out.gamma)) out.true_norm->gamma = out.gamma;
