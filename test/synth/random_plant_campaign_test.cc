@@ -27,8 +27,11 @@ TEST(RandomPlantCampaign, QuickSubsetHasNoFalseCertificateAndMeetsTheOptimum) {
 }
 
 // Output feedback (static, first-order dynamic) and a two-vertex plant set on 14 plants, two of
-// each family: no false certificate, and not vacuous.
-TEST(RandomPlantCampaign, OutputFeedbackAndPlantSetsHaveNoFalseCertificate) {
+// each family: no false certificate, and not vacuous. It takes minutes (three min-gamma
+// certificates per plant), beyond a ctest case: run it with
+//   build/test/synth_random_plant_campaign_test --gtest_also_run_disabled_tests \
+//       --gtest_filter='*OutputFeedbackAndPlantSets*'
+TEST(RandomPlantCampaign, DISABLED_OutputFeedbackAndPlantSetsHaveNoFalseCertificate) {
   const OutputFeedbackCounts c = RunOutputFeedbackCampaign(0, 14, true);
   std::printf("%s\n", c.Report().c_str());
   EXPECT_EQ(c.plants, 14);
