@@ -8,16 +8,19 @@
 #include <iostream>
 
 #include "app.h"
-#include "design_flags.h"
-#include "tausynth/contract/design_file.h"
-#include "tausynth/contract/method_rules.h"
-#include "tausynth/contract/validation_policy.h"
 #include "command_support.h"
+#include "design_flags.h"
+#include "output_paths.h"
+#include "tausynth/contract/design_file.h"
 #include "tausynth/contract/errors.h"
 #include "tausynth/contract/gain_analysis.h"
 #include "tausynth/contract/gain_source.h"
+#include "tausynth/contract/method_rules.h"
 #include "tausynth/contract/output.h"
-#include "output_paths.h"
+#include "tausynth/contract/problem_config.h"
+#include "tausynth/contract/problem_results.h"
+#include "tausynth/contract/validation_policy.h"
+#include "tausynth/synth/true_norm.h"
 
 namespace tausynth::cli {
 namespace {
@@ -43,7 +46,32 @@ int RunAnalyze(const AnalyzeOptions& o) {
   given.RefuseBoth("--gain", "--gain-file", "give one of them (both name the gain)");
   given.RefuseUnless(o.certify, {"--gamma", "--tau-bar", "--method", "--order", "--pieces"}, "without --certify");
   given.RefuseUnless(o.tau_s.empty(), {"--points"}, "with --tau (the delays are listed)");
-  const Eigen::MatrixXd K = RequireGain(o.gain, o.gain_file, config);
+  // [controller] (output feedback) and [robust]: the loop of the given controller, as a gain K on
+  // its augmented plant (controller.h, ClosedLoop), and its worst case over the set.
+  const bool problem_mode = HasProblemSections(config);
+  const synth::ControllerType type = config.controller.spec.type;
+  synth::Controller controller;
+  if (type == synth::ControllerType::kState) {
+    controller = synth::Controller::State(RequireGain(o.gain, o.gain_file, config));
+  } else {
+    given.RefuseUnless(false, {"--gain-file"}, "for a " + synth::ToString(type) + " controller (give it in [controller])");
+    if (given("--gain")) {
+      if (type != synth::ControllerType::kStaticOutput)
+        throw UsageError("--gain: is the gain F of a static_output controller; a dynamic_output one is given in [controller]");
+      if (config.controller.given)
+        throw UsageError("--gain: [controller] F gives the controller already (give one of them)");
+      controller = synth::Controller::StaticOutput(ParseGainString(o.gain, "--gain"));
+    } else if (config.controller.given) {
+      controller = *config.controller.given;
+    } else {
+      throw UsageError("analyze needs the controller: [controller] F (or Ac, Bc, Cc, Dc), or --gain for F");
+    }
+    std::string why;
+    if (!controller.IsValid(ToSynthPlant(config.plant), &why, &config.controller.spec))
+      throw UsageError("--gain: " + why);
+  }
+  const synth::ClosedLoop loop = synth::CloseLoop(ToSynthPlant(config.plant), controller);
+  const Eigen::MatrixXd K = loop.K;
   CheckDelays(o.tau_s, "--tau");
   if (given("--tau-max")) CheckDelay(o.tau_max_s, "--tau-max", false);
   if (given("--points")) CheckIntRange(o.points, 1, 10000, "--points");
@@ -62,21 +90,59 @@ int RunAnalyze(const AnalyzeOptions& o) {
     if (given("--gamma")) gamma = CheckGamma(o.gamma, "--gamma");
     CheckSolverFlags(o.solver, given, method);
   }
+  sim::DelayedPlant g = config.plant.dynamics;
+  sim::PlantOutputs performance = config.plant.performance;
+  if (type == synth::ControllerType::kDynamicOutput) {
+    // x̄ = (x, x_c): the loop of the dynamic controller is state feedback on the augmented plant.
+    g.A = loop.plant.A;
+    g.B1 = loop.plant.B1;
+    g.B2 = loop.plant.B2;
+    const long nc = loop.plant.A.rows() - config.plant.dynamics.A.rows();
+    Eigen::MatrixXd C(performance.C.rows(), loop.plant.A.rows());
+    C << performance.C, Eigen::MatrixXd::Zero(performance.C.rows(), nc);
+    performance.C = C;
+  }
   GainAnalysisRequest ar;
   ar.tau_s = o.tau_s;
   if (given("--tau-max")) ar.tau_max_s = o.tau_max_s;
   if (given("--points")) ar.points = o.points;
+  ar.plant = &g;
+  ar.performance = &performance;
   nlohmann::json j = Envelope("analyze", config);
   j.update(AnalyzeGainJson(config, K, ar));
+  if (problem_mode) j["controller"] = ControllerToJson(controller, config.controller.spec);
+  if (config.robust.present) {
+    if (problem_mode) CheckProblemMethod(config, "bessel_legendre", false);
+    const double t = o.certify ? tau_bar : config.design.tau_bar_s;
+    if (!(t > 0)) throw InputError(config.path, config.design.tau_bar_line, "design.tau_bar",
+                                   "the worst case over [robust] is over [0, tau_bar]: needs tau_bar > 0 s");
+    j["worst_case"] = WorstCaseToJson(synth::EvaluateWorstCase(BuildPlantSet(config), controller, t));
+    j["worst_case"]["tau_bar_s"] = t;
+    j["robust"] = {{"description", BuildPlantSet(config).description}};
+  }
   const nlohmann::json& hinf = j["hinf"];
-  const bool has_z = config.plant.performance.q() > 0;
+  const bool has_z = performance.q() > 0;
 
   int code = kExitOk;
-  if (o.certify) code = CertifyGainJson(config, K, tau_bar, gamma, &j, method, o.solver);
+  if (o.certify && problem_mode) {
+    // The certificate of the controller's loop over the set (one plant without [robust]).
+    CheckProblemMethod(config, method, given("--method"));
+    const synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
+    const synth::DesignResult r = synth::Certify(ProblemOf(config), method, controller, gamma, tau_bar, opts);
+    nlohmann::json d = DesignToJson(r);
+    AttachProblem(config, r, nlohmann::json::array(), &d);
+    j["certified"] = r.certified;
+    j["margin"] = d["margin"];
+    j["certify"] = d;
+    code = r.certified ? kExitOk : kExitNotCertified;
+  } else if (o.certify) {
+    code = CertifyGainJson(config, K, tau_bar, gamma, &j, method, o.solver);
+  }
 
   EmitJson(j, o.common.output_path, o.common.json);
   if (!o.common.json) {
     std::printf("gain K = %s\n", MatrixToJson(K).dump().c_str());
+    if (problem_mode) std::printf("%s", ProblemText(j).c_str());
     const nlohmann::json& dm = j["delay_margin_s"];
     std::printf("closed loop at tau = 0: %s (%d unstable root(s))\n",
                 j["stable_at_zero"].get<bool>() ? "stable" : "not stable", j["unstable_roots_at_zero"].get<int>());

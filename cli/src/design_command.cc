@@ -18,6 +18,8 @@
 #include "flag_checks.h"
 #include "tausynth/contract/method_rules.h"
 #include "tausynth/contract/output.h"
+#include "tausynth/contract/problem_config.h"
+#include "tausynth/contract/problem_results.h"
 #include "output_paths.h"
 
 namespace tausynth::cli {
@@ -64,6 +66,13 @@ int RunDesign(DesignCommandOptions o) {
                  "claims tau_bar = 0\n", method.c_str(), Fmt(tau_bar).c_str(), config.path.c_str(), config.design.tau_bar_line);
   }
   CheckSolverFlags(o.solver, given, method);
+  // [controller] and [robust]: output feedback, structure, plant sets (problem_config.h).
+  const bool problem_mode = HasProblemSections(config);
+  if (problem_mode) CheckProblemMethod(config, method, given("--method"));
+  if (config.controller.given)
+    throw InputError(config.path, config.controller.given_line, "controller",
+                     "a given controller is analysed by `analyze` and re-verified by `check`; design finds one "
+                     "(remove F, or Ac, Bc, Cc, Dc)");
   o.solver.paper_seeds = !o.no_paper_seeds;
   const synth::Plant plant = ToSynthPlant(config.plant);
   synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
@@ -89,8 +98,17 @@ int RunDesign(DesignCommandOptions o) {
   // Progress at least every 5 s, its solve count the summary's.
   ProgressReporter progress("design", o.common.quiet);
   opts.progress = progress.Sink();
-  const synth::DesignResult r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
-                                            : synth::Design(plant, method, gamma, tau_bar, opts);
+  synth::DesignResult r;
+  nlohmann::json cells;
+  if (problem_mode) {
+    const synth::Problem problem = ProblemOf(config);
+    r = o.min_gamma ? synth::DesignMinGamma(problem, method, tau_bar, opts)
+                    : synth::Design(problem, method, gamma, tau_bar, opts);
+    if (CellCount(config) > 1) r = CertifyCells(config, method, r, o.min_gamma, gamma, tau_bar, opts, &cells);
+  } else {
+    r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
+                    : synth::Design(plant, method, gamma, tau_bar, opts);
+  }
   // The validation and the true figures can take seconds on a lightly damped loop: the
   // heartbeat says so, and its last line gives the solving time apart from them.
   if (!o.no_validate)
@@ -101,6 +119,7 @@ int RunDesign(DesignCommandOptions o) {
   ro.validate = !o.no_validate;
   ro.min_gamma = o.min_gamma;
   ro.min_margin = min_margin;
+  ro.cells = cells;
   const DesignReport report = MakeDesignReport(config, r, ro);
   progress.Finish();
   const nlohmann::json& j = report.file;
@@ -120,6 +139,7 @@ int RunDesign(DesignCommandOptions o) {
                   c["true_tau_limit_s"].is_null() ? "never" : Ms(c["true_tau_limit_s"].get<double>(), 3).c_str(),
                   c["tau_bar_over_true_limit"].dump().c_str(), c["gamma_over_true_norm"].dump().c_str());
     }
+    if (problem_mode) std::printf("%s", ProblemText(d).c_str());
     if (d.contains("order")) std::printf("hierarchy: order %s, %s pieces\n", d["order"].dump().c_str(), d["pieces"].dump().c_str());
     if (!d["validation"].is_null()) {
       const auto& v = d["validation"];

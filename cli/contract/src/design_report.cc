@@ -5,6 +5,8 @@
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/design_warnings.h"
 #include "tausynth/contract/output.h"
+#include "tausynth/contract/problem_config.h"
+#include "tausynth/contract/problem_results.h"
 #include "tausynth/contract/validation_policy.h"
 
 namespace tausynth::contract {
@@ -14,8 +16,15 @@ DesignReport MakeDesignReport(const Config& config, const synth::DesignResult& r
   nlohmann::json j = Envelope("design", config, {o.seed});
   j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
   nlohmann::json d = DesignToJson(r);
-  if (o.validate) out.consistent = AttachValidation(config, r, &d);
-  if (o.validate && r.certified) d["conservatism"] = TrueNormJson(config, r);
+  // [controller] and [robust]: the controller object, the set's claim and its worst case.
+  if (HasProblemSections(config)) AttachProblem(config, r, o.cells, &d);
+  // The simulator's validation is of the nominal plant's loop u = K x(t - tau) (K = F C2 for a
+  // static output feedback); a dynamic controller's loop is not a gain, and its true figures are
+  // synth's (true_norm, worst_case).
+  const bool gain_loop = r.controller.type != synth::ControllerType::kDynamicOutput;
+  if (o.validate && gain_loop) out.consistent = AttachValidation(config, r, &d);
+  if (!gain_loop) d["validation"] = nullptr;
+  if (o.validate && r.certified && gain_loop) d["conservatism"] = TrueNormJson(config, r);
   if (o.min_margin > 0.0)
     d["margin_target"] = {{"min_margin", o.min_margin}, {"met", synth::MeetsMarginTarget(r, o.min_margin)}};
   d["warnings"] = DesignWarnings(config.plant, r, o.min_gamma, d.value("validation", nlohmann::json()));

@@ -19,7 +19,8 @@ nlohmann::json Complex(std::complex<double> z) { return {{"re", z.real()}, {"im"
 }  // namespace
 
 nlohmann::json AnalyzeGainJson(const Config& config, const Eigen::MatrixXd& K, const GainAnalysisRequest& req) {
-  const sim::DelayedPlant& g = config.plant.dynamics;
+  const sim::DelayedPlant& g = req.plant ? *req.plant : config.plant.dynamics;
+  const sim::PlantOutputs& performance = req.performance ? *req.performance : config.plant.performance;
 
   // The delay margin does not depend on the range; the range sets where intervals are listed.
   sim::DelayMarginOptions mo;
@@ -79,14 +80,14 @@ nlohmann::json AnalyzeGainJson(const Config& config, const Eigen::MatrixXd& K, c
   }
 
   nlohmann::json hinf = nlohmann::json::array();
-  const bool has_z = config.plant.performance.q() > 0;
+  const bool has_z = performance.q() > 0;
   for (double tau : taus) {
     nlohmann::json row = {{"tau_s", tau}};
     const bool stable = margin.IsStableAt(tau) || (tau == 0 && margin.stable_at_zero);
     row["stable"] = stable;
     if (stable && has_z) {
       // The one norm routine of every report (hinf_norm.h), with the crossing frequencies as hints.
-      const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(g, config.plant.performance, K, tau, {},
+      const sim::HinfNormResult h = sim::DelayedHinfNormAssumingStable(g, performance, K, tau, {},
                                                                         margin.crossing_frequencies_rad_s);
       row["norm"] = NumberOrNull(h.norm);
       row["peak_omega_rad_s"] = NumberOrNull(h.peak_omega_rad_s);

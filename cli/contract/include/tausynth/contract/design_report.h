@@ -19,6 +19,8 @@ struct DesignReportOptions {
   bool validate = true;      ///< validate in sim and attach the conservatism figures
   bool min_gamma = false;    ///< the design minimised gamma (for the warnings)
   double min_margin = 0.0;   ///< the margin target (> 0: "margin_target" is attached)
+  /// [robust] split into cells: each cell's certificate (problem_results.h); null otherwise.
+  nlohmann::json cells;
 };
 
 struct DesignReport {

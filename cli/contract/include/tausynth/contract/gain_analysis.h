@@ -21,6 +21,10 @@ struct GainAnalysisRequest {
   /// Range [0, tau_max] of the stable intervals, s; 0 = max(1 s, 2 x the margin, the largest τ).
   double tau_max_s = 0.0;
   int points = 11;
+  /// The loop's plant and performance outputs when they are not the config's: a dynamic output
+  /// feedback is state feedback K on the plant augmented with the controller's state (x, x_c).
+  const sim::DelayedPlant* plant = nullptr;
+  const sim::PlantOutputs* performance = nullptr;
 };
 
 /// {"K", "tau_max_s", "delay_margin_s", "stable_at_zero", "stable_intervals_s",
