@@ -22,10 +22,10 @@ void CheckSolverFlags(const SolverSettings& f, const GivenFlags& given, const st
   if (given("--time-limit")) CheckNonNegative(f.time_limit_s, "--time-limit", "s (0 = none)");
   if (given("--order")) CheckIntRange(f.order, 0, 12, "--order");
   if (given("--pieces")) CheckIntRange(f.pieces, 0, 64, "--pieces");
-  if (given("--solver") && f.solver != "barrier" && f.solver != "ipopt")
-    throw UsageError("--solver: expected barrier or ipopt, got '" + f.solver + "'");
+  if (given("--solver")) ParseSolver(f.solver);
   // Flags that would change nothing.
-  given.RefuseUnless(f.solver == "ipopt", {"--ipopt-print-level"}, "without --solver ipopt (the barrier solver prints nothing)");
+  given.RefuseUnless(f.solver == "ipopt", {"--ipopt-print-level"},
+                     "without --solver ipopt (the barrier and the SDP solvers print nothing)");
   given.RefuseUnless(FindMethodInfo(method) && FindMethodInfo(method)->has_order_and_pieces, {"--order", "--pieces"},
                      "with method " + method + " (the order and the pieces are those of the bessel_legendre hierarchy)");
 }
@@ -33,7 +33,8 @@ void CheckSolverFlags(const SolverSettings& f, const GivenFlags& given, const st
 void AddSolverFlags(CLI::App* sub, SolverSettings* f, bool* no_paper_seeds) {
   sub->add_option("--max-iter", f->max_iterations,
                   "iteration limit per backend solve, >= 1 (default 300): Newton steps of a barrier solve (each\n"
-                  "half-step of Theorem 1's alternation is one), Ipopt iterations of an NLP");
+                  "half-step of Theorem 1's alternation is one), Ipopt iterations of an NLP, interior-point\n"
+                  "iterations of an SDP solver's solve");
   sub->add_option("--random-starts", f->random_starts, "seeded random starts after the BRL and paper seeds, >= 0 (default 2)");
   sub->add_option("--seed", f->seed, "seed of the random starts, >= 0 (default 1)")->check(NonNegativeInteger());
   sub->add_flag("--no-paper-seeds", *no_paper_seeds, "do not start from the published gains (quarter car)");
@@ -43,9 +44,12 @@ void AddSolverFlags(CLI::App* sub, SolverSettings* f, bool* no_paper_seeds) {
                   "termination time_limit and"
                   " the best point so far; search: of the whole search (the bracket so far); sweep: of each point");
   sub->add_option("--solver", f->solver,
-                  "barrier (default: LMI log-barrier Newton, Theorem 1 by alternating convex steps) or ipopt\n"
+                  "barrier (default: LMI log-barrier Newton, Theorem 1 by alternating convex steps), ipopt\n"
                   "(Ipopt on the nonlinear program: each LMI G < 0 as G + t I + S S^T = 0 over Cholesky factors\n"
-                  "of the positive-definite variables and slack factors S, maximising the margin t)");
+                  "of the positive-definite variables and slack factors S, maximising the margin t), or an SDP\n"
+                  "solver on the LMIs as a block SDP (Theorem 1 by alternating convex steps): csdp (CSDP), dsdp\n"
+                  "(DSDP 5), sdpa (SDPA 7; not interruptible inside a solve: --time-limit is checked between\n"
+                  "solves). This build: " + SolverAvailability());
   sub->add_option("--order", f->order, "bessel_legendre: order N of the hierarchy, 0-12 (default: [design] order, else 3)");
   sub->add_option("--pieces", f->pieces,
                   "bessel_legendre: pieces of [0, tau_bar], 0 = automatic, 0-64 (default: [design] pieces, else 0)");

@@ -156,7 +156,14 @@ bool DesignOptions::IsValid(std::string* why) const {
     return false;
   };
   std::string sub;
-  if (backend != Backend::kBarrier && backend != Backend::kIpopt) return fail("options.backend must be barrier or ipopt");
+  {
+    bool known = false;
+    for (Backend b : AllBackends()) known = known || b == backend;
+    if (!known) return fail("options.backend must be one of " + BackendNames());
+    if (!BackendAvailable(backend))
+      return fail("options.backend: " + ToString(backend) + " is not in this build (an optional SDP library; see scripts/setup)");
+  }
+  if (!sdp.IsValid(&sub)) return fail("options.sdp." + sub);
   if (!barrier.IsValid(&sub)) return fail("options.barrier." + sub);
   if (!alternation.IsValid(&sub)) return fail("options.alternation." + sub);
   if (!ipopt.IsValid(&sub)) return fail("options.ipopt." + sub);

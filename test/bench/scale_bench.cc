@@ -11,14 +11,20 @@
 //  - theorem1_design: Theorem 1 at a feasible point (γ_f, τ̄_f), one where Theorem 1 with the
 //    BRL gain fixed certifies (found first, not timed);
 //  - theorem1_min_gamma at τ̄_f, theorem1_max_tau_bar at γ_f;
+//  - theorem1_fixed_gain: Theorem 1 with the BRL gain (at 1.2 γ*) fixed at (γ_f, τ̄_f), one convex
+//    solve: the K-fixed half-step of Theorem 1's alternation (and the point's certificate);
 //  - bl_certificate_N1/2/3: the Bessel–Legendre certificate of the BRL gain at 1.2 γ*, one piece
 //    [0, τ̄] with τ̄ half its delay margin, at γ = 1.1 × its true worst-case norm on [0, τ̄];
 //  - bl_design: the bessel_legendre design at (γ_f, τ̄_f).
 //
 // Usage: scale_bench [--sizes 4,8,12] [--count 20] [--ops brl_min_gamma,bl_certificate_N1,...]
-//                    [--physical] [--no-random] [--time-limit 120] [--solver barrier|ipopt]
+//                    [--physical] [--no-random] [--time-limit 120] [--solvers barrier,ipopt,csdp,...]
 // Each operation runs in a forked child (its own peak RSS, and a crash cannot end the bench),
-// under --time-limit (the library's own limit: a stopped operation reports time_limit).
+// under --time-limit (the library's own limit: a stopped operation reports time_limit), once per
+// solver of --solvers (--solver: one; the backends of solver_types.h), on the same points (found
+// once per plant with the barrier). Side by side of the backends, e.g.:
+//   scale_bench --sizes 4,8,12,16 --count 5 --solvers barrier,ipopt,csdp,dsdp,sdpa \
+//     --ops brl_min_gamma,theorem1_fixed_gain,bl_certificate_N1,bl_certificate_N2
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -95,6 +101,7 @@ struct Outcome {
 };
 
 struct Row {
+  std::string solver;
   std::string plant;
   int n = 0;
   std::string op;
@@ -177,6 +184,9 @@ Outcome RunOp(const std::string& op, const Plant& p, const Points& pt, DesignOpt
   } else if (op == "theorem1_design") {
     const DesignResult r = tausynth::synth::Design(p, "theorem1", pt.gamma_f, pt.tau_f, o);
     fill(r, r.gamma);
+  } else if (op == "theorem1_fixed_gain") {
+    const DesignResult r = tausynth::synth::Certify(p, "fixed_gain", pt.K_brl, pt.gamma_f, pt.tau_f, o);
+    fill(r, r.gamma);
   } else if (op == "theorem1_min_gamma") {
     const DesignResult r = tausynth::synth::DesignMinGamma(p, "theorem1", pt.tau_f, o);
     fill(r, r.gamma);
@@ -256,7 +266,7 @@ int main(int argc, char** argv) {
   int count = 20;
   bool physical = false, random = true;
   double limit = 120.0;
-  std::string solver = "barrier";
+  std::vector<std::string> solvers = {"barrier"};
   std::vector<std::string> ops = {"brl_min_gamma",     "theorem1_design",   "theorem1_min_gamma",
                                   "theorem1_max_tau_bar", "bl_certificate_N1", "bl_certificate_N2",
                                   "bl_certificate_N3", "bl_design"};
@@ -283,16 +293,31 @@ int main(int argc, char** argv) {
     } else if (a == "--time-limit") {
       limit = std::stod(next());
     } else if (a == "--solver") {
-      solver = next();
+      solvers = {next()};
+    } else if (a == "--solvers") {
+      solvers = Split(next());
     } else {
       std::fprintf(stderr, "usage: scale_bench [--sizes 4,8] [--count N] [--ops a,b] [--physical] [--no-random] "
-                           "[--time-limit S] [--solver barrier|ipopt]\n");
+                           "[--time-limit S] [--solvers barrier,ipopt,csdp,dsdp,sdpa]\n");
       return 2;
     }
   }
-  DesignOptions o;
-  o.time_limit_s = limit;
-  o.backend = solver == "ipopt" ? tausynth::synth::Backend::kIpopt : tausynth::synth::Backend::kBarrier;
+  std::vector<DesignOptions> options;
+  for (const std::string& name : solvers) {
+    DesignOptions o;
+    o.time_limit_s = limit;
+    try {
+      o.backend = tausynth::synth::BackendFromString(name);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "scale_bench: --solvers: %s\n", e.what());
+      return 2;
+    }
+    if (!tausynth::synth::BackendAvailable(o.backend)) {
+      std::fprintf(stderr, "scale_bench: --solvers: %s is not in this build\n", name.c_str());
+      return 2;
+    }
+    options.push_back(o);
+  }
   std::vector<Named> plants;
   if (random)
     for (int n : sizes)
@@ -303,8 +328,8 @@ int main(int argc, char** argv) {
       plants.push_back({f, tausynth::contract::ToSynthPlant(config.plant)});
     }
   }
-  std::printf("%-26s %3s %-22s %10s %8s %7s %8s %9s %-16s %s\n", "plant", "n", "operation", "wall_s", "iters",
-              "solves", "rss_MB", "certified", "status", "value");
+  std::printf("%-8s %-26s %3s %-22s %10s %8s %7s %8s %9s %-16s %s\n", "solver", "plant", "n", "operation", "wall_s",
+              "iters", "solves", "rss_MB", "certified", "status", "value");
   std::vector<Row> rows;
   for (const Named& pl : plants) {
     const Points pt = FindPoints(pl.plant, DesignOptions());
@@ -314,25 +339,29 @@ int main(int argc, char** argv) {
         std::printf("%-26s %3d %-22s skipped: %s\n", pl.name.c_str(), pl.plant.n(), op.c_str(), pt.why.c_str());
         continue;
       }
-      Row r = RunInChild(pl, op, pt, o);
-      rows.push_back(r);
-      std::printf("%-26s %3d %-22s %10.3f %8d %7d %8.1f %9s %-16s %.6g\n", r.plant.c_str(), r.n, r.op.c_str(),
-                  r.o.wall_s, r.o.iterations, r.o.solves, r.rss_mb, r.crashed ? "CRASHED" : r.o.certified ? "yes" : "no",
-                  r.o.status, r.o.value);
-      std::fflush(stdout);
+      for (size_t si = 0; si < solvers.size(); ++si) {
+        Row r = RunInChild(pl, op, pt, options[si]);
+        r.solver = solvers[si];
+        rows.push_back(r);
+        std::printf("%-8s %-26s %3d %-22s %10.3f %8d %7d %8.1f %9s %-16s %.6g\n", r.solver.c_str(), r.plant.c_str(),
+                    r.n, r.op.c_str(), r.o.wall_s, r.o.iterations, r.o.solves, r.rss_mb,
+                    r.crashed ? "CRASHED" : r.o.certified ? "yes" : "no", r.o.status, r.o.value);
+        std::fflush(stdout);
+      }
     }
   }
   // Per operation and size: medians, certified share, and the fitted growth exponent.
-  std::printf("\n%-22s %3s %6s %12s %10s %10s %10s\n", "operation", "n", "runs", "median_s", "certified", "median_it",
-              "max_rss_MB");
-  for (const std::string& op : ops) {
+  std::printf("\n%-8s %-22s %3s %6s %12s %10s %10s %10s\n", "solver", "operation", "n", "runs", "median_s",
+              "certified", "median_it", "max_rss_MB");
+  for (const std::string& op : ops)
+  for (const std::string& solver : solvers) {
     std::vector<double> ln, lt;
     for (int n : sizes) {
       std::vector<double> t, it;
       int cert = 0, runs = 0;
       double rss = 0;
       for (const Row& r : rows)
-        if (r.op == op && r.n == n && r.plant.rfind("random_", 0) == 0) {
+        if (r.op == op && r.solver == solver && r.n == n && r.plant.rfind("random_", 0) == 0) {
           ++runs;
           t.push_back(r.o.wall_s);
           it.push_back(r.o.iterations);
@@ -341,8 +370,8 @@ int main(int argc, char** argv) {
         }
       if (runs == 0) continue;
       const double med = Median(t);
-      std::printf("%-22s %3d %6d %12.4f %9.0f%% %10.0f %10.1f\n", op.c_str(), n, runs, med, 100.0 * cert / runs,
-                  Median(it), rss);
+      std::printf("%-8s %-22s %3d %6d %12.4f %9.0f%% %10.0f %10.1f\n", solver.c_str(), op.c_str(), n, runs, med,
+                  100.0 * cert / runs, Median(it), rss);
       if (med > 0) {
         ln.push_back(std::log(n));
         lt.push_back(std::log(med));
@@ -356,8 +385,8 @@ int main(int argc, char** argv) {
         sxy += (ln[i] - mx) * (lt[i] - my);
         sxx += (ln[i] - mx) * (ln[i] - mx);
       }
-      std::printf("%-22s growth exponent b = %.2f (median time ~ n^b over n = %d..%d)\n", op.c_str(), sxy / sxx,
-                  sizes.front(), sizes.back());
+      std::printf("%-8s %-22s growth exponent b = %.2f (median time ~ n^b over n = %d..%d)\n", solver.c_str(),
+                  op.c_str(), sxy / sxx, sizes.front(), sizes.back());
     }
   }
   return 0;

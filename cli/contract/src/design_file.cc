@@ -29,6 +29,25 @@ synth::Plant ToSynthPlant(const PlantConfig& p) {
   return s;
 }
 
+synth::Backend ParseSolver(const std::string& name) {
+  synth::Backend b;
+  try {
+    b = synth::BackendFromString(name);
+  } catch (const std::invalid_argument&) {
+    throw UsageError("--solver: expected one of " + synth::BackendNames() + ", got '" + name + "'");
+  }
+  if (!synth::BackendAvailable(b))
+    throw UsageError("--solver " + name + ": not in this build (" + SolverAvailability() + ")");
+  return b;
+}
+
+std::string SolverAvailability() {
+  std::string s;
+  for (synth::Backend b : synth::AllBackends())
+    s += (s.empty() ? "" : ", ") + synth::ToString(b) + (synth::BackendAvailable(b) ? "" : " (not built)");
+  return s;
+}
+
 synth::DesignOptions MakeDesignOptions(const Config& config, const SolverSettings& f) {
   synth::DesignOptions o;
   if (f.max_iterations < 1) throw UsageError("--max-iter: must be an integer >= 1, got " + std::to_string(f.max_iterations));
@@ -47,13 +66,8 @@ synth::DesignOptions MakeDesignOptions(const Config& config, const SolverSetting
     throw UsageError("--time-limit: expected seconds >= 0 (0 = none), got " + Fmt(f.time_limit_s));
   o.time_limit_s = f.time_limit_s;
   o.brl_seed = f.brl_seed;
-  if (f.solver == "ipopt") {
-    o.backend = synth::Backend::kIpopt;
-  } else if (f.solver == "barrier") {
-    o.backend = synth::Backend::kBarrier;
-  } else {
-    throw UsageError("--solver: expected barrier or ipopt, got '" + f.solver + "'");
-  }
+  o.backend = ParseSolver(f.solver);
+  o.sdp.max_iterations = f.max_iterations;
   if (f.paper_seeds && config.plant.type == "quarter_car") {
     o.seed_gains = {sim::PaperControllerI(), sim::PaperControllerII()};  // Section 5
   }

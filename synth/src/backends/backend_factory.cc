@@ -6,6 +6,7 @@
 #include "backends/bilinear_alternation.h"
 #include "backends/ipopt_backend.h"
 #include "backends/lmi_backend.h"
+#include "backends/sdp_backends.h"
 
 namespace tausynth::synth {
 namespace {
@@ -24,6 +25,9 @@ std::unique_ptr<LmiBackend> MakeConvexBackend(const BackendSettings& s) {
   switch (s.backend) {
     case Backend::kBarrier: return std::make_unique<BarrierBackend>(s.barrier);
     case Backend::kIpopt: return std::make_unique<IpoptBackend>(s.ipopt);
+    case Backend::kCsdp: return std::make_unique<CsdpBackend>(s.sdp);
+    case Backend::kDsdp: return std::make_unique<DsdpBackend>(s.sdp);
+    case Backend::kSdpa: return std::make_unique<SdpaBackend>(s.sdp);
   }
   throw std::invalid_argument("unknown backend");
 }

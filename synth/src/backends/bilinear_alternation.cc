@@ -84,6 +84,8 @@ BackendSummary BilinearAlternation::Solve(const LmiProblem& lmi, const Eigen::Ve
       Eigen::VectorXd xn;
       BackendSettings step_settings = convex_;
       step_settings.barrier = os;
+      // An SDP library's half-steps: the same gap tolerance (its feasibility tolerance stays).
+      step_settings.sdp.gap_tolerance = std::max(convex_.sdp.gap_tolerance, os.gap_tolerance);
       const BackendSummary bs = MakeConvexBackend(step_settings)->Solve(lmi, cur, &xn, half);
       if (bs.termination == SolveTermination::kTimeLimit || bs.termination == SolveTermination::kUserStop)
         out_of_time = true;

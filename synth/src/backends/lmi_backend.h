@@ -6,6 +6,8 @@
 //    (every block affine), to their global optimum;
 //  - IpoptBackend (ipopt_backend.h): the slack-factor NLP G_k + t I + S_k S_kᵀ = 0 over Cholesky
 //    factors, solved by Ipopt with exact derivatives; any polynomial problem, locally;
+//  - CsdpBackend, DsdpBackend, SdpaBackend (sdp_backends.h): the convex problem as a block SDP
+//    (sdp_form.h) solved by a Debian SDP library, each an optional dependency;
 //  - BilinearAlternation (bilinear_alternation.h): a bilinear problem (its alternation groups)
 //    by alternating its two convex halves, each solved by a convex backend.
 //
@@ -14,7 +16,8 @@
 // badly is a status in the summary; an invalid call (sizes, options, a problem the backend
 // cannot take, a request for a capability it lacks) throws std::invalid_argument. No backend
 // certifies anything: the certificate checks do. Every backend checks the request's stop token
-// in each iteration and ends with kTimeLimit (deadline) or kUserStop (cancellation).
+// in each iteration (before and after the solve for one that is not interruptible,
+// BackendCapabilities) and ends with kTimeLimit (deadline) or kUserStop (cancellation).
 
 #include <functional>
 #include <memory>
@@ -35,6 +38,9 @@ struct BackendCapabilities {
   bool margin_weights = false;   // SolveRequest::margin_weights
   bool fixed_variables = false;  // SolveRequest::fixed
   bool accept = false;           // SolveRequest::accept and stop_when_infeasible
+  // The stop token is checked in every iteration; false: only before and after the solve (a
+  // library without a per-iteration hook, e.g. SDPA: sdp_backends.h).
+  bool interruptible = true;
 };
 
 // Per-solve extensions of a request (each needs its capability).
@@ -78,6 +84,7 @@ struct BackendSettings {
   BarrierOptions barrier;
   AlternationOptions alternation;
   IpoptBackendOptions ipopt;
+  SdpOptions sdp;
 };
 
 // The solver for `problem`: a convex problem (every block affine) goes to the chosen backend; a

@@ -36,13 +36,57 @@ std::string ToString(Backend b) {
   switch (b) {
     case Backend::kBarrier: return "barrier";
     case Backend::kIpopt: return "ipopt";
+    case Backend::kCsdp: return "csdp";
+    case Backend::kDsdp: return "dsdp";
+    case Backend::kSdpa: return "sdpa";
   }
   return "barrier";
 }
 
-Backend BackendFromString(const std::string& s) {
-  return roads::EnumFromString(s, {Backend::kBarrier, Backend::kIpopt}, ToString, "backend");
+const std::vector<Backend>& AllBackends() {
+  static const std::vector<Backend> all = {Backend::kBarrier, Backend::kIpopt, Backend::kCsdp, Backend::kDsdp,
+                                           Backend::kSdpa};
+  return all;
 }
+
+Backend BackendFromString(const std::string& s) {
+  return roads::EnumFromString(s, {Backend::kBarrier, Backend::kIpopt, Backend::kCsdp, Backend::kDsdp, Backend::kSdpa},
+                               ToString, "backend");
+}
+
+std::string BackendNames() {
+  std::string out;
+  for (Backend b : AllBackends()) out += (out.empty() ? "" : ", ") + ToString(b);
+  return out;
+}
+
+bool BackendAvailable(Backend b) {
+  switch (b) {
+    case Backend::kBarrier:
+    case Backend::kIpopt: return true;
+    case Backend::kCsdp:
+#ifdef TAUSYNTH_HAVE_CSDP
+      return true;
+#else
+      return false;
+#endif
+    case Backend::kDsdp:
+#ifdef TAUSYNTH_HAVE_DSDP
+      return true;
+#else
+      return false;
+#endif
+    case Backend::kSdpa:
+#ifdef TAUSYNTH_HAVE_SDPA
+      return true;
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+bool IsGlobalConvexBackend(Backend b) { return b != Backend::kIpopt; }
 
 std::string ToString(IpoptSolverReturn r) {
   switch (r) {
@@ -81,7 +125,7 @@ bool BackendSummary::IsUsable() const {
 
 std::string BackendSummary::BriefReport() const {
   char buf[320];
-  const char* unit = backend == Backend::kIpopt ? "iterations" : "Newton steps";
+  const char* unit = backend == Backend::kBarrier ? "Newton steps" : "iterations";
   std::snprintf(buf, sizeof buf, "%s: %s%s%s, %d %s, margin %.6g, %.1f ms", solver.c_str(),
                 ToString(termination).c_str(), ipopt ? " " : "",
                 ipopt ? ("(" + ToString(ipopt->solver_return) + ")").c_str() : "", iterations, unit, margin,

@@ -33,6 +33,7 @@ BackendSettings SettingsOf(const DesignOptions& o) {
   s.barrier = o.barrier;
   s.alternation = o.alternation;
   s.ipopt = o.ipopt;
+  s.sdp = o.sdp;
   return s;
 }
 
@@ -279,7 +280,7 @@ DesignSummary SummaryOfSolve(const BackendSummary& bs, const std::string& start)
   if (bs.backend == Backend::kIpopt) {
     s.ipopt_iterations = bs.iterations;
   } else {
-    s.newton_steps = bs.iterations;
+    s.newton_steps = bs.iterations;  // barrier Newton steps or an SDP library's iterations
   }
   s.ipopt = bs.ipopt;
   s.start = start;
@@ -305,7 +306,7 @@ DesignResult SolveLmi(const LmiFormulation& f, const Plant& plant, ConditionSpec
   // max-margin mode the other starts run when the first does not certify (a min-mode point is
   // on the margin floor, certified later, and the other starts are not feasible there). With
   // Ipopt (a local NLP solver) every start runs as for a non-convex condition.
-  const bool convex = f.convex() && o.backend == Backend::kBarrier;
+  const bool convex = f.convex() && IsGlobalConvexBackend(o.backend);
   std::vector<Start> rest;
   if (convex && starts.size() > 1) {
     if (!spec.min_gamma) rest.assign(starts.begin() + 1, starts.end());

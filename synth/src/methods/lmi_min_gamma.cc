@@ -130,7 +130,7 @@ DesignResult MinGammaLmi(const LmiFormulation& f, const Plant& plant, ConditionS
     for (int k = 0; k < 40 && std::isfinite(hi) && hi - lo > tol * hi && !out_of_time(); ++k) step(0.5 * (lo + hi));
   }
   if (!r.certified && phase1.certified) r = phase1;
-  const bool convex = f.convex() && o.backend == Backend::kBarrier;
+  const bool convex = f.convex() && IsGlobalConvexBackend(o.backend);
   if (lyapunov_pass && convex && !out_of_time()) {
     const DesignResult& from = r.certified ? r : last;
     DesignResult z;

@@ -120,4 +120,20 @@ struct IpoptBackendOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// Options of the SDP-solver backends (CSDP, DSDP, SDPA: solver_types.h, Backend): the convex
+/// LMIs as a block SDP in the form min cᵀy s.t. F₀ + Σ y_i F_i ⪰ 0, solved by a primal–dual
+/// interior-point method of the library to its global optimum.
+struct SdpOptions {
+  /// Cap on the solver's interior-point iterations. ≥ 1.
+  int max_iterations = 100;
+  /// Relative duality gap at which the solver stops (CSDP objtol, DSDP gap tolerance, SDPA
+  /// epsilonStar). > 0.
+  double gap_tolerance = 1e-8;
+  /// Relative primal and dual infeasibility accepted at the end (CSDP axtol and atytol, DSDP
+  /// r tolerance, SDPA epsilonDash). > 0.
+  double feasibility_tolerance = 1e-8;
+
+  bool IsValid(std::string* why) const;
+};
+
 }  // namespace tausynth::synth

@@ -138,8 +138,9 @@ struct TrueNormOptions {
 /// Options of every entry point.
 struct DesignOptions {
   /// The backend the user chose: kBarrier (the default: the LMIs by the log-barrier method, a
-  /// bilinear condition by alternating its convex halves) or kIpopt (the slack-factor NLP over
-  /// Cholesky factors). A factory builds each problem's solver from it (backend_options.h).
+  /// bilinear condition by alternating its convex halves), kIpopt (the slack-factor NLP over
+  /// Cholesky factors), or an SDP library, kCsdp, kDsdp, kSdpa (the LMIs as a block SDP, a
+  /// bilinear condition by alternating its convex halves, each solved by the library). A factory builds each problem's solver from it (backend_options.h).
   Backend backend = Backend::kBarrier;
   /// The barrier method of the convex conditions (fixed gain, BRL, Bessel–Legendre pieces).
   BarrierOptions barrier;
@@ -149,6 +150,9 @@ struct DesignOptions {
   /// The Ipopt backend (backend = kIpopt): its settings, the slack-factor diagonals and the
   /// Cholesky factors' lower bound (in balanced coordinates).
   IpoptBackendOptions ipopt;
+  /// The SDP-library backends (backend = kCsdp, kDsdp or kSdpa): iteration limit and tolerances
+  /// of each convex solve (Theorem 1's half-steps included).
+  SdpOptions sdp;
   /// The independent check.
   CertificateOptions certificate;
   /// Balance states and inputs before solving (strongly recommended; false for tests).
@@ -224,7 +228,9 @@ struct DesignSummary {
   /// Iterations of the returned solve, of its backend's kind (Newton steps or Ipopt iterations).
   int iterations = 0;
   int solves = 0;            ///< backend solves over the call (starts, BRL seed, phases)
-  int newton_steps = 0;      ///< barrier Newton steps over every solve (alternation, BRL seed, re-weighting)
+  /// Interior-point iterations over every solve (alternation, BRL seed, re-weighting): barrier
+  /// Newton steps, or the SDP library's iterations (backends csdp, dsdp, sdpa).
+  int newton_steps = 0;
   int ipopt_iterations = 0;  ///< Ipopt iterations over every solve
   double wall_time_s = 0.0;  ///< the whole call
   std::string start;         ///< which start gave the result: "warm", "seed 0", "brl", "random 1", …

@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace tausynth::synth {
 
@@ -37,10 +38,22 @@ SolveTermination SolveTerminationFromString(const std::string& s);
 enum class Backend {
   kBarrier,  ///< "barrier": dense log-barrier Newton method on the LMIs (the default)
   kIpopt,    ///< "ipopt": the slack-factor NLP over Cholesky factors, solved by Ipopt
+  kCsdp,     ///< "csdp": the convex LMIs as a block SDP, solved by CSDP (libsdp, optional)
+  kDsdp,     ///< "dsdp": the same SDP solved by DSDP 5 (libdsdp, optional)
+  kSdpa,     ///< "sdpa": the same SDP solved by SDPA 7 (libsdpa, optional)
 };
 std::string ToString(Backend b);
 /// Throws std::invalid_argument for an unknown name.
 Backend BackendFromString(const std::string& s);
+/// Every backend, in the order of the enum.
+const std::vector<Backend>& AllBackends();
+/// "barrier, ipopt, csdp, dsdp, sdpa": the names for help texts and messages.
+std::string BackendNames();
+/// Whether this build has the backend (the SDP solvers are optional dependencies, found by CMake).
+bool BackendAvailable(Backend b);
+/// A backend that solves a convex problem to its global optimum from any start (the barrier and
+/// the SDP solvers; not Ipopt's local NLP).
+bool IsGlobalConvexBackend(Backend b);
 
 /// Mirror of Ipopt::SolverReturn (IpAlgTypes.hpp), same order and values (checked by
 /// static_assert in the adapter, which is the only file that includes Ipopt).
@@ -80,16 +93,16 @@ struct IpoptDetails {
 /// What one backend solve did (LmiBackend::Solve).
 struct BackendSummary {
   Backend backend = Backend::kBarrier;                   ///< the backend that did the work
-  /// The solver that ran, for reports and files: "barrier", "ipopt", or "alternation" (a
-  /// bilinear problem by alternating convex solves of `backend`).
+  /// The solver that ran, for reports and files: "barrier", "ipopt", "csdp", "dsdp", "sdpa", or
+  /// "alternation" (a bilinear problem by alternating convex solves of `backend`).
   std::string solver = "barrier";
   SolveTermination termination = SolveTermination::kNotRun;  ///< how it ended
   std::string message;
   /// Iterations of the backend's own kind: Newton steps (barrier; alternation: over all of its
-  /// convex solves) or Ipopt iterations.
+  /// convex solves), Ipopt iterations or the SDP solver's interior-point iterations.
   int iterations = 0;
-  /// Barrier solves inside the call: 1 for the barrier, one per half-step for the alternation,
-  /// 0 for Ipopt.
+  /// Convex solves inside the call: 1 for the barrier or an SDP solver, one per half-step for the
+  /// alternation, 0 for Ipopt.
   int convex_solves = 0;
   /// −t (max margin) or f(x) (min mode) at the returned point.
   double objective = std::numeric_limits<double>::quiet_NaN();

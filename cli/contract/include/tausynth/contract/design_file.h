@@ -34,7 +34,8 @@ struct SolverSettings {
   bool paper_seeds = true;  ///< quarter car: also start from the published gains
   int print_level = 0;
   /// "barrier" (default): convex subproblems by the dense log-barrier Newton method, Theorem 1 by
-  /// alternating them; "ipopt": the NLP over Cholesky and slack factors, solved by Ipopt.
+  /// alternating them; "ipopt": the NLP over Cholesky and slack factors, solved by Ipopt;
+  /// "csdp", "dsdp", "sdpa": the convex subproblems by an SDP library (synth::Backend).
   std::string solver = "barrier";
   /// --time-limit in s (0 = none): of the design; search: of the whole search; sweep: of each point.
   double time_limit_s = 0.0;
@@ -46,6 +47,11 @@ struct SolverSettings {
 /// The synth options of the settings and the config (seed gains: the published ones for the
 /// quarter car, and [gain] K). Throws UsageError naming the flag for an invalid value.
 synth::DesignOptions MakeDesignOptions(const Config& config, const SolverSettings& settings);
+/// The backend of a --solver name (synth::BackendFromString); throws UsageError naming --solver
+/// for an unknown name or a backend this build lacks.
+synth::Backend ParseSolver(const std::string& name);
+/// "barrier, ipopt, csdp, dsdp (not built), …": the backends of this build, for help and errors.
+std::string SolverAvailability();
 
 /// The plant a design was made for, as a design file embeds it (DESIGN.md: a design file is
 /// self-contained): {"type", "A", "B1", "B2", "C1", "D12"} (the matrices synth worked on, original
