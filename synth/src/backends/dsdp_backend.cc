@@ -8,6 +8,7 @@
 // the solve on the stop token (DSDP_USER_TERMINATION). DSDP prints nothing without its
 // standard monitor.
 
+#include <algorithm>
 #include <chrono>
 #include <mutex>
 #include <stdexcept>
@@ -139,7 +140,17 @@ SdpRun RunDsdp(const SdpForm& f, const SdpOptions& options, const SolveRequest& 
   run.iterations = its;
   run.y.resize(N);
   DSDPGetY(dsdp, run.y.data(), N);
+  // DSDP starts infeasible with S = C − Σ y_i A_i + r I and drives r to 0: an r left positive is
+  // its verdict that the LMIs are infeasible. Its y are bounded (DSDPGetYBounds, ±10⁷ by
+  // default): a y at that bound is an unbounded problem.
+  double r = 0.0, ylo = 0.0, yhi = 0.0;
+  DSDPGetR(dsdp, &r);
+  DSDPGetYBounds(dsdp, &ylo, &yhi);
   DSDPDestroy(dsdp);
+  const double ymax = N > 0 ? run.y.cwiseAbs().maxCoeff() : 0.0;
+  if (!mon.stopped && reason == DSDP_CONVERGED && r > 0.0) type = DSDP_INFEASIBLE;
+  if (!mon.stopped && reason == DSDP_CONVERGED && type != DSDP_INFEASIBLE && ymax >= 0.5 * std::min(-ylo, yhi))
+    type = DSDP_UNBOUNDED;
   if (mon.stopped || reason == DSDP_USER_TERMINATION) {
     run.outcome = SdpOutcome::kStopped;
     run.message = "DSDP: stopped by the stop token";
@@ -155,6 +166,10 @@ SdpRun RunDsdp(const SdpForm& f, const SdpOptions& options, const SolveRequest& 
   } else if (reason == DSDP_CONVERGED) {
     run.outcome = type == DSDP_PDFEASIBLE ? SdpOutcome::kOptimal : SdpOutcome::kNearOptimal;
     run.message = type == DSDP_PDFEASIBLE ? "solved" : "DSDP: converged, feasibility of (P) unknown";
+  } else if (reason == DSDP_SMALL_STEPS && type == DSDP_PDFEASIBLE && !(r > 0.0)) {
+    // Short steps at a feasible point (r = 0, both sides feasible): short of the gap tolerance.
+    run.outcome = SdpOutcome::kNearOptimal;
+    run.message = "DSDP: short steps at a feasible point (gap tolerance not reached)";
   } else if (reason == DSDP_MAX_IT) {
     run.outcome = SdpOutcome::kIterationLimit;
     run.message = "DSDP: iteration limit";

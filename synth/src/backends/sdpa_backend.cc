@@ -3,13 +3,22 @@
 // SDPA solves   (P) min Σ c_k x_k  s.t. X = Σ F_k x_k − F_0 ⪰ 0,  and its dual (D),
 // the form of sdp_form.h with x = y and SDPA's F_0 = −F_0 (blocks 1-based, upper-triangle
 // entries (i ≤ j) 1-based, the LP rows one LP block). Its phase at the end: pdOPT solved; pdFEAS
-// both feasible short of the gap tolerance; pFEAS_dINF or pUNBD its (P) unbounded (the LMI
-// problem unbounded); pINF_dFEAS, dUNBD or pdINF its (P) infeasible (the LMIs infeasible).
+// both feasible short of the gap tolerance. SDPA 7 names the phases with "p" for the problem in
+// Y and "d" for the one in x (ours), measured on an unbounded and an infeasible LMI problem
+// (sdp_backends_test.cc): pINF_dFEAS or dUNBD is the LMI problem unbounded, pFEAS_dINF, pUNBD
+// or pdINF the LMIs infeasible.
 // SDPA::solve has no per-iteration hook: the stop token is checked before and after the solve
-// (BackendCapabilities::interruptible false). setDisplay(nullptr) silences it; one thread.
+// (BackendCapabilities::interruptible false). setDisplay(nullptr) silences its iteration log;
+// its warnings go to std::cout, which is sent nowhere during the solve (under the mutex, so
+// only std::cout output of other threads in that time is lost; tausynth prints with stdio).
+// One thread.
 
+#include <algorithm>
+#include <cmath>
+#include <iostream>
 #include <mutex>
 #include <stdexcept>
+#include <streambuf>
 
 #include "backends/sdp_backends.h"
 #include "backends/sdp_form.h"
@@ -25,11 +34,30 @@ namespace {
 
 std::mutex sdpa_turn;
 
+// A stream buffer that discards everything.
+class NullBuffer : public std::streambuf {
+ protected:
+  int overflow(int c) override { return traits_type::not_eof(c); }
+  std::streamsize xsputn(const char*, std::streamsize n) override { return n; }
+};
+
+// std::cout discarded for the scope's lifetime.
+class SilentCout {
+ public:
+  SilentCout() : old_(std::cout.rdbuf(&null_)) {}
+  ~SilentCout() { std::cout.rdbuf(old_); }
+
+ private:
+  NullBuffer null_;
+  std::streambuf* old_;
+};
+
 SdpRun RunSdpa(const SdpForm& f, const SdpOptions& options, const SolveRequest&) {
   const int N = f.num_vars();
   const int nmat = static_cast<int>(f.blocks.size());
   const int nlp = static_cast<int>(f.lp.size());
   std::lock_guard<std::mutex> lock(sdpa_turn);
+  const SilentCout silent;
   SDPA sdpa;
   sdpa.setDisplay(nullptr);
   sdpa.setResultFile(nullptr);
@@ -41,6 +69,13 @@ SdpRun RunSdpa(const SdpForm& f, const SdpOptions& options, const SolveRequest&)
   sdpa.setParameterLowerBound(-1e30);
   sdpa.setParameterUpperBound(1e30);
   sdpa.setNumThreads(1);
+  // The initial point λ* I must be of the size of the solution (SDPA's manual): its default 100
+  // is too small for the box of an unbounded problem (entries ~10⁴, sdp_form.h).
+  double scale = 1.0;
+  for (const SdpMatrixBlock& b : f.blocks)
+    for (const SdpEntry& e : b.constant) scale = std::max(scale, std::abs(e.value));
+  for (const SdpLpRow& r : f.lp) scale = std::max(scale, std::abs(r.constant));
+  sdpa.setParameterLambdaStar(std::max(100.0, 10.0 * scale));
   sdpa.inputConstraintNumber(N);
   sdpa.inputBlockNumber(nmat + (nlp > 0 ? 1 : 0));
   for (int k = 0; k < nmat; ++k) {
@@ -80,10 +115,10 @@ SdpRun RunSdpa(const SdpForm& f, const SdpOptions& options, const SolveRequest&)
       run.message = "solved";
       break;
     case SDPA::pdFEAS: run.outcome = SdpOutcome::kNearOptimal; break;
-    case SDPA::pFEAS_dINF:
-    case SDPA::pUNBD: run.outcome = SdpOutcome::kUnbounded; break;
     case SDPA::pINF_dFEAS:
-    case SDPA::dUNBD:
+    case SDPA::dUNBD: run.outcome = SdpOutcome::kUnbounded; break;
+    case SDPA::pFEAS_dINF:
+    case SDPA::pUNBD:
     case SDPA::pdINF: run.outcome = SdpOutcome::kInfeasible; break;
     default:
       run.outcome = run.iterations >= options.max_iterations ? SdpOutcome::kIterationLimit : SdpOutcome::kFailed;
