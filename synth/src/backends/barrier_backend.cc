@@ -9,6 +9,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "backends/affine_terms.h"
+
 namespace tausynth::synth {
 namespace {
 
@@ -99,49 +101,18 @@ struct Block {
   }
 };
 
-// Maps the NLP's variable indices to the compact y of the barrier.
-class VarMap {
- public:
-  int Index(int global) {
-    auto it = map_.find(global);
-    if (it != map_.end()) return it->second;
-    const int k = static_cast<int>(globals_.size());
-    map_[global] = k;
-    globals_.push_back(global);
-    return k;
-  }
-  const std::vector<int>& globals() const { return globals_; }
-
- private:
-  std::map<int, int> map_;
-  std::vector<int> globals_;
-};
-
 // Adds sign · p to entry (i, j) and (j, i) of block b. p must be affine in the free variables:
 // a fixed variable (fixed[v], may be null) is replaced by its value in x0. Coefficients of free
 // variables go to per-variable matrices (created on demand).
 void AddAffine(const Polynomial& p, double sign, int i, int j, const VectorXd& x0,
-               const std::vector<bool>* fixed, VarMap* vm, Block* b, std::map<int, int>* slot,
+               const std::vector<bool>* fixed, FreeVariableMap* vm, Block* b, std::map<int, int>* slot,
                const std::string& what) {
-  for (const Monomial& mo : p.monomials()) {
-    double coef = sign * mo.coef;
-    int free_var = -1, free_count = 0;
-    for (int d = 0; d < mo.degree; ++d) {
-      const int v = mo.vars[d];
-      if (fixed && (*fixed)[v]) {
-        coef *= x0[v];
-      } else {
-        free_var = v;
-        ++free_count;
-      }
-    }
-    if (free_count == 0) {
+  AffineTerms(p, sign, x0, fixed, vm, "barrier backend: " + what, [&](int y, double coef) {
+    if (y < 0) {
       b->F0(i, j) += coef;
       if (i != j) b->F0(j, i) += coef;
-      continue;
+      return;
     }
-    if (free_count != 1) throw std::invalid_argument("barrier backend: " + what + " is not affine in the free variables");
-    const int y = vm->Index(free_var);
     auto it = slot->find(y);
     int s;
     if (it == slot->end()) {
@@ -154,7 +125,7 @@ void AddAffine(const Polynomial& p, double sign, int i, int j, const VectorXd& x
     }
     b->Fi[s](i, j) += coef;
     if (i != j) b->Fi[s](j, i) += coef;
-  }
+  });
 }
 
 }  // namespace
@@ -209,7 +180,7 @@ BackendSummary BarrierBackend::Solve(const LmiProblem& lmi, const VectorXd& x0, 
   const int t_global = lmi.margin_variable().offset;
 
   // Blocks F_k = −G_k(x) − t I (t a variable in max-margin mode, t_min otherwise).
-  VarMap vm;
+  FreeVariableMap vm;
   std::vector<Block> blocks;
   for (int k = 0; k < lmi.num_inequalities(); ++k) {
     const PolyMatrix& G = lmi.inequality(k);

@@ -10,57 +10,14 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "backends/affine_terms.h"
+
 namespace tausynth::synth {
 namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// y indices of the free variables, in order of appearance.
-class YMap {
- public:
-  int Index(int global) {
-    auto it = map_.find(global);
-    if (it != map_.end()) return it->second;
-    const int k = static_cast<int>(globals_.size());
-    map_[global] = k;
-    globals_.push_back(global);
-    return k;
-  }
-  std::vector<int>& globals() { return globals_; }
-
- private:
-  std::map<int, int> map_;
-  std::vector<int> globals_;
-};
-
-// The affine terms of sign · p with the fixed variables at their x0 values: calls
-// add(y index or −1 for the constant, coefficient).
-template <class Add>
-void AffineTerms(const Polynomial& p, double sign, const VectorXd& x0, const std::vector<bool>* fixed, YMap* ym,
-                 const std::string& what, Add add) {
-  for (const Monomial& mo : p.monomials()) {
-    double coef = sign * mo.coef;
-    int free_var = -1, free_count = 0;
-    for (int d = 0; d < mo.degree; ++d) {
-      const int v = mo.vars[d];
-      if (fixed && (*fixed)[v]) {
-        coef *= x0[v];
-      } else {
-        free_var = v;
-        ++free_count;
-      }
-    }
-    if (free_count == 0) {
-      add(-1, coef);
-    } else if (free_count == 1) {
-      add(ym->Index(free_var), coef);
-    } else {
-      throw std::invalid_argument(what + " is not affine in the free variables");
-    }
-  }
-}
 
 }  // namespace
 
@@ -104,7 +61,7 @@ void CheckSdpCall(const LmiProblem& lmi, const VectorXd& x0, const VectorXd* x, 
 SdpForm BuildSdpForm(const LmiProblem& lmi, const VectorXd& x0, const SolveRequest& r, const std::string& who) {
   const std::vector<bool>* fixed = r.fixed;
   const bool maxm = lmi.maximizes_margin();
-  YMap ym;
+  FreeVariableMap ym;
   // (y index or −1, row, col) → value, per block; rows of the lower triangle.
   std::vector<std::map<std::tuple<int, int, int>, double>> acc(lmi.num_inequalities());
   std::vector<int> sizes;
