@@ -7,10 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
-
 #include "tausynth/roads/enum_string.h"
 #include "tausynth/roads/pi.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::sim {
 namespace {
@@ -23,7 +22,7 @@ double Now() {
 }
 
 double SpectralNorm(const Eigen::MatrixXd& M) {
-  return Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues()(0);
+  return SingularValues(M)(0);
 }
 
 // Chebyshev differentiation matrix on the N + 1 points x_j = cos(jπ/N) (x_0 = 1, x_N = −1);
@@ -49,7 +48,7 @@ Eigen::MatrixXd ChebyshevDifferentiation(int N, Eigen::VectorXd* nodes) {
 double SigmaMin(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double tau, Cd s) {
   const int n = static_cast<int>(A.rows());
   const Eigen::MatrixXcd M = s * Eigen::MatrixXcd::Identity(n, n) - A.cast<Cd>() - B.cast<Cd>() * std::exp(-s * tau);
-  return Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues()(n - 1);
+  return SingularValues(M)(n - 1);
 }
 
 }  // namespace
@@ -154,7 +153,7 @@ CharacteristicRootsResult RightmostRoots(const DelayedPlant& g, const Eigen::Mat
   std::vector<CharacteristicRoot> roots;
   if (tau == 0.0) {
     const Eigen::VectorXcd mu =
-        Eigen::ComplexEigenSolver<Eigen::MatrixXcd>((g.A + B).cast<Cd>(), false).eigenvalues();
+        Eigenvalues(Eigen::MatrixXcd((g.A + B).cast<Cd>()));
     for (int i = 0; i < mu.size(); ++i)
       roots.push_back({mu(i), SigmaMin(g.A, B, 0.0, mu(i)) / (std::abs(mu(i)) + floor), 0});
     sum.candidates = n;
@@ -165,7 +164,7 @@ CharacteristicRootsResult RightmostRoots(const DelayedPlant& g, const Eigen::Mat
     for (int k = 0; k < 16; ++k) {
       const Cd z = std::polar(1.0, 2.0 * kPi * k / 16);
       const Eigen::VectorXcd mu =
-          Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(g.A.cast<Cd>() + z * B.cast<Cd>(), false).eigenvalues();
+          Eigenvalues(Eigen::MatrixXcd(g.A.cast<Cd>() + z * B.cast<Cd>()));
       for (int i = 0; i < mu.size(); ++i) R = std::max(R, std::abs(mu(i)));
     }
     R = std::max(R, 1e-12 * floor);
@@ -184,8 +183,7 @@ CharacteristicRootsResult RightmostRoots(const DelayedPlant& g, const Eigen::Mat
     for (int i = 1; i <= N; ++i)
       for (int j = 0; j <= N; ++j)
         AN.block(i * n, j * n, n, n).diagonal().setConstant(2.0 / tau * D(i, j));
-    Eigen::EigenSolver<Eigen::MatrixXd> es(AN, false);
-    Eigen::VectorXcd ev = es.eigenvalues();
+    const Eigen::VectorXcd ev = Eigenvalues(AN);
     std::vector<Cd> cand(ev.data(), ev.data() + ev.size());
     std::sort(cand.begin(), cand.end(), [](Cd a, Cd b) { return a.real() > b.real(); });
     const int ncand = std::min<int>(static_cast<int>(cand.size()), 2 * o.max_roots + 4);

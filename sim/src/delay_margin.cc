@@ -7,10 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
-
 #include "tausynth/roads/enum_string.h"
 #include "tausynth/roads/pi.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::sim {
 namespace {
@@ -25,7 +24,7 @@ double Now() {
 
 double SpectralNorm(const Eigen::MatrixXd& M) {
   if (M.size() == 0) return 0.0;
-  return Eigen::JacobiSVD<Eigen::MatrixXd>(M).singularValues()(0);
+  return SingularValues(M)(0);
 }
 
 void CheckInputs(const DelayedPlant& plant, const Eigen::MatrixXd& K, const char* who) {
@@ -46,8 +45,7 @@ Eigen::MatrixXcd LoopMatrix(const DelayedPlant& g, const Eigen::MatrixXd& K, dou
 
 Eigen::VectorXcd EigenvaluesOf(const Eigen::MatrixXcd& G) {
   if (G.rows() == 1) return G.col(0);
-  Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(G, /*computeEigenvectors=*/false);
-  return es.eigenvalues();
+  return Eigenvalues(G);
 }
 
 // The m eigenvalues of G(jω) from the pencil B2K v = λ (jωI − A) v instead of from G itself.
@@ -68,9 +66,9 @@ Eigen::VectorXcd PencilLoopEigenvalues(const Eigen::MatrixXd& A, const Eigen::Ma
   Q.bottomRightCorner(n, n) = -A;
   Q.topRightCorner(n, n).diagonal().setConstant(-omega);
   Q.bottomLeftCorner(n, n).diagonal().setConstant(omega);
-  Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges(P, Q, /*computeEigenvectors=*/false);
-  const Eigen::VectorXcd alpha = ges.alphas();
-  const Eigen::VectorXd beta = ges.betas();
+  const PencilEigenvalues ges = GeneralizedEigenvalues(P, Q);
+  const Eigen::VectorXcd& alpha = ges.alphas;
+  const Eigen::VectorXd& beta = ges.betas;
   std::vector<Cd> all;
   for (int i = 0; i < alpha.size(); ++i) {
     const double b = std::abs(beta(i)), a = std::abs(alpha(i));
@@ -174,9 +172,9 @@ Cd DsDtau(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double omega, doub
   const Cd e = std::exp(-s * tau);
   const Eigen::MatrixXcd Be = B.cast<Cd>() * e;
   const Eigen::MatrixXcd M = s * Eigen::MatrixXcd::Identity(n, n) - A.cast<Cd>() - Be;
-  Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::VectorXcd v = svd.matrixV().col(n - 1);
-  const Eigen::VectorXcd w = svd.matrixU().col(n - 1);
+  const ComplexSvd svd = FullSvd(M);
+  const Eigen::VectorXcd v = svd.V.col(n - 1);
+  const Eigen::VectorXcd w = svd.U.col(n - 1);
   const Cd num = w.dot(s * Be * v);  // dot() conjugates the first argument: wᴴ (·)
   const Cd den = w.dot(v + tau * (Be * v));
   return -num / den;
@@ -195,7 +193,7 @@ double CrossingResidual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& BK, dou
   const int n = static_cast<int>(A.rows());
   const Eigen::MatrixXcd M =
       Cd(0.0, omega) * Eigen::MatrixXcd::Identity(n, n) - A.cast<Cd>() - (z / std::abs(z)) * BK.cast<Cd>();
-  return Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues()(n - 1) / (omega + scale);
+  return SingularValues(M)(n - 1) / (omega + scale);
 }
 
 // A sweep crossing is a unit-modulus eigenvalue λ of G(jω), so z = e^{−jωτ} = 1/λ = conj(λ) on
@@ -349,9 +347,9 @@ std::vector<RawCrossing> KroneckerCrossings(const DelayedPlant& g, const Eigen::
   L.block(n2, n2, n2, n2) = -M1;
   R.block(0, 0, n2, n2).setIdentity();
   R.block(n2, n2, n2, n2) = M2;
-  Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges(L, R, /*computeEigenvectors=*/false);
-  const Eigen::VectorXcd alpha = ges.alphas();
-  const Eigen::VectorXd beta = ges.betas();
+  const PencilEigenvalues ges = GeneralizedEigenvalues(L, R);
+  const Eigen::VectorXcd& alpha = ges.alphas;
+  const Eigen::VectorXd& beta = ges.betas;
 
   std::vector<RawCrossing> out;
   for (int i = 0; i < alpha.size(); ++i) {
@@ -361,8 +359,7 @@ std::vector<RawCrossing> KroneckerCrossings(const DelayedPlant& g, const Eigen::
     const Cd zu = z / std::abs(z);
     // Keep z only if A + zB really has an eigenvalue on the axis (the Kronecker sum also
     // vanishes for two different eigenvalues μ_i + conj(μ_j) = 0).
-    Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(g.A.cast<Cd>() + zu * B.cast<Cd>(), false);
-    const Eigen::VectorXcd mu = es.eigenvalues();
+    const Eigen::VectorXcd mu = Eigenvalues(Eigen::MatrixXcd(g.A.cast<Cd>() + zu * B.cast<Cd>()));
     int best = -1;
     for (int k = 0; k < mu.size(); ++k)
       if (best < 0 || std::abs(mu(k).real()) < std::abs(mu(best).real())) best = k;
@@ -511,8 +508,8 @@ DelayMarginResult ComputeDelayMargin(const DelayedPlant& g, const Eigen::MatrixX
   const double scale = std::max(SpectralNorm(g.A) + SpectralNorm(BK), 1e-300);
 
   // τ = 0: the eigenvalues of A + B2K.
-  const Eigen::VectorXcd mu_cl = Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(Acl.cast<Cd>(), false).eigenvalues();
-  const Eigen::VectorXcd mu_a = Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(g.A.cast<Cd>(), false).eigenvalues();
+  const Eigen::VectorXcd mu_cl = Eigenvalues(Eigen::MatrixXcd(Acl.cast<Cd>()));
+  const Eigen::VectorXcd mu_a = Eigenvalues(Eigen::MatrixXcd(g.A.cast<Cd>()));
   for (int i = 0; i < n; ++i) {
     const double re = mu_cl(i).real();
     if (re > o.axis_tolerance * scale) ++res.unstable_roots_at_zero;

@@ -7,6 +7,7 @@
 #include "tausynth/roads/bump_road.h"
 #include "tausynth/sim/delay_margin.h"
 #include "tausynth/sim/simulator.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::sim {
 
@@ -76,8 +77,8 @@ GainValidation ValidateGain(const DelayedPlant& g, const PlantOutputs& performan
     // kRk4ResolvedLimit: a high-gain loop has its step follow the fastest scale (at most 2e7
     // steps; beyond, the run reports that it does not resolve the loop). Without delay a stiff
     // loop is stepped exactly at the default dt.
-    const double fastest = std::max({(g.A + g.B2 * K).eigenvalues().cwiseAbs().maxCoeff(),
-                                     g.A.eigenvalues().cwiseAbs().maxCoeff(), (g.B2 * K).norm()});
+    const double fastest = std::max({SpectralRadius(g.A + g.B2 * K),
+                                     SpectralRadius(g.A), (g.B2 * K).norm()});
     so.dt_s = std::min(so.dt_s, 0.5 / std::max(fastest, 1e-12));
     so.dt_s = std::max(so.dt_s, options.bump_duration_s / 2e7);
   }

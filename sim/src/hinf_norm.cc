@@ -7,11 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
-
 #include "tausynth/roads/enum_string.h"
 #include "tausynth/roads/pi.h"
 #include "tausynth/sim/closed_loop_response.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::sim {
 namespace {
@@ -25,13 +24,13 @@ double Now() {
 
 double SigmaMax(const Eigen::MatrixXcd& H) {
   if (H.rows() == 1 || H.cols() == 1) return H.norm();  // a vector: its 2-norm
-  return Eigen::JacobiSVD<Eigen::MatrixXcd>(H).singularValues()(0);
+  return SingularValues(H)(0);
 }
 
 double SigmaMaxReal(const Eigen::MatrixXd& H) {
   if (H.size() == 0) return 0.0;
   if (H.rows() == 1 || H.cols() == 1) return H.norm();
-  return Eigen::JacobiSVD<Eigen::MatrixXd>(H).singularValues()(0);
+  return SingularValues(H)(0);
 }
 
 void CheckInputs(const DelayedPlant& g, const PlantOutputs& out, const Eigen::MatrixXd& K, double tau,
@@ -74,7 +73,7 @@ double GoldenMax(const std::function<double(double)>& f, double a, double b, dou
 }
 
 Eigen::VectorXcd Eig(const Eigen::MatrixXd& M) {
-  return Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(M.cast<Cd>(), false).eigenvalues();
+  return Eigenvalues(Eigen::MatrixXcd(M.cast<Cd>()));
 }
 
 // A diagonal similarity x = D x̃ (powers of two, exact) that balances the realization (A, B, C):
@@ -118,7 +117,7 @@ bool HamiltonianAxisFrequencies(const Eigen::MatrixXd& A, const Eigen::MatrixXd&
   Eigen::MatrixXd H(2 * n, 2 * n);
   H << F, B * RiBt, -C.transpose() * (Eigen::MatrixXd::Identity(E.rows(), E.rows()) + E * RiEt) * C, -F.transpose();
   const double tol = axis_tolerance * H.norm();
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(H, false).eigenvalues();
+  const Eigen::VectorXcd ev = Eigenvalues(H);
   omegas->clear();
   for (int i = 0; i < ev.size(); ++i)
     if (std::abs(ev(i).real()) <= tol) omegas->push_back(std::abs(ev(i).imag()));

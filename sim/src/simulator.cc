@@ -10,6 +10,7 @@
 #include "integrator.h"
 #include "tausynth/sim/delay_margin.h"
 #include "tausynth/roads/enum_string.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::sim {
 
@@ -119,8 +120,7 @@ SimulationResult Simulate(const DelayedPlant& plant, const PlantOutputs& outputs
   }
   // The fastest rate of the loop (simulator.h, "Stiff loops").
   const bool no_delay = !(tau_s > 0.0) || K.isZero(0.0);
-  const double rho = std::max(plant.A.eigenvalues().cwiseAbs().maxCoeff(),
-                              (plant.A + plant.B2 * K).eigenvalues().cwiseAbs().maxCoeff());
+  const double rho = std::max(SpectralRadius(plant.A), SpectralRadius(plant.A + plant.B2 * K));
   const bool beyond = options.dt_s * rho > kRk4ResolvedLimit;
   Problem pr{&plant, &outputs, K, tau_s, &w, options, std::max(0L, steps), no_delay && beyond};
   SimulationResult res;

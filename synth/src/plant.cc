@@ -1,6 +1,7 @@
 #include "tausynth/synth/plant.h"
 
 #include "modelling/plant_scaling.h"
+#include "tausynth/sim/spectra.h"
 
 #include <algorithm>
 #include <cmath>
@@ -60,8 +61,7 @@ double SmallestSingular(const Eigen::MatrixXd& A, std::complex<double> lambda, c
     M.resize(n + BC.rows(), n);
     M << M0, BC.cast<Cd>();
   }
-  Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M);
-  return svd.singularValues().minCoeff();
+  return sim::SingularValues(M).minCoeff();
 }
 
 }  // namespace
@@ -83,13 +83,13 @@ std::vector<FixedMode> FixedModes(const Plant& original, const Eigen::MatrixXd& 
       seen_original.rows() > 0 ? Eigen::MatrixXd(seen_original * sc.state.asDiagonal()) : seen_original;
   std::vector<FixedMode> out;
   const int n = plant.n();
-  Eigen::EigenSolver<Eigen::MatrixXd> es(plant.A, false);
+  const Eigen::VectorXcd eig = sim::Eigenvalues(plant.A);
   const double scale = std::max({1.0, plant.A.norm(), plant.B2.norm()});
   const double scale_seen = std::max({1.0, plant.A.norm(), seen.rows() ? seen.norm() : 0.0});
   const double axis = 1e-9 * std::max(1.0, plant.A.norm());
   std::vector<std::complex<double>> seen_modes;
   for (int i = 0; i < n; ++i) {
-    const std::complex<double> lambda = es.eigenvalues()[i];
+    const std::complex<double> lambda = eig[i];
     if (lambda.imag() < 0.0) continue;  // one of each conjugate pair
     bool repeat = false;
     for (const auto& s : seen_modes) repeat = repeat || std::abs(s - lambda) <= 1e-12 * std::max(1.0, std::abs(lambda));

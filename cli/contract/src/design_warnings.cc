@@ -1,4 +1,5 @@
 #include "tausynth/contract/design_warnings.h"
+#include "tausynth/sim/spectra.h"
 
 #include <cmath>
 #include <cstdio>
@@ -23,7 +24,7 @@ nlohmann::json DesignWarnings(const PlantConfig& plant, const synth::DesignResul
   }
   if (validation.is_object() && validation.contains("delay_margin_s") && validation["delay_margin_s"].is_number()) {
     const double margin = validation["delay_margin_s"].get<double>();
-    double omega = A.size() ? A.eigenvalues().cwiseAbs().maxCoeff() : 0.0;
+    double omega = sim::SpectralRadius(A);
     if (!(omega > 0.0)) omega = A.size() ? A.norm() : 0.0;
     if (r.certified && std::isfinite(margin) && omega > 0.0 && margin * omega < 0.01) {
       char b[320];

@@ -10,6 +10,7 @@
 #include "tausynth/sim/characteristic_roots.h"
 #include "tausynth/sim/delay_margin.h"
 #include "tausynth/sim/hinf_norm.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::contract {
 namespace {
@@ -64,11 +65,11 @@ nlohmann::json AnalyzeGainJson(const Config& config, const Eigen::MatrixXd& K, c
   // Cross-check: the rightmost characteristic roots just below and above the margin.
   nlohmann::json poles = nlohmann::json::array();
   Eigen::MatrixXd Acl = g.A + g.B2 * K;
-  Eigen::VectorXcd eig = Acl.eigenvalues();
+  Eigen::VectorXcd eig = sim::Eigenvalues(Acl);
   for (int i = 0; i < eig.size(); ++i) poles.push_back(Complex(eig[i]));
   j["closed_loop_poles_at_zero"] = poles;
   nlohmann::json ol = nlohmann::json::array();
-  Eigen::VectorXcd eigA = g.A.eigenvalues();
+  Eigen::VectorXcd eigA = sim::Eigenvalues(g.A);
   for (int i = 0; i < eigA.size(); ++i) ol.push_back(Complex(eigA[i]));
   j["open_loop_poles"] = ol;
   if (std::isfinite(margin.delay_margin_s) && margin.delay_margin_s > 0) {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "backends/affine_terms.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::synth {
 namespace {
@@ -72,13 +73,13 @@ struct Block {
       for (int a = 0; a < nr; ++a)
         for (int c = 0; c < nr; ++c) Fc(a, c) = Fi[i](support[a], support[c]);
       if (nr > 0) {
-        Eigen::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (Fc + Fc.transpose()));
-        const double big = es.eigenvalues().cwiseAbs().maxCoeff();
+        const sim::SymmetricEigen es = sim::SymmetricEigendecomposition(0.5 * (Fc + Fc.transpose()));
+        const double big = es.values.cwiseAbs().maxCoeff();
         for (int l = 0; l < nr; ++l) {
-          const double lam = es.eigenvalues()[l];
+          const double lam = es.values[l];
           if (!(std::abs(lam) > 1e-15 * big)) continue;
           Eigen::VectorXd v = Eigen::VectorXd::Zero(m);
-          for (int a = 0; a < nr; ++a) v[support[a]] = es.eigenvectors()(a, l);
+          for (int a = 0; a < nr; ++a) v[support[a]] = es.vectors(a, l);
           cols.push_back(std::move(v));
           lams.push_back(lam);
         }
@@ -292,10 +293,9 @@ BackendSummary BarrierBackend::Solve(const LmiProblem& lmi, const VectorXd& x0, 
     y[ty] = 0.0;
     double worst = -kInf;
     for (int k = 0; k < lmi.num_inequalities(); ++k) {
-      Eigen::SelfAdjointEigenSolver<MatrixXd> es(value(blocks[k], y), Eigen::EigenvaluesOnly);
       double w = 1.0;
       if (margin_weights) w = (*margin_weights)[k].minCoeff();
-      worst = std::max(worst, -es.eigenvalues().minCoeff() / w);  // λ_max(G_k) / min w
+      worst = std::max(worst, -sim::SymmetricEigenvalues(value(blocks[k], y)).minCoeff() / w);  // λ_max(G_k) / min w
     }
     y[ty] = -worst - options.start_backoff * (1.0 + std::abs(worst));
   }

@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "backends/affine_terms.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::synth {
 namespace {
@@ -146,9 +147,8 @@ SdpForm BuildSdpForm(const LmiProblem& lmi, const VectorXd& x0, const SolveReque
     VectorXd x = x0;
     double worst = -kInf;
     for (int k = 0; k < lmi.num_inequalities(); ++k) {
-      Eigen::SelfAdjointEigenSolver<MatrixXd> es(lmi.InequalityValue(k, x), Eigen::EigenvaluesOnly);
       const double w = r.margin_weights ? (*r.margin_weights)[k].minCoeff() : 1.0;
-      worst = std::max(worst, es.eigenvalues().maxCoeff() / w);
+      worst = std::max(worst, sim::SymmetricEigenvalues(lmi.InequalityValue(k, x)).maxCoeff() / w);
     }
     f.y0[f.ty] = std::isfinite(worst) ? -worst - 0.1 * (1.0 + std::abs(worst)) : 0.0;
   }
@@ -179,8 +179,7 @@ void SdpPoint(const LmiProblem& lmi, const SdpForm& f, const VectorXd& y, const 
       F = is.asDiagonal() * F * is.asDiagonal();
       wmin = std::min(wmin, (*r.margin_weights)[k].minCoeff());
     }
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(F, Eigen::EigenvaluesOnly);
-    t = std::min(t, es.eigenvalues().minCoeff());
+    t = std::min(t, sim::SymmetricEigenvalues(F).minCoeff());
   }
   if (r.margin_weights && t > 0.0) t *= wmin;
   if (!std::isfinite(t)) t = -kInf;

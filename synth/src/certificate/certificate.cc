@@ -1,6 +1,7 @@
 #include "tausynth/synth/certificate.h"
 
 #include "certificate/bounded_matrix.h"
+#include "tausynth/sim/spectra.h"
 
 #include <cmath>
 #include <cstdio>
@@ -77,8 +78,7 @@ void ScaledTests(const BoundedMatrix& G_in, const CertificateOptions& options, C
   Eigen::VectorXd d(G.rows());
   for (int i = 0; i < G.rows(); ++i) d[i] = std::abs(G(i, i)) > 0.0 ? 1.0 / std::sqrt(std::abs(G(i, i))) : 1.0;
   const MatrixXd DGD = d.asDiagonal() * G * d.asDiagonal();
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es2(Sym(DGD), Eigen::EigenvaluesOnly);
-  c->max_eig_scaled = es2.eigenvalues().maxCoeff();
+  c->max_eig_scaled = sim::SymmetricEigenvalues(Sym(DGD)).maxCoeff();
   c->proven = ProveNegativeDefinite(G_in, &c->rounding_bound);
   c->passed = c->max_eig_scaled < -options.eps_scaled && c->proven;
 }
@@ -95,8 +95,7 @@ CertificateCheck CheckNegativeDefiniteBounded(const std::string& name, const Bou
     return c;
   }
   const MatrixXd G = Sym(G_in.value());
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es(G, Eigen::EigenvaluesOnly);
-  c.max_eig_raw = es.eigenvalues().maxCoeff();
+  c.max_eig_raw = sim::SymmetricEigenvalues(G).maxCoeff();
   const double amax = G.cwiseAbs().maxCoeff();
   c.max_eig_relative = amax > 0.0 ? c.max_eig_raw / amax : c.max_eig_raw;
   ScaledTests(G_in, options, &c);

@@ -10,6 +10,7 @@
 
 #include "backends/memory_estimate.h"
 #include "tausynth/synth/certificate.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::synth {
 namespace {
@@ -62,8 +63,7 @@ double JacobiWorst(const LmiProblem& lmi, const Eigen::VectorXd& x, std::vector<
     Eigen::VectorXd d = G.diagonal().cwiseAbs();
     d = d.cwiseMax(1e-300 + 1e-12 * d.maxCoeff());
     const Eigen::VectorXd is = d.cwiseSqrt().cwiseInverse();
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(is.asDiagonal() * G * is.asDiagonal(), Eigen::EigenvaluesOnly);
-    worst = std::max(worst, es.eigenvalues().maxCoeff());
+    worst = std::max(worst, sim::SymmetricEigenvalues(is.asDiagonal() * G * is.asDiagonal()).maxCoeff());
     w->push_back(d);
   }
   return worst;
@@ -277,9 +277,9 @@ MatrixMap MapCertificate(const MatrixMap& c, const PlantScaling& sc, bool to_sca
 bool IllConditionedLyapunovCoordinates(const DesignResult& r, const Eigen::VectorXd& inputs, PlantScaling* lc) {
   const auto it = r.certificate.find("L");
   if (it == r.certificate.end() || it->second.size() == 0 || !it->second.allFinite()) return false;
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es(Sym(it->second), Eigen::EigenvaluesOnly);
-  const double top = es.eigenvalues().cwiseAbs().maxCoeff();
-  if (!(top > 0.0) || es.eigenvalues().minCoeff() > 1e-6 * top) return false;  // well-conditioned
+  const Eigen::VectorXd ev = sim::SymmetricEigenvalues(Sym(it->second));
+  const double top = ev.cwiseAbs().maxCoeff();
+  if (!(top > 0.0) || ev.minCoeff() > 1e-6 * top) return false;  // well-conditioned
   return PlantScaling::LyapunovCoordinates(it->second, inputs, lc);
 }
 

@@ -1,4 +1,5 @@
 #include "modelling/lmi_problem.h"
+#include "tausynth/sim/spectra.h"
 
 #include <algorithm>
 #include <cmath>
@@ -73,8 +74,7 @@ double LmiProblem::BlockMargin(const Eigen::VectorXd& x) const {
   if (x.size() != vars_.size()) throw std::invalid_argument("LmiProblem::BlockMargin: x size");
   double worst = -std::numeric_limits<double>::infinity();
   for (int k = 0; k < num_inequalities(); ++k) {
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(InequalityValue(k, x), Eigen::EigenvaluesOnly);
-    worst = std::max(worst, es.eigenvalues().maxCoeff());
+    worst = std::max(worst, sim::SymmetricEigenvalues(InequalityValue(k, x)).maxCoeff());
   }
   return -worst;
 }

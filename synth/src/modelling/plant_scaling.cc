@@ -1,4 +1,5 @@
 #include "modelling/plant_scaling.h"
+#include "tausynth/sim/spectra.h"
 
 #include <cmath>
 
@@ -71,13 +72,13 @@ bool PlantScaling::LyapunovCoordinates(const Eigen::MatrixXd& L, const Eigen::Ve
   } else {
     // Not numerically definite (a point near the boundary, λ_min of −10⁻¹⁰ λ_max): its
     // eigenvectors scaled by |λ|^{1/2}, floored at 10⁻¹⁴ λ_max.
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Ls);
-    if (es.info() != Eigen::Success) return false;
-    const double top = es.eigenvalues().cwiseAbs().maxCoeff();
+    const sim::SymmetricEigen es = sim::SymmetricEigendecomposition(Ls);
+    if (!es.ok) return false;
+    const double top = es.values.cwiseAbs().maxCoeff();
     if (!(top > 0.0)) return false;
-    const Eigen::VectorXd r = es.eigenvalues().cwiseAbs().cwiseMax(1e-14 * top).cwiseSqrt();
-    s.transform = es.eigenvectors() * r.asDiagonal();
-    s.transform_inverse = r.cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+    const Eigen::VectorXd r = es.values.cwiseAbs().cwiseMax(1e-14 * top).cwiseSqrt();
+    s.transform = es.vectors * r.asDiagonal();
+    s.transform_inverse = r.cwiseInverse().asDiagonal() * es.vectors.transpose();
   }
   if (!s.transform.allFinite() || !s.transform_inverse.allFinite()) return false;
   *out = std::move(s);

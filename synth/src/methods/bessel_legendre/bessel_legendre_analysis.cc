@@ -11,6 +11,7 @@
 
 #include "methods/bessel_legendre/bessel_legendre_solver.h"
 #include "methods/lmi_driver.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::synth {
 namespace {
@@ -44,7 +45,7 @@ DesignResult AnalyzeBesselLegendre(const std::vector<ClosedLoop>& loops, double 
   // affine plus τ² FᵀRF, R ≻ 0). So one piece [0, f τ̄], f = 3, 9, 27, … up to 2/ρ (ρ the
   // largest mode magnitude of A + B2K: the thinness is in τ̄ ρ), its matrices re-checked on
   // [0, τ̄]. Tried before halving when τ̄ ρ < 0.05, after it otherwise.
-  const double rho = (plant.A + plant.B2 * K).eigenvalues().cwiseAbs().maxCoeff();
+  const double rho = sim::SpectralRadius(plant.A + plant.B2 * K);
   const bool thin = rho > 0.0 && std::isfinite(rho) && tau_bar_s * rho < 0.05;
   DesignSummary extra;  // the solves of the longer pieces
   auto longer_piece = [&](DesignResult* out) {

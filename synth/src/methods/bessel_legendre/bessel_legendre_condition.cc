@@ -8,6 +8,7 @@
 
 #include "tausynth/synth/certificate.h"
 #include "modelling/lyapunov.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::synth {
 namespace {
@@ -210,8 +211,7 @@ BesselLegendrePoint BesselLegendreCondition::MakeDefaultStart() const {
     W += Cz.transpose() * Cz;
   }
   MatrixXd P1;
-  Eigen::EigenSolver<MatrixXd> es(Acl, false);
-  if (es.eigenvalues().real().maxCoeff() < 0.0) P1 = SolveLyapunov(Acl, W);
+  if (sim::Eigenvalues(Acl).real().maxCoeff() < 0.0) P1 = SolveLyapunov(Acl, W);
   if (P1.size() == 0 || !P1.allFinite() || Eigen::LLT<MatrixXd>(Sym(P1)).info() != Eigen::Success)
     P1 = MatrixXd::Identity(n, n);
   P1 = Sym(P1) / Sym(P1).cwiseAbs().maxCoeff();

@@ -7,7 +7,6 @@
 // induction: the greedy cover reaches furthest. Automatic pieces stop when a new piece adds less
 // than 0.1 % of τ̄ (they shrink toward the limit of the order), or at max_pieces.
 
-
 #include "methods/bessel_legendre/bessel_legendre_cover.h"
 
 #include <algorithm>
@@ -18,6 +17,7 @@
 #include <memory>
 
 #include "methods/bessel_legendre/bessel_legendre_solver.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::synth {
 namespace {
@@ -72,7 +72,7 @@ Cover GreedyCover(const BesselLegendreSolver& solver, double gamma, const Search
       // the certificate's scaled margins fall like (b ρ)², below its tolerance when b ρ ≲ 1e-2.
       // The first probe is therefore at least 0.05/ρ, ρ the largest mode magnitude of A + B2K.
       const Plant& pl = solver.plant();
-      const double rho = (pl.A + pl.B2 * solver.gain()).eigenvalues().cwiseAbs().maxCoeff();
+      const double rho = sim::SpectralRadius(pl.A + pl.B2 * solver.gain());
       bo.good = o.tau_bar_good_s;
       if (rho > 0.0 && std::isfinite(rho)) bo.good = std::max(bo.good, 0.05 / rho);
       bo.bad = o.tau_bar_bad_s;

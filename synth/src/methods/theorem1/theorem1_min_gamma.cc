@@ -16,6 +16,7 @@
 
 #include "methods/brl/brl_formulation.h"
 #include "methods/theorem1/theorem1_formulation.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::synth {
 namespace {
@@ -118,7 +119,7 @@ DesignResult MinGammaByContinuation(const Plant& plant, double tau_bar_s, const 
   // (19) and Z ≻ 0, so it only improves as τ̄ decreases. Hence a continuation: the min-γ design at
   // 10 τ̄ (recursively, up to τ̄ ρ(A) ≥ 0.01) is the warm start, and the answer at τ̄ is never
   // worse than at 10 τ̄.
-  double omega = plant.A.eigenvalues().cwiseAbs().maxCoeff();
+  double omega = sim::SpectralRadius(plant.A);
   if (!(omega > 0.0)) omega = plant.A.norm();
   if (warm || !(omega > 0.0 && tau_bar_s * omega < 0.01)) return MinGammaAt(plant, tau_bar_s, o, rungs, warm, stop);
   const DesignResult coarse = MinGammaByContinuation(plant, 10.0 * tau_bar_s, o, rungs, nullptr, stop);

@@ -6,6 +6,7 @@
 
 #include "modelling/lyapunov.h"
 #include "tausynth/synth/certificate.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::synth {
 namespace {
@@ -49,7 +50,6 @@ MatrixXd LyapunovShape(const Plant& sp, const MatrixXd& K, const MatrixXd& P_in)
   MatrixXd P = P_in;
   if (P.size() == 0) {
     const MatrixXd Acl = sp.A + sp.B2 * K;
-    Eigen::EigenSolver<MatrixXd> es(Acl, false);
     // The closed-loop observability Gramian plus I: it makes the output block's Schur term
     // (C1 + D12 K)ᵀ(C1 + D12 K) cancel, so that the start's (1,1) block is about −I.
     // In (27) the output enters as C1ᵀC1 in (1,1) and (D12 K)ᵀ(D12 K) in (2,2), which Q
@@ -59,7 +59,7 @@ MatrixXd LyapunovShape(const Plant& sp, const MatrixXd& K, const MatrixXd& P_in)
       const MatrixXd DK = sp.D12 * K;
       W += sp.C1.transpose() * sp.C1 + 2.0 * DK.transpose() * DK;
     }
-    if (es.eigenvalues().real().maxCoeff() < 0.0) P = SolveLyapunov(Acl, W);
+    if (sim::Eigenvalues(Acl).real().maxCoeff() < 0.0) P = SolveLyapunov(Acl, W);
     if (P.size() == 0 || !P.allFinite() || Eigen::LLT<MatrixXd>(P).info() != Eigen::Success) P = Eye(n);
   }
   return Sym(P);

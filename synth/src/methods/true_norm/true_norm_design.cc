@@ -16,6 +16,7 @@
 #include "methods/method.h"
 #include "search/search_engine.h"
 #include "tausynth/synth/true_norm.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::synth {
 namespace {
@@ -103,7 +104,7 @@ Controller Project(const Plant& plant, const ControllerSpec& spec, const MatrixX
   const MatrixXd F = masked(K * C2.completeOrthogonalDecomposition().pseudoInverse(), spec.mask);
   if (spec.type == ControllerType::kStaticOutput) return Controller::StaticOutput(F);
   const int k = spec.order, m = plant.m(), p = plant.py();
-  double rho = (plant.A + plant.B2 * K).eigenvalues().cwiseAbs().maxCoeff();
+  double rho = sim::SpectralRadius(plant.A + plant.B2 * K);
   if (!(rho > 0.0) || !std::isfinite(rho)) rho = 1.0;
   std::normal_distribution<double> N(0.0, 1.0);
   MatrixXd Ac = -2.0 * rho * MatrixXd::Identity(k, k), Bc(k, p), Cc(m, k);

@@ -23,6 +23,7 @@
 #include "tausynth/sim/hinf_norm.h"
 #include "modelling/plant_scaling.h"
 #include "tausynth/synth/true_norm.h"
+#include "tausynth/sim/spectra.h"
 
 namespace tausynth::synth {
 namespace {
@@ -58,8 +59,8 @@ void PeakGradients(const Plant& pl, const MatrixXd& K, double tau, double omega,
   const Eigen::MatrixXcd X = lu.solve(pl.B1.cast<Cd>());
   const Eigen::MatrixXcd CK = pl.C1.cast<Cd>() + z * (pl.D12 * K).cast<Cd>();
   const Eigen::MatrixXcd H = CK * X;
-  Eigen::JacobiSVD<Eigen::MatrixXcd> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::VectorXcd u = svd.matrixU().col(0), v = svd.matrixV().col(0);
+  const sim::ComplexSvd svd = sim::FullSvd(H);
+  const Eigen::VectorXcd u = svd.U.col(0), v = svd.V.col(0);
   const Eigen::RowVectorXcd uC = u.adjoint() * CK;
   const Eigen::RowVectorXcd w = uC * lu.inverse();  // uC M⁻¹ (n is small)
   const Eigen::RowVectorXcd r = u.adjoint() * pl.D12.cast<Cd>() + w * pl.B2.cast<Cd>();
