@@ -3,6 +3,9 @@
 
 #include <cmath>
 #include <iostream>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -160,6 +163,48 @@ TEST(BracketSearch, AFailedProbeBelowTheBestIsNotABound) {
   EXPECT_GT(s.not_found_beyond, s.best_certified);
   EXPECT_TRUE(f(s.best_certified).certified);
   EXPECT_FALSE(f(s.not_found_beyond).certified);
+}
+
+TEST(BracketSearch, EndsOnNonMonotoneOraclesWithAProbedBracket) {
+  // Oracles certified on a union of random intervals (a local solver's luck), with margins that
+  // mislead the interpolation: each search must end within its solve limit (a value probed twice
+  // is answered from the record and must still move the ends), and what it reports must be what
+  // the oracle said at those points.
+  std::mt19937 g(2024);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<std::pair<double, double>> on{{0.0, 0.05 + 0.3 * u(g)}};
+    for (int k = 0; k < 3; ++k) {
+      const double a = u(g) * 1.5;
+      on.push_back({a, a + 0.2 * u(g)});
+    }
+    const double slope = u(g) < 0.5 ? 1.0 : -1.0;
+    int calls = 0;
+    const BracketOracle f = [&](double x) {
+      ++calls;
+      bool c = false;
+      for (const auto& [a, b] : on) c = c || (x >= a && x <= b);
+      const double m = slope * (0.5 - x) + 0.01 * std::sin(40.0 * x);
+      return BracketProbe{c, c ? std::abs(m) + 1e-6 : -std::abs(m) - 1e-6};
+    };
+    BracketSearchOptions o;
+    o.good = 0.0;
+    o.bad = 0.4;
+    o.limit = 2.0;
+    o.abs_tol = 1e-3;
+    o.max_solves = 80;
+    o.algorithm = trial % 2 ? BracketAlgorithm::kNlopt : BracketAlgorithm::kBisection;
+    const auto s = BracketSearch(f, BracketGoal::kLargest, o);
+    ASSERT_LE(calls, o.max_solves) << "trial " << trial;
+    ASSERT_TRUE(s.has_certified) << "trial " << trial;
+    EXPECT_TRUE(f(s.best_certified).certified) << "trial " << trial;
+    if (s.has_bound) {
+      EXPECT_GT(s.not_found_beyond, s.best_certified) << "trial " << trial;
+      EXPECT_FALSE(f(s.not_found_beyond).certified) << "trial " << trial;
+    }
+    if (s.termination == BracketTermination::kConverged)
+      EXPECT_LE(s.not_found_beyond - s.best_certified, o.abs_tol + 1e-12) << "trial " << trial;
+  }
 }
 
 TEST(BracketSearch, InvalidOptionsThrow) {
