@@ -11,6 +11,7 @@
 #include "command_support.h"
 #include "design_flags.h"
 #include "output_paths.h"
+#include "tausynth/contract/controller_analysis.h"
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/errors.h"
 #include "tausynth/contract/gain_analysis.h"
@@ -70,8 +71,6 @@ int RunAnalyze(const AnalyzeOptions& o) {
     if (!controller.IsValid(ToSynthPlant(config.plant), &why, &config.controller.spec))
       throw UsageError("--gain: " + why);
   }
-  const synth::ClosedLoop loop = synth::CloseLoop(ToSynthPlant(config.plant), controller);
-  const Eigen::MatrixXd K = loop.K;
   CheckDelays(o.tau_s, "--tau");
   if (given("--tau-max")) CheckDelay(o.tau_max_s, "--tau-max", false);
   if (given("--points")) CheckIntRange(o.points, 1, 10000, "--points");
@@ -90,51 +89,27 @@ int RunAnalyze(const AnalyzeOptions& o) {
     if (given("--gamma")) gamma = CheckGamma(o.gamma, "--gamma");
     CheckSolverFlags(o.solver, given, method);
   }
-  sim::DelayedPlant g = config.plant.dynamics;
-  sim::PlantOutputs performance = config.plant.performance;
-  if (type == synth::ControllerType::kDynamicOutput) {
-    // x̄ = (x, x_c): the loop of the dynamic controller is state feedback on the augmented plant.
-    g.A = loop.plant.A;
-    g.B1 = loop.plant.B1;
-    g.B2 = loop.plant.B2;
-    const long nc = loop.plant.A.rows() - config.plant.dynamics.A.rows();
-    Eigen::MatrixXd C(performance.C.rows(), loop.plant.A.rows());
-    C << performance.C, Eigen::MatrixXd::Zero(performance.C.rows(), nc);
-    performance.C = C;
-  }
   GainAnalysisRequest ar;
   ar.tau_s = o.tau_s;
   if (given("--tau-max")) ar.tau_max_s = o.tau_max_s;
   if (given("--points")) ar.points = o.points;
-  ar.plant = &g;
-  ar.performance = &performance;
   nlohmann::json j = Envelope("analyze", config);
-  j.update(AnalyzeGainJson(config, K, ar));
-  if (problem_mode) j["controller"] = ControllerToJson(controller, config.controller.spec);
-  if (config.robust.present) {
-    if (problem_mode) CheckProblemMethod(config, "bessel_legendre", false);
-    const double t = o.certify ? tau_bar : config.design.tau_bar_s;
-    if (!(t > 0)) throw InputError(config.path, config.design.tau_bar_line, "design.tau_bar",
-                                   "the worst case over [robust] is over [0, tau_bar]: needs tau_bar > 0 s");
-    j["worst_case"] = WorstCaseToJson(synth::EvaluateWorstCase(BuildPlantSet(config), controller, t));
-    j["worst_case"]["tau_bar_s"] = t;
-    j["robust"] = {{"description", BuildPlantSet(config).description}};
-  }
+  j.update(AnalyzeControllerJson(config, controller, ar, o.certify ? tau_bar : config.design.tau_bar_s));
+  const Eigen::MatrixXd K = synth::CloseLoop(ToSynthPlant(config.plant), controller).K;
   const nlohmann::json& hinf = j["hinf"];
-  const bool has_z = performance.q() > 0;
+  const bool has_z = config.plant.performance.q() > 0;
 
   int code = kExitOk;
   if (o.certify && problem_mode) {
     // The certificate of the controller's loop over the set (one plant without [robust]).
     CheckProblemMethod(config, method, given("--method"));
-    const synth::DesignOptions opts = MakeDesignOptions(config, o.solver);
-    const synth::DesignResult r = synth::Certify(ProblemOf(config), method, controller, gamma, tau_bar, opts);
-    nlohmann::json d = DesignToJson(r);
-    AttachProblem(config, r, nlohmann::json::array(), &d);
-    j["certified"] = r.certified;
+    bool certified = false;
+    const nlohmann::json d =
+        CertifyControllerJson(config, method, controller, gamma, tau_bar, MakeDesignOptions(config, o.solver), &certified);
+    j["certified"] = certified;
     j["margin"] = d["margin"];
     j["certify"] = d;
-    code = r.certified ? kExitOk : kExitNotCertified;
+    code = certified ? kExitOk : kExitNotCertified;
   } else if (o.certify) {
     code = CertifyGainJson(config, K, tau_bar, gamma, &j, method, o.solver);
   }

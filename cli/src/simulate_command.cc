@@ -18,6 +18,7 @@
 #include "tausynth/contract/output.h"
 #include "output_paths.h"
 #include "tausynth/contract/road_input.h"
+#include "tausynth/contract/simulation_verdict.h"
 #include "tausynth/sim/loop_stability.h"
 #include "tausynth/sim/response_growth.h"
 
@@ -94,24 +95,8 @@ int RunSimulate(const SimulateOptions& o) {
   so.output_stride = o.stride;
   so.store_outputs = true;
   const sim::SimulationResult r = sim::Simulate(g, config.plant.physical, K, o.tau_s, road.w, so);
-  // Divergence is judged twice: from the rightmost characteristic root at this τ (the loop of
-  // Eq. 4 is unstable: every response except a measure-zero set grows like e^{σt}), and from the
-  // growth of this response itself. Either makes a run that reached its end "diverging"; a run
-  // that overflowed the bound is "diverged" (the simulator's own status).
-  const sim::LoopStability st = sim::DelayedLoopStability(g, K, o.tau_s);
-  const sim::ResponseGrowth growth = sim::EstimateResponseGrowth(r.t_s, r.y);
-  std::string termination = sim::ToString(r.termination);
-  std::string verdict;
-  if (r.termination == sim::SimulationTermination::kCompleted && (!st.stable || growth.growing)) {
-    termination = "diverging";
-    if (!st.stable)
-      verdict = "the closed loop is unstable at this delay (rightmost characteristic root " +
-                (std::isfinite(st.spectral_abscissa) ? FormatNumber(st.spectral_abscissa) + " 1/s" : std::string("?")) +
-                ", delay margin " + (std::isfinite(st.delay_margin_s) ? Ms(st.delay_margin_s, 3) : std::string("infinite")) + ")";
-    if (growth.growing)
-      verdict += std::string(verdict.empty() ? "" : "; ") + "the response grows by a factor " + FormatNumber(growth.growth_factor) +
-                 " over the last half of the run (rate " + FormatNumber(growth.rate_per_s) + " 1/s)";
-  }
+  const SimulationVerdict verdict = JudgeSimulation(g, K, o.tau_s, r, r.y);
+  const std::string& termination = verdict.termination;
 
   // CSV: built in memory, written atomically.
   std::ostringstream csv;
@@ -136,17 +121,7 @@ int RunSimulate(const SimulateOptions& o) {
   j["dt_s"] = dt;
   j["duration_s"] = so.duration_s;
   j["K"] = MatrixToJson(K);
-  j["termination"] = termination;
-  j["message"] = verdict.empty() ? r.message : verdict;
-  j["integrator"] = sim::ToString(r.integrator);
-  j["fastest_rate_per_s"] = NumberOrNull(r.fastest_rate_per_s);
-  j["rk4_step_limit_s"] = NumberOrNull(r.rk4_step_limit_s);
-  j["stable"] = st.stable;
-  j["spectral_abscissa"] = NumberOrNull(st.spectral_abscissa);
-  j["delay_margin_s"] = NumberOrNull(st.delay_margin_s);
-  j["response_growth"] = {{"rate_per_s", NumberOrNull(growth.rate_per_s)},
-                          {"growth_factor", NumberOrNull(growth.growth_factor)},
-                          {"growing", growth.growing}};
+  AddSimulationVerdict(verdict, r, &j);
   nlohmann::json metrics = nlohmann::json::object();
   for (int i = 0; i < r.metrics.q(); ++i)
     metrics[config.plant.physical.names[i]] = {{"rms", NumberOrNull(r.metrics.rms[i])},
@@ -164,7 +139,7 @@ int RunSimulate(const SimulateOptions& o) {
                  road.type.c_str(), Ms(o.tau_s).c_str(), termination.c_str(), r.steps,
                  sim::ToString(r.integrator).c_str(), Ms(dt).c_str(), FormatNumber(r.fastest_rate_per_s).c_str());
     if (!road.note.empty()) std::fprintf(stderr, "  note: %s\n", road.note.c_str());
-    if (!verdict.empty()) std::fprintf(stderr, "  DIVERGING: %s\n", verdict.c_str());
+    if (!verdict.diverging.empty()) std::fprintf(stderr, "  DIVERGING: %s\n", verdict.diverging.c_str());
     else if (r.termination == sim::SimulationTermination::kUnresolved)
       std::fprintf(stderr, "  UNRESOLVED: %s\n", r.message.c_str());
     else if (!r.IsUsable()) std::fprintf(stderr, "  DIVERGED: %s\n", r.message.c_str());
@@ -172,8 +147,7 @@ int RunSimulate(const SimulateOptions& o) {
       std::fprintf(stderr, "  %-12s rms %.6g  peak %.6g %s\n", config.plant.physical.names[i].c_str(), r.metrics.rms[i],
                    r.metrics.peak_abs[i], config.plant.physical.units.empty() ? "" : config.plant.physical.units[i].c_str());
   }
-  if (r.termination == sim::SimulationTermination::kUnresolved) return kExitIncomplete;
-  return r.IsUsable() && verdict.empty() ? kExitOk : kExitNotCertified;
+  return verdict.exit_code;
 }
 
 }  // namespace

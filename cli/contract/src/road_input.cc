@@ -38,6 +38,41 @@ void CheckSamples(double S, int p, double dt_s, double T) {
 
 }  // namespace
 
+RoadInput ProfileRoadInput(const roads::RoadProfile& prof, double v0, int p, double dt_s, double duration_s,
+                           int output_stride) {
+  RoadInput r;
+  r.type = "profile";
+  const double h = 0.5 * dt_s;
+  r.default_duration_s = prof.length_m() / v0;
+  const double T = duration_s > 0 ? duration_s : r.default_duration_s;
+  // z_r(t) = z(x0 + v0 t), linear between samples; w = v0 dz/dx from central differences.
+  const long N = static_cast<long>(prof.size());
+  auto elevation = [&](double x) {
+    const double u = (x - prof.x0_m) / prof.dx_m;
+    if (u <= 0) return prof.z_m.front();
+    if (u >= N - 1) return prof.z_m.back();
+    const long i = static_cast<long>(u);
+    const double f = u - i;
+    return (1 - f) * prof.z_m[i] + f * prof.z_m[i + 1];
+  };
+  auto slope = [&](double x) {
+    const double d = prof.dx_m;
+    return (elevation(x + 0.5 * d) - elevation(x - 0.5 * d)) / d;
+  };
+  CheckSamples(std::ceil(T / h) + 2, p, dt_s, T);
+  const long S = static_cast<long>(std::ceil(T / h)) + 2;
+  Eigen::VectorXd w(S);
+  for (long i = 0; i < S; ++i) {
+    const double x = prof.x0_m + v0 * i * h;
+    w[i] = (x - prof.x0_m) / prof.dx_m >= N - 1 ? 0.0 : v0 * slope(x);
+  }
+  r.w = FromFirstChannel(w, p, h, false);
+  const long K = static_cast<long>(std::floor(T / dt_s + 1e-9)) / output_stride + 1;
+  r.zr_m.resize(K);
+  for (long k = 0; k < K; ++k) r.zr_m[k] = elevation(prof.x0_m + v0 * k * output_stride * dt_s);
+  return r;
+}
+
 RoadInput MakeRoadInput(const Config& config, const std::string& type_in, double dt_s, double duration_s,
                         uint64_t seed, int output_stride) {
   RoadInput r;
@@ -82,34 +117,10 @@ RoadInput MakeRoadInput(const Config& config, const std::string& type_in, double
     po.speed_m_per_s = config.road.speed_m_s;
     std::vector<std::string> warnings;
     const roads::RoadProfile prof = roads::ReadProfileCsv(config.road.profile_path, po, &warnings);
-    const double v0 = config.road.speed_m_s;
-    r.default_duration_s = prof.length_m() / v0;
-    const double T = duration_s > 0 ? duration_s : r.default_duration_s;
-    // z_r(t) = z(x0 + v0 t), linear between samples; w = v0 dz/dx from central differences.
-    const long N = static_cast<long>(prof.size());
-    auto elevation = [&](double x) {
-      const double u = (x - prof.x0_m) / prof.dx_m;
-      if (u <= 0) return prof.z_m.front();
-      if (u >= N - 1) return prof.z_m.back();
-      const long i = static_cast<long>(u);
-      const double f = u - i;
-      return (1 - f) * prof.z_m[i] + f * prof.z_m[i + 1];
-    };
-    auto slope = [&](double x) {
-      const double d = prof.dx_m;
-      return (elevation(x + 0.5 * d) - elevation(x - 0.5 * d)) / d;
-    };
-    CheckSamples(std::ceil(T / h) + 2, p, dt_s, T);
-    const long S = static_cast<long>(std::ceil(T / h)) + 2;
-    Eigen::VectorXd w(S);
-    for (long i = 0; i < S; ++i) {
-      const double x = prof.x0_m + v0 * i * h;
-      w[i] = (x - prof.x0_m) / prof.dx_m >= N - 1 ? 0.0 : v0 * slope(x);
-    }
-    r.w = FromFirstChannel(w, p, h, false);
-    const long K = static_cast<long>(std::floor(T / dt_s + 1e-9)) / output_stride + 1;
-    r.zr_m.resize(K);
-    for (long k = 0; k < K; ++k) r.zr_m[k] = elevation(prof.x0_m + v0 * k * output_stride * dt_s);
+    const RoadInput pr = ProfileRoadInput(prof, config.road.speed_m_s, p, dt_s, duration_s, output_stride);
+    r.w = pr.w;
+    r.zr_m = pr.zr_m;
+    r.default_duration_s = pr.default_duration_s;
   } else {
     throw UsageError("--road: unknown road type '" + r.type + "' (expected bump, random or profile)");
   }

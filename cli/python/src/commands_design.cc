@@ -3,11 +3,14 @@
 
 #include "call.h"
 #include "request.h"
+#include "tausynth/contract/controller_analysis.h"
 #include "tausynth/contract/design_check.h"
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/design_report.h"
 #include "tausynth/contract/design_text.h"
 #include "tausynth/contract/output.h"
+#include "tausynth/contract/problem_config.h"
+#include "tausynth/contract/problem_results.h"
 #include "tausynth/contract/search_json.h"
 #include "tausynth/contract/validation_policy.h"
 #include "tausynth/sim/quarter_car.h"
@@ -16,6 +19,12 @@ namespace tausynth::python {
 namespace {
 
 using nlohmann::json;
+
+// The plant object with the request's measured output y = C2 x, if it has one.
+json WithC2(json plant, const json& req) {
+  if (req.contains("C2") && !req["C2"].is_null()) plant["C2"] = req["C2"];
+  return plant;
+}
 
 // {"kind": "matrices", A, B1, B2, C1, D12} | {"kind": "quarter_car", "quarter_car": {ms, ...},
 // alpha, beta} | {"kind": "config", "config_path"} | {"kind": "design_file", "plant": a design
@@ -38,16 +47,24 @@ json PlantCommand(const json& req, const CallContext&) {
     c.plant.dynamics = sim::QuarterCarPlant(c.plant.quarter_car);
     c.plant.physical = sim::QuarterCarOutputs(c.plant.quarter_car);
     c.plant.performance = sim::QuarterCarPerformance(c.plant.quarter_car, c.plant.alpha, c.plant.beta);
+    if (req.contains("C2") && !req["C2"].is_null()) {
+      c.plant.C2 = contract::MatrixFromJson(req["C2"], "C2");
+      if (c.plant.C2.cols() != c.plant.dynamics.n() || c.plant.C2.rows() < 1)
+        throw std::invalid_argument("C2: expected shape (py, n) = (py, " + std::to_string(c.plant.dynamics.n()) + ") with py >= 1");
+    }
   } else {
     json p = {{"type", "matrices"}};
     for (const char* key : {"A", "B1", "B2", "C1", "D12"}) p[key] = req.at(key);
-    c.plant = contract::PlantFromJson(p, "plant");
+    c.plant = contract::PlantFromJson(WithC2(p, req), "plant");
   }
   json out;
   out["plant"] = contract::PlantToJson(c.plant);
   out["design"] = {{"method", c.design.method}, {"gamma", c.design.gamma}, {"tau_bar_s", c.design.tau_bar_s},
                    {"order", c.design.order}, {"pieces", c.design.pieces}, {"min_margin", c.design.min_margin}};
   out["gain"] = c.gain ? contract::MatrixToJson(*c.gain) : json(nullptr);
+  // A config's [controller] and [robust] (problem_config.h), which its designs use.
+  out["controller_type"] = c.controller.present ? json(synth::ToString(c.controller.spec.type)) : json(nullptr);
+  out["robust"] = c.robust.present;
   return out;
 }
 
@@ -58,14 +75,29 @@ json DesignCommand(const json& req, const CallContext& ctx) {
   const contract::SolverSettings s = SolverOf(req);
   const std::string method = req.at("method");
   const bool min_gamma = req.value("min_gamma", false);
+  // [controller] and [robust] (output feedback, structure, plant sets), as `tausynth design`.
+  const bool problem_mode = contract::HasProblemSections(config);
+  if (problem_mode) contract::CheckProblemMethod(config, method, false);
+  if (config.controller.given)
+    throw std::invalid_argument("controller: a given controller (F, or Ac, Bc, Cc, Dc) is analysed by analyze and "
+                                "certified by certify; design finds one (give its type, order and structure only)");
   const synth::Plant plant = contract::ToSynthPlant(config.plant);
   synth::DesignOptions opts = contract::MakeDesignOptions(config, s);
   if (req.contains("min_margin") && req["min_margin"].is_number()) opts.min_certificate_margin = req["min_margin"];
   opts.stop = ctx.stop;
   opts.progress = ctx.progress;
+  const double gamma = req.at("gamma"), tau_bar = req.at("tau_bar");
   IpoptTurn turn(s);
-  const synth::DesignResult r = min_gamma ? synth::DesignMinGamma(plant, method, req.at("tau_bar"), opts)
-                                          : synth::Design(plant, method, req.at("gamma"), req.at("tau_bar"), opts);
+  synth::DesignResult r;
+  json cells;
+  if (problem_mode) {
+    const synth::Problem problem = contract::ProblemOf(config);
+    r = min_gamma ? synth::DesignMinGamma(problem, method, tau_bar, opts) : synth::Design(problem, method, gamma, tau_bar, opts);
+    if (contract::CellCount(config) > 1 && !ctx.stop.StopRequested())
+      r = contract::CertifyCells(config, method, r, min_gamma, gamma, tau_bar, opts, &cells);
+  } else {
+    r = min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts) : synth::Design(plant, method, gamma, tau_bar, opts);
+  }
   turn.Release();
   if (ctx.stop.StopRequested()) return json(nullptr);  // interrupted: nothing to report
   contract::DesignReportOptions ro;
@@ -73,17 +105,28 @@ json DesignCommand(const json& req, const CallContext& ctx) {
   ro.validate = req.value("validate", true);
   ro.min_gamma = min_gamma;
   ro.min_margin = opts.min_certificate_margin;
+  ro.cells = cells;
   const contract::DesignReport report = contract::MakeDesignReport(config, r, ro);
   return {{"file", report.file}, {"brief", contract::DesignBrief(report.file)}, {"consistent", report.consistent},
           {"below_target", report.below_target}};
 }
 
-// As `tausynth analyze --certify`: the certificate of a given gain.
+// As `tausynth analyze --certify`: the certificate of a given gain, or with [controller] /
+// [robust] of the given controller over the plant set.
 json CertifyCommand(const json& req, const CallContext&) {
   const contract::Config config = ConfigOf(req);
   const contract::SolverSettings s = SolverOf(req);
   json j = contract::Envelope("certify", config, {s.seed});
   IpoptTurn turn(s);
+  if (contract::HasProblemSections(config)) {
+    const std::string method = req.at("method");
+    contract::CheckProblemMethod(config, method, false);
+    bool certified = false;
+    j["certify"] = contract::CertifyControllerJson(config, method, ControllerOf(config, req), req.at("gamma"),
+                                                   req.at("tau_bar"), contract::MakeDesignOptions(config, s), &certified);
+    j["certified"] = certified;
+    return j;
+  }
   contract::CertifyGainJson(config, MatrixOf(req, "K"), req.at("tau_bar"), req.at("gamma"), &j, req.at("method"), s);
   return j;
 }
@@ -110,6 +153,7 @@ contract::SearchRequest SearchRequestOf(const json& req, const CallContext& ctx)
 // As `tausynth search --max-tau-bar / --min-gamma / --frontier`.
 json SearchCommand(const std::string& what, const json& req, const CallContext& ctx) {
   const contract::Config config = ConfigOf(req);
+  contract::RefuseProblemSections(config, "search");
   const contract::SearchRequest r = SearchRequestOf(req, ctx);
   json j = contract::Envelope("search", config, {r.solver.seed});
   IpoptTurn turn(r.solver);

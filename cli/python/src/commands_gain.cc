@@ -6,8 +6,13 @@
 #include "call.h"
 #include "request.h"
 #include "tausynth/contract/common.h"
+#include "tausynth/contract/controller_analysis.h"
 #include "tausynth/contract/gain_analysis.h"
+#include "tausynth/contract/problem_config.h"
+#include "tausynth/contract/simulation_verdict.h"
+#include "tausynth/contract/value_checks.h"
 #include "tausynth/contract/output.h"
+#include "tausynth/contract/road_fit_json.h"
 #include "tausynth/contract/road_input.h"
 #include "tausynth/roads/iso8608.h"
 #include "tausynth/roads/psd_fit.h"
@@ -31,8 +36,20 @@ json AnalyzeCommand(const json& req, const CallContext&) {
   a.tau_max_s = req.value("tau_max", 0.0);
   a.points = req.value("points", a.points);
   json j = contract::Envelope("analyze", config);
-  j.update(contract::AnalyzeGainJson(config, MatrixOf(req, "K"), a));
+  j.update(contract::AnalyzeControllerJson(config, ControllerOf(config, req), a,
+                                           req.value("tau_bar", config.design.tau_bar_s)));
   return j;
+}
+
+// A road profile of the request: {"z_m", "dx_m", "x0_m"}, checked as a profile file's samples.
+roads::RoadProfile ProfileOf(const json& road) {
+  roads::RoadProfile p;
+  p.x0_m = road.value("x0_m", 0.0);
+  p.dx_m = road.at("dx_m");
+  p.z_m = DoublesOf(road, "z_m");
+  std::string why;
+  if (!p.IsValid(&why)) throw std::invalid_argument("road: " + why);
+  return p;
 }
 
 json VectorJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
@@ -41,6 +58,7 @@ json VectorJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(),
 // the delayed input, on the road of the request ([road] of a config, or the bump / random road).
 json SimulateCommand(const json& req, const CallContext&) {
   contract::Config config = ConfigOf(req);
+  contract::RefuseProblemSections(config, "simulate");
   const json& road = req.at("road");
   const std::string type = road.at("type");
   if (type == "bump") {
@@ -50,14 +68,17 @@ json SimulateCommand(const json& req, const CallContext&) {
     config.road.bump_speed_m_s = road.value("speed", config.road.bump_speed_m_s);
   } else if (type == "random") {
     config.road.type = "random";
-  } else {
-    throw std::invalid_argument("road: expected a tausynth.Bump() or tausynth.RandomRoad(), got type '" + type + "'");
+  } else if (type != "profile") {
+    throw std::invalid_argument("road: expected a tausynth.Bump(), tausynth.RandomRoad() or tausynth.ProfileRoad(), got type '" +
+                                type + "'");
   }
   const sim::DelayedPlant& g = config.plant.dynamics;
   const Eigen::MatrixXd K = MatrixOf(req, "K");
   const double tau = req.at("tau"), dt = req.at("dt"), t_end = req.value("t_end", 0.0);
   const uint64_t seed = req.value("seed", config.simulation.seed);
-  const contract::RoadInput input = contract::MakeRoadInput(config, type, dt, t_end, seed, 1);
+  const contract::RoadInput input = type == "profile"
+                                        ? contract::ProfileRoadInput(ProfileOf(road), road.at("speed"), g.p(), dt, t_end, 1)
+                                        : contract::MakeRoadInput(config, type, dt, t_end, seed, 1);
   // One run, three blocks of outputs: the physical ones, z, and the delayed input u(t − τ).
   const sim::PlantOutputs& phys = config.plant.physical;
   const sim::PlantOutputs& perf = config.plant.performance;
@@ -82,18 +103,18 @@ json SimulateCommand(const json& req, const CallContext&) {
   so.store_outputs = true;
   so.store_states = true;
   const sim::SimulationResult r = sim::Simulate(g, all, K, tau, input.w, so);
-  const sim::LoopStability st = sim::DelayedLoopStability(g, K, tau);
+  // The verdict of `tausynth simulate`, on the growth of the physical outputs as it judges them.
+  const contract::SimulationVerdict verdict =
+      contract::JudgeSimulation(g, K, tau, r, r.y.rows() ? Eigen::MatrixXd(r.y.topRows(ny)) : r.y);
   json j = contract::Envelope("simulate", config, type == "random" ? std::vector<uint64_t>{seed} : std::vector<uint64_t>{});
   j["road"] = type;
   j["tau_s"] = tau;
   j["dt_s"] = dt;
   j["duration_s"] = so.duration_s;
   j["K"] = MatrixToJson(K);
-  j["termination"] = sim::ToString(r.termination);
-  j["message"] = r.message;
-  j["integrator"] = sim::ToString(r.integrator);
-  j["stable"] = st.stable;
-  j["delay_margin_s"] = NumberOrNull(st.delay_margin_s);
+  contract::AddSimulationVerdict(verdict, r, &j);
+  j["exit_code"] = verdict.exit_code;
+  if (type == "profile") j["v0_m_s"] = road.at("speed");
   j["t"] = VectorJson(r.t_s);
   j["x"] = r.x.size() ? MatrixToJson(r.x) : json::array();
   j["y"] = r.y.rows() ? MatrixToJson(r.y.topRows(ny)) : json::array();
@@ -112,26 +133,39 @@ json SimulateCommand(const json& req, const CallContext&) {
 // config, or the paper's), exact (the steady state) or by Monte Carlo.
 json RmsCommand(const json& req, const CallContext&) {
   const contract::Config config = ConfigOf(req);
+  contract::RefuseProblemSections(config, "rms");
   const sim::DelayedPlant& g = config.plant.dynamics;
   const sim::PlantOutputs& out = config.plant.physical;
   const Eigen::MatrixXd K = MatrixOf(req, "K");
   const roads::HarmonicRoadParams road = contract::HarmonicRoadFromConfig(config.road);
   const std::string method = req.at("method");
+  sim::MonteCarloOptions mc;
+  mc.runs = req.value("runs", config.simulation.runs);
+  mc.duration_s = config.road.duration_s;
+  mc.simulator.dt_s = config.simulation.dt_s;
+  mc.base_seed = req.value("seed", config.simulation.seed);
+  mc.threads = 1;
+  // The open loop (u = 0), as `tausynth rms` gives it: null values for an unstable plant.
+  const Eigen::MatrixXd K0 = Eigen::MatrixXd::Zero(g.m(), g.n());
+  const sim::LoopStability open_st = sim::DelayedLoopStability(g, K0, 0.0);
+  json open = json::object();
+  Eigen::VectorXd open_rms = Eigen::VectorXd::Constant(out.q(), NAN);
+  if (open_st.stable)
+    open_rms = method == "exact" ? sim::ExactSteadyStateRmsOpenLoop(g, out, road).rms
+                                 : sim::RunMonteCarlo(g, out, K0, 0.0, road, mc).rms;
+  for (int i = 0; i < out.q(); ++i) open[out.names[i]] = NumberOrNull(open_rms[i]);
   json rows = json::array();
   for (double tau : DoublesOf(req, "taus")) {
     json row = {{"tau_s", tau}};
+    const sim::LoopStability st = sim::DelayedLoopStability(g, K, tau);
+    row["spectral_abscissa"] = NumberOrNull(st.spectral_abscissa);
+    row["delay_margin_s"] = NumberOrNull(st.delay_margin_s);
     json rms = json::object();
     if (method == "exact") {
       const sim::ExactRmsResult r = sim::ExactSteadyStateRms(g, out, K, tau, road);
       row["stable"] = r.stable;
       for (size_t i = 0; i < r.names.size(); ++i) rms[r.names[i]] = NumberOrNull(r.rms[i]);
     } else {
-      sim::MonteCarloOptions mc;
-      mc.runs = req.value("runs", config.simulation.runs);
-      mc.duration_s = config.road.duration_s;
-      mc.simulator.dt_s = config.simulation.dt_s;
-      mc.base_seed = req.value("seed", config.simulation.seed);
-      mc.threads = 1;
       const sim::MonteCarloSummary r = sim::RunMonteCarlo(g, out, K, tau, road, mc);
       row["stable"] = r.IsUsable();
       for (size_t i = 0; i < out.names.size(); ++i) rms[out.names[i]] = NumberOrNull(r.rms[i]);
@@ -142,6 +176,8 @@ json RmsCommand(const json& req, const CallContext&) {
   json j = contract::Envelope("rms", config);
   j["method"] = method;
   j["K"] = MatrixToJson(K);
+  j["open_loop_stable"] = open_st.stable;
+  j["open_loop"] = open;
   j["points"] = rows;
   return j;
 }
@@ -167,22 +203,33 @@ json RoadGenerateCommand(const json& req, const CallContext&) {
           {"iso8608_class", roads::ToString(roads::ClassifyIso8608(psd))}};
 }
 
-// As `tausynth road fit`: the Welch PSD of a profile and the Ceres fit of (S_g(Ω0), n1, n2).
+// As `tausynth road fit`: the Welch PSD of a profile and the Ceres fit of (S_g(Ω0), n1, n2), with
+// the command's options (Omega0, band, loss, segment, despike) and its minimum length.
 json RoadFitCommand(const json& req, const CallContext&) {
-  roads::RoadProfile p;
-  p.x0_m = req.value("x0_m", 0.0);
-  p.dx_m = req.at("dx_m");
-  p.z_m = DoublesOf(req, "z_m");
+  const roads::RoadProfile p = ProfileOf(req);
+  roads::PsdFitOptions f;
+  f.Omega0_rad_per_m = req.value("Omega0", f.Omega0_rad_per_m);
+  const std::vector<double> band = DoublesOf(req, "band");
+  if (band.size() == 2) {
+    f.Omega_min_rad_per_m = band[0];
+    f.Omega_max_rad_per_m = band[1];
+  }
+  f.loss = roads::RobustLossFromString(req.value("loss", std::string("huber")));
+  f.despike = req.value("despike", true) && f.loss != roads::RobustLoss::kNone;
+  f.welch.segment_length_m = req.value("segment", 0.0);
   std::string why;
-  if (!p.IsValid(&why)) throw std::invalid_argument("road: " + why);
-  const roads::PsdFitSummary s = roads::FitRoadPsd(p, roads::PsdFitOptions{});
-  return {{"termination", roads::ToString(s.termination)}, {"message", s.message},
-          {"Sg0", NumberOrNull(s.psd.Sg0_m3)}, {"n1", NumberOrNull(s.psd.n1)}, {"n2", NumberOrNull(s.psd.n2)},
-          {"Omega0", s.psd.Omega0_rad_per_m},
-          {"stderr", {{"Sg0", NumberOrNull(s.std_error.Sg0_m3)}, {"n1", NumberOrNull(s.std_error.n1)},
-                      {"n2", NumberOrNull(s.std_error.n2)}}},
-          {"iso8608_class", roads::ToString(s.iso8608_class)}, {"Gd_n0_m3", NumberOrNull(s.Gd_n0_m3)},
-          {"band", {s.Omega_min_rad_per_m, s.Omega_max_rad_per_m}}, {"samples", p.size()}, {"length_m", p.length_m()}};
+  if (!f.IsValid(&why)) throw std::invalid_argument("road.fit: " + why);
+  const double min_length = roads::MinimumProfileLength_m(f, p.dx_m);
+  if (!std::isfinite(min_length))
+    throw std::invalid_argument(band.size() == 2 ? "band: must reach below and above Omega0 with at least " +
+                                                       std::to_string(f.min_bins_per_slope) + " bins on each side"
+                                                 : "segment: too short to resolve n1 (a Welch segment needs at least " +
+                                                       std::to_string(f.min_bins_per_slope) + " bins below Omega0)");
+  if (band.empty() && p.length_m() < min_length)
+    throw std::invalid_argument("road: too short for the fit: the profile spans " + contract::Fmt(p.length_m()) +
+                                " m, it needs at least " + contract::Fmt(min_length) + " m (" +
+                                roads::MinimumProfileLengthReason(f, p.dx_m) + ")");
+  return contract::RoadFitJson(p, f, roads::FitRoadPsd(p, f));
 }
 
 }  // namespace

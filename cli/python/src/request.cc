@@ -2,17 +2,73 @@
 
 #include "request.h"
 
+#include <toml++/toml.h>
+
 #include "tausynth/contract/ipopt_turn.h"
 #include "tausynth/contract/output.h"
+#include "tausynth/contract/problem_config.h"
 
 namespace tausynth::python {
+namespace {
+
+void Push(toml::array* a, const nlohmann::json& v);
+
+// A JSON value as the TOML node a config would hold (objects as tables, arrays of objects as
+// arrays of tables), so that the file contract reads it as it reads a config.
+void Insert(toml::table* t, const std::string& key, const nlohmann::json& v) {
+  if (v.is_object()) {
+    toml::table sub;
+    for (auto it = v.begin(); it != v.end(); ++it) Insert(&sub, it.key(), it.value());
+    t->insert(key, std::move(sub));
+  } else if (v.is_array()) {
+    toml::array a;
+    for (const auto& x : v) Push(&a, x);
+    t->insert(key, std::move(a));
+  } else if (v.is_boolean()) {
+    t->insert(key, v.get<bool>());
+  } else if (v.is_number_integer()) {
+    t->insert(key, v.get<int64_t>());
+  } else if (v.is_number()) {
+    t->insert(key, v.get<double>());
+  } else if (v.is_string()) {
+    t->insert(key, v.get<std::string>());
+  } else {
+    throw std::invalid_argument(key + ": null is not a value");
+  }
+}
+
+void Push(toml::array* a, const nlohmann::json& v) {
+  toml::table holder;
+  Insert(&holder, "v", v);
+  a->push_back(std::move(*holder.get("v")));
+}
+
+}  // namespace
+
+void ApplyProblem(const nlohmann::json& req, contract::Config* c) {
+  toml::table root;
+  for (const char* key : {"controller", "robust"}) {
+    if (!req.contains(key) || req[key].is_null()) continue;
+    if (c->controller.present && std::string(key) == "controller")
+      throw std::invalid_argument("controller: the config " + c->path + " has a [controller] already (give one of them)");
+    if (c->robust.present && std::string(key) == "robust")
+      throw std::invalid_argument("robust: the config " + c->path + " has a [robust] already (give one of them)");
+    Insert(&root, key, req[key]);
+  }
+  if (root.empty() && c->path != "(python)") return;  // a config's sections are read already
+  contract::LoadProblemSections(c->path, root, c);
+}
 
 contract::Config ConfigOf(const nlohmann::json& req) {
-  if (req.contains("config_path") && req["config_path"].is_string())
-    return contract::LoadConfig(req["config_path"].get<std::string>());
+  if (req.contains("config_path") && req["config_path"].is_string()) {
+    contract::Config c = contract::LoadConfig(req["config_path"].get<std::string>());
+    ApplyProblem(req, &c);
+    return c;
+  }
   contract::Config c = contract::DefaultConfig();
   c.path = "(python)";
   c.plant = contract::PlantFromJson(req.at("plant"), "plant");
+  ApplyProblem(req, &c);
   return c;
 }
 
@@ -31,6 +87,28 @@ contract::SolverSettings SolverOf(const nlohmann::json& req) {
   s.order = j.value("order", s.order);
   s.pieces = j.value("pieces", s.pieces);
   return s;
+}
+
+synth::Controller ControllerOf(const contract::Config& c, const nlohmann::json& req) {
+  const synth::ControllerType type = c.controller.spec.type;
+  const bool has_K = req.contains("K") && !req["K"].is_null();
+  synth::Controller controller;
+  if (type == synth::ControllerType::kState) {
+    if (!has_K) throw std::invalid_argument("K: required (the state-feedback gain, m x n)");
+    controller = synth::Controller::State(MatrixOf(req, "K"));
+  } else {
+    if (has_K)
+      throw std::invalid_argument("K: is a state-feedback gain; a " + synth::ToString(type) +
+                                  " controller is given in the controller (F, or Ac, Bc, Cc, Dc)");
+    if (!c.controller.given)
+      throw std::invalid_argument("controller: give the " + synth::ToString(type) + " controller to analyse (" +
+                                  (type == synth::ControllerType::kStaticOutput ? "F" : "Ac, Bc, Cc, Dc") + ")");
+    controller = *c.controller.given;
+  }
+  std::string why;
+  if (!controller.IsValid(contract::ToSynthPlant(c.plant), &why, &c.controller.spec))
+    throw std::invalid_argument("controller: " + why);
+  return controller;
 }
 
 Eigen::MatrixXd MatrixOf(const nlohmann::json& req, const char* key) { return contract::MatrixFromJson(req.at(key), key); }

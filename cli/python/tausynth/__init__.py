@@ -26,12 +26,14 @@ import numpy as np
 
 from . import _checks as _c
 from . import _core
+from ._problem import Controller, Robust
+from . import _problem as _pb
 from ._results import (Analysis, CheckResult, Design, Frontier, RmsResult, Search, Simulation, SweepResult,
                        _call)
 from . import road
 
 __version__ = _core.__version__
-__all__ = ["Plant", "Bump", "RandomRoad", "design", "load", "check", "analyze", "certify", "search_max_tau_bar",
+__all__ = ["Plant", "Controller", "Robust", "Bump", "RandomRoad", "ProfileRoad", "design", "load", "check", "analyze", "certify", "search_max_tau_bar",
            "search_min_gamma", "frontier", "simulate", "rms", "sweep", "road", "versions", "Design", "Search",
            "Frontier", "CheckResult", "Analysis", "Simulation", "RmsResult", "SweepResult", "__version__"]
 
@@ -49,10 +51,12 @@ class Plant:
     """The generalised plant of Eq. (4): x' = A x + B1 w + B2 u(t - tau), z = C1 x + D12 u(t - tau).
 
     Plant(A, B1, B2, C1, D12) takes any float array-likes (B1, C1, D12 may be None: no
-    disturbance, no performance output = pure stability). p.A, p.B1, p.B2, p.C1, p.D12 read the
-    matrices back as ndarrays (those of the design file's plant)."""
+    disturbance, no performance output = pure stability). C2= (py x n) is the measured output
+    y = C2 x of an output feedback (controller=tausynth.Controller(type="static_output" or
+    "dynamic_output")); without it every state is measured. p.A, p.B1, p.B2, p.C1, p.D12, p.C2
+    read the matrices back as ndarrays (those of the design file's plant; C2 None without one)."""
 
-    def __init__(self, A, B1=None, B2=None, C1=None, D12=None):
+    def __init__(self, A, B1=None, B2=None, C1=None, D12=None, C2=None):
         A = _c.matrix(A, "A")
         n = A.shape[0]
         if A.shape != (n, n):
@@ -70,15 +74,22 @@ class Plant:
             C1 = _c.matrix(C1, "C1", (None, n), "(q, n) = (q, %d)" % n)
             q = C1.shape[0]
             D12 = np.zeros((q, m)) if D12 is None else _c.matrix(D12, "D12", (q, m), "(q, m) = (%d, %d)" % (q, m))
-        self._init(_call("plant", {"kind": "matrices", "A": A.tolist(), "B1": B1.tolist(), "B2": B2.tolist(),
-                                   "C1": C1.tolist(), "D12": D12.tolist()}), None)
+        req = {"kind": "matrices", "A": A.tolist(), "B1": B1.tolist(), "B2": B2.tolist(), "C1": C1.tolist(),
+               "D12": D12.tolist()}
+        if C2 is not None:
+            req["C2"] = _c2(C2, n)
+        self._init(_call("plant", req), None)
 
     def _init(self, answer, config_path):
         self._plant = answer["plant"]
         self._defaults = answer["design"]
         self._gain = None if answer["gain"] is None else np.array(answer["gain"], dtype=float)
         self._config_path = config_path
-        for k in ("A", "B1", "B2", "C1", "D12"):
+        self._problem = {"controller_type": answer.get("controller_type"), "robust": bool(answer.get("robust"))}
+        self._C2 = None
+        for k in ("A", "B1", "B2", "C1", "D12", "C2"):
+            if k not in self._plant:
+                continue
             a = np.array(self._plant[k], dtype=float).reshape(len(self._plant[k]), -1)
             a.setflags(write=False)
             setattr(self, "_" + k, a)
@@ -88,6 +99,7 @@ class Plant:
     B2 = property(lambda self: self._B2)
     C1 = property(lambda self: self._C1)
     D12 = property(lambda self: self._D12)
+    C2 = property(lambda self: self._C2, doc="the measured output y = C2 x of output feedback (py x n), or None")
     n = property(lambda self: self._A.shape[0], doc="number of states")
     m = property(lambda self: self._B2.shape[1], doc="number of control inputs")
     type = property(lambda self: self._plant["type"], doc='"quarter_car" or "matrices"')
@@ -101,9 +113,10 @@ class Plant:
         return p
 
     @classmethod
-    def quarter_car(cls, alpha=21.0, beta=42.0, **params):
+    def quarter_car(cls, alpha=21.0, beta=42.0, C2=None, **params):
         """The paper's quarter car (Eq. 3) with the weights of Eq. (5); ms=, mu=, ks=, cs=, kt=, ct=
-        (kg, N/m, N s/m) override its parameters."""
+        (kg, N/m, N s/m) override its parameters; C2= (py x 4) its measured output for output
+        feedback."""
         alpha = _c.positive(alpha, "alpha", "(Eq. 5)")
         beta = _c.positive(beta, "beta", "(Eq. 5)")
         for k, v in params.items():
@@ -114,7 +127,10 @@ class Plant:
                 raise ValueError("%s: must be > 0 (SI units: kg, N/m), got %s" % (k, _c.fmt(params[k])))
             if k in ("cs", "ct") and not params[k] >= 0:
                 raise ValueError("%s: must be >= 0 (N s/m), got %s" % (k, _c.fmt(params[k])))
-        return cls._make(_call("plant", {"kind": "quarter_car", "quarter_car": params, "alpha": alpha, "beta": beta}))
+        req = {"kind": "quarter_car", "quarter_car": params, "alpha": alpha, "beta": beta}
+        if C2 is not None:
+            req["C2"] = _c2(C2, 4)
+        return cls._make(_call("plant", req))
 
     @classmethod
     def from_config(cls, path):
@@ -127,9 +143,8 @@ class Plant:
     def from_statespace(cls, sys, disturbance, control, performance=None, measured=None):
         """From any object with A, B, C, D (python-control's StateSpace): B and D split by input
         index lists (disturbance -> B1, control -> B2), C by output (performance -> C1, D12;
-        None = every output is z). measured= (output feedback) is not supported yet."""
-        if measured is not None:
-            raise ValueError("measured: output feedback is not supported by this version (state feedback only); give None")
+        None = every output is z; measured -> C2, the measured output y = C2 x of output
+        feedback, None = every state measured). y has no direct feedthrough (D21 = D22 = 0)."""
         for attr in ("A", "B", "C", "D"):
             if not hasattr(sys, attr):
                 raise TypeError("sys: expected an object with A, B, C, D (a state-space model), it has no %s" % attr)
@@ -156,8 +171,15 @@ class Plant:
         z = list(range(C.shape[0])) if performance is None else index_list(performance, C.shape[0], "performance", True)
         if any(abs(D[i, j]) > 0 for i in z for j in w):
             raise ValueError("sys.D: the plant of Eq. (4) has no direct feedthrough from w to z (D11 = 0)")
+        C2 = None
+        if measured is not None:
+            y = index_list(measured, C.shape[0], "measured", False)
+            if any(abs(D[i, j]) > 0 for i in y for j in range(D.shape[1])):
+                raise ValueError("sys.D: a measured output has a direct feedthrough (D21, D22 = 0 is the only case any "
+                                 "method certifies)")
+            C2 = C[y, :]
         B1 = B[:, w] if w else None
-        return cls(A, B1, B[:, u], C[z, :] if z else None, D[np.ix_(z, u)] if z else None)
+        return cls(A, B1, B[:, u], C[z, :] if z else None, D[np.ix_(z, u)] if z else None, C2=C2)
 
     def to_dict(self):
         """The plant object of a design file ("type", "A", "B1", "B2", "C1", "D12", and for a quarter
@@ -168,8 +190,15 @@ class Plant:
         return {"config_path": self._config_path} if self._config_path else {"plant": self._plant}
 
     def __repr__(self):
-        return "Plant(%s, n=%d, m=%d, p=%d, q=%d%s)" % (self.type, self.n, self.m, self._B1.shape[1], self._C1.shape[0],
-                                                       ", config=%r" % self._config_path if self._config_path else "")
+        return "Plant(%s, n=%d, m=%d, p=%d, q=%d%s%s)" % (self.type, self.n, self.m, self._B1.shape[1], self._C1.shape[0],
+                                                         ", py=%d" % self._C2.shape[0] if self._C2 is not None else "",
+                                                         ", config=%r" % self._config_path if self._config_path else "")
+
+
+def _c2(C2, n):
+    if np.ndim(C2) == 1:  # one measured output
+        C2 = np.reshape(C2, (1, -1))
+    return _c.matrix(C2, "C2", (None, n), "(py, n) = (py, %d)" % n).tolist()
 
 
 class Bump:
@@ -198,6 +227,33 @@ class RandomRoad:
 
     def __repr__(self):
         return "RandomRoad(seed=%d)" % self.seed
+
+
+class ProfileRoad:
+    """A measured road profile driven at speed (m/s), as the command line's [road] type = "profile":
+    profile a tausynth.road.Profile (or an elevation array with dx=, m). z_r(t) = z(x0 + v0 t),
+    linear between samples; the run lasts length / speed unless t_end is given."""
+
+    def __init__(self, profile, speed=20.0, dx=None):
+        if isinstance(profile, road.Profile):
+            if dx is not None:
+                raise ValueError("dx: not with a Profile (it has its own spacing)")
+            z, dx, x0 = profile.z, profile.dx, profile.x0
+        else:
+            if dx is None:
+                raise TypeError("dx: required with an elevation array (the sample spacing, m)")
+            z, dx, x0 = np.asarray(profile, dtype=float).reshape(-1), _c.positive(dx, "dx", "m"), 0.0
+        if z.size < 2 or not np.all(np.isfinite(z)):
+            raise ValueError("profile: needs at least 2 finite elevations")
+        self.profile = road.Profile(z, dx, x0)
+        self.speed = _c.positive(speed, "speed", "m/s")
+
+    def _request(self):
+        p = self.profile
+        return {"type": "profile", "z_m": p.z.tolist(), "dx_m": p.dx, "x0_m": p.x0, "speed": self.speed}
+
+    def __repr__(self):
+        return "ProfileRoad(%r, speed=%g)" % (self.profile, self.speed)
 
 
 def _plant_arg(plant, name="plant"):
@@ -239,7 +295,7 @@ def _progress_arg(progress):
 
 def design(plant, gamma=None, tau_bar=None, method=None, *, min_gamma=False, min_margin=None, order=None, pieces=None,
            time_limit=0.0, seed=1, random_starts=2, max_iter=300, solver="barrier", paper_seeds=True,
-           ipopt_print_level=0, validate=True, progress=None):
+           ipopt_print_level=0, validate=True, progress=None, controller=None, robust=None):
     """Synthesise, certify and validate a gain, as `tausynth design`.
 
     method: "theorem1" (Eqs. 7-8), "brl" (delay ignored, tau_bar = 0) or "bessel_legendre"
@@ -248,10 +304,24 @@ def design(plant, gamma=None, tau_bar=None, method=None, *, min_gamma=False, min
     paper's (theorem1, gamma 11, tau_bar 0.026 s; tau_bar 0 for brl). min_margin: the
     certificate margin the design must reach (with min_gamma: the smallest gamma reaching it).
     time_limit: s, 0 = none (the design then ends with termination time_limit). Returns a
-    Design; `certified` is the certificate's verdict, recomputed from the matrices."""
+    Design; `certified` is the certificate's verdict, recomputed from the matrices.
+
+    controller=tausynth.Controller(type="static_output" | "dynamic_output", order=, structure=)
+    designs an output feedback on the plant's C2 (or a structured state feedback), robust=
+    tausynth.Robust(...) one controller for a plant set, as a config's [controller] and [robust]
+    (a config's own are used by Plant.from_config). Both need method "bessel_legendre" (the
+    default with them when the plant has no config). The Design then has `controller` (its
+    matrices), `worst_case` (the true worst plant and delay) and `robust` (what is proved)."""
     plant = _plant_arg(plant)
+    problem = _pb.problem_request(plant, controller, robust, True)
     dflt = plant._defaults
-    method = dflt["method"] if method is None else _c.choice(method, _METHODS, "method")
+    if method is None:
+        method = "bessel_legendre" if problem and plant.config_path is None else dflt["method"]
+    else:
+        method = _c.choice(method, _METHODS, "method")
+    if _pb.has_problem(plant, controller, robust) and method != "bessel_legendre":
+        raise ValueError("method: %r designs state feedback on one plant; a controller= / robust= (or the config's "
+                         "[controller] / [robust]) needs method='bessel_legendre'" % method)
     delay_free = method == "brl"
     min_gamma = _c.boolean(min_gamma, "min_gamma")
     if min_gamma and gamma is not None:
@@ -267,6 +337,7 @@ def design(plant, gamma=None, tau_bar=None, method=None, *, min_gamma=False, min
     if not delay_free and not tau_bar > 0:
         raise ValueError("tau_bar: %s needs tau_bar > 0 s (got %s); use method='brl' for no delay" % (method, _c.fmt(tau_bar)))
     req = plant._request()
+    req.update(problem)
     req.update({"method": method, "gamma": gamma, "tau_bar": tau_bar, "min_gamma": min_gamma,
                 "validate": _c.boolean(validate, "validate"),
                 "solver": _solver(method, seed, random_starts, max_iter, time_limit, solver, order, pieces, paper_seeds,
@@ -315,13 +386,42 @@ def check(design, min_margin=0.0, eps=1e-7, validate=False, config=None):
     return CheckResult(_call("check", req))
 
 
-def analyze(plant, K, taus=None, tau_max=None, points=None):
+def _controller_args(plant, K, controller, robust, name="K"):
+    """The request entries of a given controller: K (state feedback) and/or the controller and
+    robust tables. A Design of an output feedback gives its controller."""
+    if isinstance(K, Design) and K.controller is not None and K.controller.type != "state":
+        if controller is not None:
+            raise ValueError("controller: not with a Design of an output feedback (it gives the controller)")
+        d = K.controller
+        controller, K = Controller(d.type, order=d.order or None, structure=d.structure, structure_Ac=d.structure_Ac,
+                                   structure_Bc=d.structure_Bc, structure_Cc=d.structure_Cc, F=d.F, Ac=d.Ac, Bc=d.Bc,
+                                   Cc=d.Cc, Dc=d.Dc), None
+    req = _pb.problem_request(plant, controller, robust, False)
+    ctype = controller.type if controller is not None else plant._problem["controller_type"]
+    if ctype in (None, "state"):
+        if K is None:
+            raise TypeError("%s: required (the state-feedback gain, m x n)" % name)
+        req["K"] = _gain_arg(K, plant, name).tolist()
+    else:
+        if K is not None:
+            raise ValueError("%s: is a state-feedback gain; a %s controller is given in controller= (F, or Ac, Bc, Cc, "
+                             "Dc)" % (name, ctype))
+        if controller is not None and not controller.given:
+            raise ValueError("controller: give the %s controller's matrices (%s)" %
+                             (ctype, "F" if ctype == "static_output" else "Ac, Bc, Cc, Dc"))
+    return req
+
+
+def analyze(plant, K=None, taus=None, tau_max=None, points=None, *, controller=None, robust=None, tau_bar=None):
     """What a gain does under delay, as `tausynth analyze`: the exact delay margin, the stable
     intervals of tau, the true H-inf norm of the delayed loop at each tau (taus, s; or `points`
-    points up to the margin, default 11)."""
+    points up to the margin, default 11). controller= a given output feedback (Controller with F,
+    or Ac, Bc, Cc, Dc; K is then None) or an output-feedback Design as K; robust= a plant set,
+    whose true worst case over [0, tau_bar] (s; default the plant's [design] tau_bar) is
+    `worst_case`."""
     plant = _plant_arg(plant)
     req = plant._request()
-    req["K"] = _gain_arg(K, plant).tolist()
+    req.update(_controller_args(plant, K, controller, robust))
     if taus is not None:
         req["taus"] = _c.delays(taus, "taus")
         if len(req["taus"]) == 0:
@@ -332,18 +432,30 @@ def analyze(plant, K, taus=None, tau_max=None, points=None):
         req["points"] = 11 if points is None else _c.integer(points, 1, 10000, "points")
     if tau_max is not None:
         req["tau_max"] = _c.delay(tau_max, "tau_max", False)
+    if tau_bar is not None:
+        if robust is None and not plant._problem["robust"]:
+            raise ValueError("tau_bar: only with robust= (the worst case over the plant set is over [0, tau_bar])")
+        req["tau_bar"] = _c.delay(tau_bar, "tau_bar", False)
     return Analysis(_call("analyze", req))
 
 
-def certify(plant, K, gamma, tau_bar, method="theorem1", order=None, pieces=None, solver="barrier", max_iter=300):
+def certify(plant, K=None, gamma=None, tau_bar=None, method="theorem1", order=None, pieces=None, solver="barrier",
+            max_iter=300, *, controller=None, robust=None):
     """The certificate of a given gain at (gamma, tau_bar), as `tausynth analyze --certify`:
     Theorem 1 with K fixed (Eqs. 27, 19) or the Bessel-Legendre hierarchy (order=, pieces=).
-    Returns a Design (K the given gain)."""
+    controller= a given output feedback (F, or Ac, Bc, Cc, Dc) and robust= a plant set are
+    certified by method "bessel_legendre". Returns a Design (K the given gain)."""
     plant = _plant_arg(plant)
+    if gamma is None or tau_bar is None:
+        raise TypeError("gamma, tau_bar: required (the H-inf level and the delay bound, s)")
     method = _c.choice(method, _SEARCH_METHODS, "method")
     req = plant._request()
-    req.update({"K": _gain_arg(K, plant).tolist(), "gamma": _c.gamma(gamma), "tau_bar": _c.delay(tau_bar, "tau_bar", False),
-                "method": method,
+    req.update(_controller_args(plant, K, controller, robust))
+    if (set(req) & {"controller", "robust"} or plant._problem["controller_type"] or plant._problem["robust"]) \
+            and method != "bessel_legendre":
+        raise ValueError("method: %r certifies state feedback on one plant; a controller= / robust= needs "
+                         "method='bessel_legendre'" % method)
+    req.update({"gamma": _c.gamma(gamma), "tau_bar": _c.delay(tau_bar, "tau_bar", False), "method": method,
                 "solver": _solver(method, 1, 2, max_iter, 0.0, solver, order, pieces, True, 0)})
     j = _call("certify", req)
     d = dict(j["certify"])
@@ -356,6 +468,7 @@ def certify(plant, K, gamma, tau_bar, method="theorem1", order=None, pieces=None
 def _search(kind, plant, method, gain, time_limit, seed, random_starts, max_iter, solver, order, pieces, paper_seeds,
             validate, progress, algorithm, extra):
     plant = _plant_arg(plant)
+    _pb.state_only(plant, "search")
     method = plant._defaults["method"] if method is None else _c.choice(method, _SEARCH_METHODS, "method")
     if method not in _SEARCH_METHODS:
         raise ValueError("method: the plant's config says %r (delay-free); give method='theorem1' or 'bessel_legendre'" % method)
@@ -408,16 +521,25 @@ def frontier(plant, tau_bar_max=None, points=20, method=None, gain=None, *, time
 
 def simulate(plant, K, tau=0.0, road=None, t_end=None, dt=1e-3):
     """A time-domain run of the delayed loop u(t) = K x(t - tau), as `tausynth simulate`, on
-    road= Bump() (default) or RandomRoad(seed=). Returns a Simulation (t, x, u, z, y)."""
+    road= Bump() (default), RandomRoad(seed=) or ProfileRoad(profile, speed=). Returns a
+    Simulation (t, x, u, z, y) with the command line's verdict: termination "completed",
+    "diverged" (a value overflowed), "diverging" (it reached the end, but the loop is unstable at
+    this delay or the response grows), or "unresolved" (the step dt does not resolve the loop),
+    and message saying why."""
     plant = _plant_arg(plant)
+    _pb.state_only(plant, "simulate")
     road = Bump() if road is None else road
-    if not isinstance(road, (Bump, RandomRoad)):
-        raise TypeError("road: expected tausynth.Bump() or tausynth.RandomRoad(), got %s" % type(road).__name__)
+    if not isinstance(road, (Bump, RandomRoad, ProfileRoad)):
+        raise TypeError("road: expected tausynth.Bump(), tausynth.RandomRoad() or tausynth.ProfileRoad(), got %s" %
+                        type(road).__name__)
     req = plant._request()
     req.update({"K": _gain_arg(K, plant).tolist(), "tau": _c.delay(tau, "tau", True), "road": road._request(),
                 "dt": _c.in_range(dt, 0.0, 0.1, "dt", "s")})
     if isinstance(road, RandomRoad):
         req["seed"] = road.seed
+    if isinstance(road, ProfileRoad) and t_end is None and road.profile.length / road.speed / req["dt"] > 2e7:
+        raise ValueError("dt: the profile's %g s at dt = %g s is more than 2e7 steps; give a larger dt or a t_end" %
+                         (road.profile.length / road.speed, req["dt"]))
     if t_end is not None:
         req["t_end"] = _c.positive(t_end, "t_end", "s")
         if req["t_end"] / req["dt"] > 2e7:
@@ -429,8 +551,10 @@ def simulate(plant, K, tau=0.0, road=None, t_end=None, dt=1e-3):
 def rms(plant, K, taus, method="exact", runs=None, seed=None):
     """The RMS of the physical outputs on the random road of Eq. (32), as `tausynth rms`:
     method "exact" (the steady state at the road's harmonics) or "monte_carlo" (runs= draws).
-    Returns an RmsResult (tau, rms dict of arrays per output)."""
+    Returns an RmsResult (tau, rms dict of arrays per output, open_loop dict of the passive
+    u = 0 figures, None where the plant is unstable, open_loop_stable)."""
     plant = _plant_arg(plant)
+    _pb.state_only(plant, "rms")
     method = _c.choice(method, ("exact", "monte_carlo"), "method")
     req = plant._request()
     req.update({"K": _gain_arg(K, plant).tolist(), "taus": _c.delays(taus, "taus"), "method": method})

@@ -8,6 +8,7 @@ import tempfile
 import numpy as np
 
 from . import _core
+from ._problem import Controller
 
 
 def _call(command, request, progress=None):
@@ -126,6 +127,15 @@ class Design:
     warnings = property(lambda self: list(self._file.get("warnings") or []))
     diagnosis = property(lambda self: self._file.get("diagnosis"))
     certificate_message = property(lambda self: self._file.get("certificate_message", ""))
+    controller = property(lambda self: Controller._from_json(self._file["controller"]) if self._file.get("controller")
+                          else None, doc="the controller (type, order, K or F or Ac, Bc, Cc, Dc as ndarrays, structure); "
+                                         "None for a design without [controller] / [robust]")
+    worst_case = property(lambda self: Record(self._file["worst_case"]) if self._file.get("worst_case") else None,
+                          doc="the true worst case: plant (its label), plant_index, tau (s), norm")
+    robust = property(lambda self: Record(self._file["robust"]) if self._file.get("robust") else None,
+                      doc="the plant set: claim, description, vertices, proved, cells")
+    cells = property(lambda self: [Record(c) for c in self._file.get("cells") or []],
+                     doc="the certificate's cells of a [robust] box split by cells= (index, certified, gamma, ...)")
 
     def to_dict(self):
         """The design file's JSON (the keys of the file contract: tau_bar_s, certificate, ...)."""
@@ -237,7 +247,12 @@ class Frontier(Search):
 
 class Simulation(Record):
     """`tausynth simulate`: t (K,), x (n x K), u (m x K, the delayed input u(t - tau)), z (q x K,
-    z = C1 x + D12 u(t - tau)), y (the physical outputs, y_names), termination, stable."""
+    z = C1 x + D12 u(t - tau)), y (the physical outputs, y_names), stable, and the command line's
+    verdict: termination ("completed", "diverged", "diverging" or "unresolved"), message (why),
+    exit_code (its exit status: 0, 1 diverged / diverging, 4 unresolved), response_growth,
+    spectral_abscissa, delay_margin."""
+
+    ok = property(lambda self: self._j["exit_code"] == 0, doc="the run completed and the loop does not diverge")
 
     t = property(lambda self: np.array(self._j["t"], dtype=float))
     x = property(lambda self: _matrix(self._j["x"]))
@@ -255,6 +270,9 @@ class RmsResult(Record):
     """`tausynth rms`: tau (s) and rms (a dict: output name -> array over tau)."""
 
     tau = property(lambda self: np.array([p["tau_s"] for p in self._j["points"]], dtype=float))
+    open_loop = property(lambda self: {n: _nan(v) for n, v in self._j["open_loop"].items()},
+                         doc="the passive (u = 0) RMS per output; NaN when the plant is unstable")
+    open_loop_stable = property(lambda self: bool(self._j["open_loop_stable"]))
 
     @property
     def rms(self):

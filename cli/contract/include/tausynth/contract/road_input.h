@@ -9,6 +9,7 @@
 #include <Eigen/Dense>
 
 #include "tausynth/contract/config.h"
+#include "tausynth/roads/road_profile.h"
 #include "tausynth/sim/simulator.h"
 
 namespace tausynth::contract {
@@ -29,5 +30,10 @@ struct RoadInput {
 /// not empty.
 RoadInput MakeRoadInput(const Config& config, const std::string& type, double dt_s, double duration_s,
                         uint64_t seed, int output_stride);
+
+/// The road of a measured profile driven at v0 (m/s), as MakeRoadInput builds it for type
+/// "profile" (the profile's samples given, not read from [road] file).
+RoadInput ProfileRoadInput(const roads::RoadProfile& profile, double v0_m_per_s, int p, double dt_s, double duration_s,
+                           int output_stride);
 
 }  // namespace tausynth::contract
