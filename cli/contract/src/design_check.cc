@@ -316,11 +316,25 @@ CheckOutcome RunChecks(const CheckRequest& o) {
   PlantSource plants(config.get());
 
   std::vector<CheckedDesign> checked;
+  const auto start = std::chrono::steady_clock::now();
   for (const JsonlLine& doc : file.docs) {
+    if (o.stop.StopRequested()) break;
     const auto t0 = std::chrono::steady_clock::now();
     checked.push_back(CheckOne(&plants, doc, o, file.sweep));
-    checked.back().time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto t1 = std::chrono::steady_clock::now();
+    checked.back().time_s = std::chrono::duration<double>(t1 - t0).count();
+    if (o.progress) {
+      synth::ProgressEvent e;
+      e.kind = "design";
+      e.detail = doc.where();
+      e.done = static_cast<int>(checked.size());
+      e.total = static_cast<int>(file.docs.size());
+      e.certified = checked.back().certified;
+      e.elapsed_s = std::chrono::duration<double>(t1 - start).count();
+      o.progress(e);
+    }
   }
+  if (o.stop.StopRequested()) return CheckOutcome{};  // interrupted: no report
 
   // Does the file belong to the config, and is the sweep complete?
   nlohmann::json missing = nlohmann::json::array(), duplicated = nlohmann::json::array(), foreign = nlohmann::json::array();

@@ -43,7 +43,8 @@ bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohma
 }
 
 int CertifyGainJson(const Config& config, const Eigen::MatrixXd& K, double tau_bar_s, double gamma,
-                    nlohmann::json* j, const std::string& method, const SolverSettings& flags) {
+                    nlohmann::json* j, const std::string& method, const SolverSettings& flags,
+                    const synth::StopToken& stop, const synth::ProgressSink& progress) {
   if (!(tau_bar_s > 0) || !std::isfinite(tau_bar_s)) throw UsageError("--certify needs --tau-bar > 0 (s) or [design] tau_bar");
   if (!(gamma > 0) || !std::isfinite(gamma)) throw UsageError("--certify needs --gamma > 0 or [design] gamma");
   try {
@@ -55,6 +56,8 @@ int CertifyGainJson(const Config& config, const Eigen::MatrixXd& K, double tau_b
     throw UsageError("--method: " + method + " has no certificate for a given gain (use theorem1 or bessel_legendre)");
   const synth::Plant plant = ToSynthPlant(config.plant);
   synth::DesignOptions o = MakeDesignOptions(config, flags);
+  o.stop = stop;
+  o.progress = progress;
   const synth::DesignResult r = synth::Certify(plant, method, K, gamma, tau_bar_s, o);
   nlohmann::json d = DesignToJson(r);
   d["conservatism"] = TrueNormJson(config, r);

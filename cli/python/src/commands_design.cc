@@ -113,7 +113,7 @@ json DesignCommand(const json& req, const CallContext& ctx) {
 
 // As `tausynth analyze --certify`: the certificate of a given gain, or with [controller] /
 // [robust] of the given controller over the plant set.
-json CertifyCommand(const json& req, const CallContext&) {
+json CertifyCommand(const json& req, const CallContext& ctx) {
   const contract::Config config = ConfigOf(req);
   const contract::SolverSettings s = SolverOf(req);
   json j = contract::Envelope("certify", config, {s.seed});
@@ -121,13 +121,18 @@ json CertifyCommand(const json& req, const CallContext&) {
   if (contract::HasProblemSections(config)) {
     const std::string method = req.at("method");
     contract::CheckProblemMethod(config, method, false);
+    synth::DesignOptions opts = contract::MakeDesignOptions(config, s);
+    opts.stop = ctx.stop;
+    opts.progress = ctx.progress;
     bool certified = false;
     j["certify"] = contract::CertifyControllerJson(config, method, ControllerOf(config, req), req.at("gamma"),
-                                                   req.at("tau_bar"), contract::MakeDesignOptions(config, s), &certified);
+                                                   req.at("tau_bar"), opts, &certified);
     j["certified"] = certified;
-    return j;
+  } else {
+    contract::CertifyGainJson(config, MatrixOf(req, "K"), req.at("tau_bar"), req.at("gamma"), &j, req.at("method"), s,
+                              ctx.stop, ctx.progress);
   }
-  contract::CertifyGainJson(config, MatrixOf(req, "K"), req.at("tau_bar"), req.at("gamma"), &j, req.at("method"), s);
+  if (ctx.stop.StopRequested()) return json(nullptr);  // interrupted: nothing to report
   return j;
 }
 
@@ -167,14 +172,17 @@ json SearchCommand(const std::string& what, const json& req, const CallContext& 
 }
 
 // As `tausynth check`: the report, with the counts.
-json CheckCommand(const json& req, const CallContext&) {
+json CheckCommand(const json& req, const CallContext& ctx) {
   contract::CheckRequest c;
   c.design_path = req.at("path");
   c.config_path = req.value("config_path", std::string());
   c.min_margin = req.value("min_margin", 0.0);
   c.validate = req.value("validate", false);
   c.eps = req.value("eps", c.eps);
+  c.stop = ctx.stop;
+  c.progress = ctx.progress;
   const contract::CheckOutcome out = contract::RunChecks(c);
+  if (ctx.stop.StopRequested()) return json(nullptr);  // interrupted: the report is incomplete
   json j = out.report;
   j["passed_count"] = out.passed - out.allowed;
   j["failed_count"] = out.failed;

@@ -366,10 +366,12 @@ def load(path):
     return Design(d, _call("brief", {"design": d}), plant)
 
 
-def check(design, min_margin=0.0, eps=1e-7, validate=False, config=None):
+def check(design, min_margin=0.0, eps=1e-7, validate=False, config=None, *, progress=None):
     """Re-verify a design from its stored matrices alone, as `tausynth check`: a path (a design
     file or a sweep's .jsonl) or a Design. Returns a CheckResult (passed, certificate_margin,
-    failures)."""
+    failures). progress= is called after each design ({kind: "design", detail: file:line, done,
+    total, certified, elapsed_s}); Ctrl-C stops before the next design (KeyboardInterrupt)."""
+    progress = _progress_arg(progress)
     req = {"min_margin": _c.non_negative(min_margin, "min_margin", "(the certificate margin)"),
            "eps": _c.in_range(eps, 0.0, 0.1, "eps"), "validate": _c.boolean(validate, "validate")}
     if config is not None:
@@ -379,11 +381,11 @@ def check(design, min_margin=0.0, eps=1e-7, validate=False, config=None):
             path = os.path.join(tmp, "design.json")
             design.save(path)
             req["path"] = path
-            return CheckResult(_call("check", req))
+            return CheckResult(_call("check", req, progress))
     if not isinstance(design, (str, os.PathLike)):
         raise TypeError("design: expected a path or a tausynth.Design, got %s" % type(design).__name__)
     req["path"] = os.fspath(design)
-    return CheckResult(_call("check", req))
+    return CheckResult(_call("check", req, progress))
 
 
 def _controller_args(plant, K, controller, robust, name="K"):
@@ -440,11 +442,12 @@ def analyze(plant, K=None, taus=None, tau_max=None, points=None, *, controller=N
 
 
 def certify(plant, K=None, gamma=None, tau_bar=None, method="theorem1", order=None, pieces=None, solver="barrier",
-            max_iter=300, *, controller=None, robust=None):
+            max_iter=300, *, controller=None, robust=None, progress=None):
     """The certificate of a given gain at (gamma, tau_bar), as `tausynth analyze --certify`:
     Theorem 1 with K fixed (Eqs. 27, 19) or the Bessel-Legendre hierarchy (order=, pieces=).
     controller= a given output feedback (F, or Ac, Bc, Cc, Dc) and robust= a plant set are
-    certified by method "bessel_legendre". Returns a Design (K the given gain)."""
+    certified by method "bessel_legendre". progress= receives the solves' events; Ctrl-C stops
+    the solve (KeyboardInterrupt). Returns a Design (K the given gain)."""
     plant = _plant_arg(plant)
     if gamma is None or tau_bar is None:
         raise TypeError("gamma, tau_bar: required (the H-inf level and the delay bound, s)")
@@ -457,7 +460,7 @@ def certify(plant, K=None, gamma=None, tau_bar=None, method="theorem1", order=No
                          "method='bessel_legendre'" % method)
     req.update({"gamma": _c.gamma(gamma), "tau_bar": _c.delay(tau_bar, "tau_bar", False), "method": method,
                 "solver": _solver(method, 1, 2, max_iter, 0.0, solver, order, pieces, True, 0)})
-    j = _call("certify", req)
+    j = _call("certify", req, _progress_arg(progress))
     d = dict(j["certify"])
     d["plant"] = plant._plant
     for k in ("schema", "tausynth_version", "versions", "config", "config_hash", "seeds"):

@@ -1,6 +1,6 @@
 # Type stub of the tausynth package (for editors; the package itself is __init__.py over _core).
 import os
-from typing import Any, Callable, Dict, List, Optional, Sequence, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -27,21 +27,49 @@ class Plant:
     B2: np.ndarray
     C1: np.ndarray
     D12: np.ndarray
+    C2: Optional[np.ndarray]
     n: int
     m: int
     type: str
     config_path: Optional[str]
     gain: Optional[np.ndarray]
     def __init__(self, A: ArrayLike, B1: Optional[ArrayLike] = ..., B2: Optional[ArrayLike] = ...,
-                 C1: Optional[ArrayLike] = ..., D12: Optional[ArrayLike] = ...) -> None: ...
+                 C1: Optional[ArrayLike] = ..., D12: Optional[ArrayLike] = ..., C2: Optional[ArrayLike] = ...) -> None: ...
     @classmethod
-    def quarter_car(cls, alpha: float = ..., beta: float = ..., **params: float) -> "Plant": ...
+    def quarter_car(cls, alpha: float = ..., beta: float = ..., C2: Optional[ArrayLike] = ..., **params: float) -> "Plant": ...
     @classmethod
     def from_config(cls, path: PathLike) -> "Plant": ...
     @classmethod
     def from_statespace(cls, sys: Any, disturbance: Sequence[int], control: Sequence[int],
                         performance: Optional[Sequence[int]] = ..., measured: Optional[Sequence[int]] = ...) -> "Plant": ...
     def to_dict(self) -> Dict[str, Any]: ...
+
+class Controller:
+    type: str
+    order: int
+    structure: Optional[np.ndarray]
+    structure_Ac: Optional[np.ndarray]
+    structure_Bc: Optional[np.ndarray]
+    structure_Cc: Optional[np.ndarray]
+    K: Optional[np.ndarray]
+    F: Optional[np.ndarray]
+    Ac: Optional[np.ndarray]
+    Bc: Optional[np.ndarray]
+    Cc: Optional[np.ndarray]
+    Dc: Optional[np.ndarray]
+    given: bool
+    def __init__(self, type: str = ..., order: Optional[int] = ..., structure: Optional[ArrayLike] = ...,
+                 structure_Ac: Optional[ArrayLike] = ..., structure_Bc: Optional[ArrayLike] = ...,
+                 structure_Cc: Optional[ArrayLike] = ..., F: Optional[ArrayLike] = ..., Ac: Optional[ArrayLike] = ...,
+                 Bc: Optional[ArrayLike] = ..., Cc: Optional[ArrayLike] = ..., Dc: Optional[ArrayLike] = ...) -> None: ...
+
+class Robust:
+    intervals: Dict[str, Tuple[float, float]]
+    plants: Optional[List[Union[Plant, Dict[str, ArrayLike]]]]
+    grid: Optional[int]
+    cells: Optional[int]
+    def __init__(self, plants: Optional[Sequence[Union[Plant, Dict[str, ArrayLike]]]] = ..., grid: Optional[int] = ...,
+                 cells: Optional[int] = ..., **intervals: Tuple[float, float]) -> None: ...
 
 class Bump:
     height: float
@@ -52,6 +80,11 @@ class Bump:
 class RandomRoad:
     seed: int
     def __init__(self, seed: int = ...) -> None: ...
+
+class ProfileRoad:
+    profile: road.Profile
+    speed: float
+    def __init__(self, profile: Union[road.Profile, ArrayLike], speed: float = ..., dx: Optional[float] = ...) -> None: ...
 
 class Design:
     plant: Optional[Plant]
@@ -70,6 +103,10 @@ class Design:
     warnings: List[Dict[str, str]]
     diagnosis: Optional[str]
     certificate_message: str
+    controller: Optional[Controller]
+    worst_case: Optional[Record]
+    robust: Optional[Record]
+    cells: List[Record]
     def to_dict(self) -> Dict[str, Any]: ...
     def save(self, path: PathLike) -> None: ...
 
@@ -106,6 +143,7 @@ class Frontier(Search):
     points: List[Record]
 
 class Simulation(Record):
+    ok: bool
     t: np.ndarray
     x: np.ndarray
     u: np.ndarray
@@ -115,20 +153,26 @@ class Simulation(Record):
 class RmsResult(Record):
     tau: np.ndarray
     rms: Dict[str, np.ndarray]
+    open_loop: Dict[str, float]
+    open_loop_stable: bool
 
 class SweepResult(Record): ...
 
 def design(plant: Plant, gamma: Optional[float] = ..., tau_bar: Optional[float] = ..., method: Optional[str] = ..., *,
            min_gamma: bool = ..., min_margin: Optional[float] = ..., order: Optional[int] = ..., pieces: Optional[int] = ...,
            time_limit: float = ..., seed: int = ..., random_starts: int = ..., max_iter: int = ..., solver: str = ...,
-           paper_seeds: bool = ..., ipopt_print_level: int = ..., validate: bool = ..., progress: Progress = ...) -> Design: ...
+           paper_seeds: bool = ..., ipopt_print_level: int = ..., validate: bool = ..., progress: Progress = ...,
+           controller: Optional[Controller] = ..., robust: Optional[Robust] = ...) -> Design: ...
 def load(path: PathLike) -> Design: ...
 def check(design: Union[PathLike, Design], min_margin: float = ..., eps: float = ..., validate: bool = ...,
-          config: Optional[PathLike] = ...) -> CheckResult: ...
-def analyze(plant: Plant, K: Union[ArrayLike, Design], taus: Optional[ArrayLike] = ..., tau_max: Optional[float] = ...,
-            points: Optional[int] = ...) -> Analysis: ...
-def certify(plant: Plant, K: Union[ArrayLike, Design], gamma: float, tau_bar: float, method: str = ...,
-            order: Optional[int] = ..., pieces: Optional[int] = ..., solver: str = ..., max_iter: int = ...) -> Design: ...
+          config: Optional[PathLike] = ..., *, progress: Progress = ...) -> CheckResult: ...
+def analyze(plant: Plant, K: Optional[Union[ArrayLike, Design]] = ..., taus: Optional[ArrayLike] = ...,
+            tau_max: Optional[float] = ..., points: Optional[int] = ..., *, controller: Optional[Controller] = ...,
+            robust: Optional[Robust] = ..., tau_bar: Optional[float] = ...) -> Analysis: ...
+def certify(plant: Plant, K: Optional[Union[ArrayLike, Design]] = ..., gamma: Optional[float] = ...,
+            tau_bar: Optional[float] = ..., method: str = ..., order: Optional[int] = ..., pieces: Optional[int] = ...,
+            solver: str = ..., max_iter: int = ..., *, controller: Optional[Controller] = ..., robust: Optional[Robust] = ...,
+            progress: Progress = ...) -> Design: ...
 def search_max_tau_bar(plant: Plant, gamma: Optional[float] = ..., method: Optional[str] = ...,
                        gain: Optional[Union[ArrayLike, Design]] = ..., tol: float = ..., *, algorithm: str = ...,
                        time_limit: float = ..., seed: int = ..., random_starts: int = ..., max_iter: int = ...,
@@ -143,7 +187,8 @@ def frontier(plant: Plant, tau_bar_max: Optional[float] = ..., points: int = ...
              gain: Optional[Union[ArrayLike, Design]] = ..., *, time_limit: float = ..., seed: int = ...,
              random_starts: int = ..., max_iter: int = ..., solver: str = ..., order: Optional[int] = ...,
              pieces: Optional[int] = ..., paper_seeds: bool = ..., validate: bool = ..., progress: Progress = ...) -> Frontier: ...
-def simulate(plant: Plant, K: Union[ArrayLike, Design], tau: float = ..., road: Optional[Union[Bump, RandomRoad]] = ...,
+def simulate(plant: Plant, K: Union[ArrayLike, Design], tau: float = ...,
+             road: Optional[Union[Bump, RandomRoad, ProfileRoad]] = ...,
              t_end: Optional[float] = ..., dt: float = ...) -> Simulation: ...
 def rms(plant: Plant, K: Union[ArrayLike, Design], taus: ArrayLike, method: str = ..., runs: Optional[int] = ...,
         seed: Optional[int] = ...) -> RmsResult: ...

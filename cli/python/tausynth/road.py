@@ -53,9 +53,14 @@ def generate(iso=None, length=1000.0, dx=0.05, seed=1, Sg0=None, n1=None, n2=Non
     return Profile(j["z_m"], j["dx_m"], j["x0_m"], Record(j["psd"]), j["iso8608_class"])
 
 
-def fit(road, dx=None):
-    """Fit (S_g(Omega0), n1, n2) of Eq. (31) to a Profile (or an elevation array with dx=): a
-    Record with Sg0, n1, n2, Omega0, stderr, iso8608_class, termination, message."""
+def fit(road, dx=None, *, Omega0=None, band=None, loss="huber", segment=None, despike=None):
+    """Fit (S_g(Omega0), n1, n2) of Eq. (31) to a Profile (or an elevation array with dx=), as
+    `tausynth road fit`: Omega0 the reference frequency (rad/m, default 1/(2 pi)), band=(lo, hi)
+    the fit band (rad/m, default from the length and spacing), loss "huber", "cauchy" or "none"
+    (plain least squares), segment the Welch segment length (m, default length / 5), despike
+    False to keep spikes (only with a robust loss). A profile shorter than the fit needs is
+    refused, as the command line refuses it (without band=). Returns a Record with Sg0, n1, n2,
+    Omega0, stderr, iso8608_class, termination, message, band, bins, residuals, despike, psd."""
     if isinstance(road, Profile):
         if dx is not None:
             raise ValueError("dx: not with a Profile (it has its own spacing)")
@@ -66,4 +71,21 @@ def fit(road, dx=None):
         z, dx, x0 = np.asarray(road, dtype=float).reshape(-1), _c.positive(dx, "dx", "m"), 0.0
     if z.size < 2 or not np.all(np.isfinite(z)):
         raise ValueError("road: needs at least 2 finite elevations")
-    return Record(_call("road_fit", {"z_m": z.tolist(), "dx_m": dx, "x0_m": x0}))
+    req = {"z_m": z.tolist(), "dx_m": dx, "x0_m": x0, "loss": _c.choice(loss, ("huber", "cauchy", "none"), "loss")}
+    if Omega0 is not None:
+        req["Omega0"] = _c.positive(Omega0, "Omega0", "rad/m")
+    if band is not None:
+        if not isinstance(band, (list, tuple, np.ndarray)) or len(band) != 2:
+            raise TypeError("band: expected (lo, hi) in rad/m, got %r" % (band,))
+        lo, hi = _c.number(band[0], "band"), _c.number(band[1], "band")
+        if not 0 < lo < hi:
+            raise ValueError("band: expected (lo, hi) in rad/m with 0 < lo < hi, got (%g, %g)" % (lo, hi))
+        req["band"] = [lo, hi]
+    if segment is not None:
+        req["segment"] = _c.positive(segment, "segment", "m")
+    if despike is not None:
+        despike = _c.boolean(despike, "despike")
+        if loss == "none":
+            raise ValueError("despike: not with loss='none' (spikes are removed only with a robust loss)")
+        req["despike"] = despike
+    return Record(_call("road_fit", req))

@@ -1,5 +1,5 @@
 # Type stub of tausynth.road.
-from typing import Optional
+from typing import Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -19,4 +19,6 @@ class Profile:
 
 def generate(iso: Optional[str] = ..., length: float = ..., dx: float = ..., seed: int = ..., Sg0: Optional[float] = ...,
              n1: Optional[float] = ..., n2: Optional[float] = ..., Omega0: Optional[float] = ...) -> Profile: ...
-def fit(road: "Profile | npt.ArrayLike", dx: Optional[float] = ...) -> Record: ...
+def fit(road: "Profile | npt.ArrayLike", dx: Optional[float] = ..., *, Omega0: Optional[float] = ...,
+        band: Optional[Tuple[float, float]] = ..., loss: str = ..., segment: Optional[float] = ...,
+        despike: Optional[bool] = ...) -> Record: ...

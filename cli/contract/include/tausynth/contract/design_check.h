@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tausynth/synth/stop_token.h"
+
 namespace tausynth::contract {
 
 /// What to check.
@@ -24,6 +26,11 @@ struct CheckRequest {
   double eps = 1e-7;            ///< the certificate's tolerance, in (0, 0.1]
   std::string baseline_path;    ///< "" = none
   double max_margin_drop = 0.5; ///< with a baseline: the largest relative fall, ≥ 0
+  /// Checked before each design: once a stop is requested no further design is checked and the
+  /// outcome is empty (no report; Python's check raises KeyboardInterrupt instead).
+  synth::StopToken stop;
+  /// Called after each design with kind "design", detail its place in the file, done of total.
+  synth::ProgressSink progress;
 };
 
 /// The checked result of one design (or of a missing point).

@@ -28,8 +28,10 @@ bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohma
 /// ("theorem1" = Theorem 1 with K fixed, or "bessel_legendre", with settings.order / pieces) at
 /// (tau_bar > 0, gamma > 0); adds "certified", "margin", "certify" to *j. Returns the exit code
 /// (0 certified, 1 not). Throws UsageError for a bad argument.
+/// `stop` and `progress` go to the certificate's solves (synth::DesignOptions).
 int CertifyGainJson(const Config& config, const Eigen::MatrixXd& K, double tau_bar_s, double gamma,
-                    nlohmann::json* j, const std::string& method = "theorem1", const SolverSettings& settings = {});
+                    nlohmann::json* j, const std::string& method = "theorem1", const SolverSettings& settings = {},
+                    const synth::StopToken& stop = {}, const synth::ProgressSink& progress = {});
 
 /// The conservatism of a result against the gain's true figures (sim's exact norm, through
 /// synth::EvaluateTrueNorm): {"true_max_hinf_norm", "true_tau_limit_s" (where the norm reaches
