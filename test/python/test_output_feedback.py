@@ -57,9 +57,6 @@ def test_static_output_design_equals_cli_and_round_trips_through_check(tmp_path)
     assert "1 passed, 0 failed" in r.stdout
     c = ts.check(str(out))
     assert c.passed and rel_close(c.certificate_margin, j["certificate_margin"]["scaled"])
-    # The same design from the config: its [plant] C2 and [controller] are used.
-    dc = ts.design(ts.Plant.from_config(cfg), validate=False)
-    assert_same(dc, j)
 
 
 def test_robust_vertices_static_output_from_statespace_equals_cli(tmp_path):
@@ -87,6 +84,12 @@ def test_robust_vertices_static_output_from_statespace_equals_cli(tmp_path):
     saved = tmp_path / "py.json"
     d.save(saved)
     assert "1 passed, 0 failed" in run_cli("check", saved).stdout
+    # The same design from the config: its [plant] C2, [controller] and [[robust.plant]] are used,
+    # and a controller= on top of its [controller] is refused.
+    pc = ts.Plant.from_config(cfg)
+    assert_same(ts.design(pc, validate=False), j)
+    with pytest.raises(ValueError, match=r"controller: the config .* has a \[controller\] already"):
+        ts.design(pc, controller=ts.Controller("static_output"))
 
 
 def test_structure_mask_design_equals_cli(tmp_path):

@@ -93,5 +93,10 @@ def test_from_statespace_splits_inputs_and_outputs():
         ts.Plant.from_statespace(_StateSpace(q.A, B, q.C1, D), disturbance=[0], control=[5])
     with pytest.raises(TypeError, match="it has no A"):
         ts.Plant.from_statespace(object(), disturbance=[0], control=[1])
-    with pytest.raises(ValueError, match="measured: output feedback"):
+    # measured= splits C2 off (y = C2 x, output feedback); a measured output with a direct
+    # feedthrough (here z1, whose D12 is not zero) is refused.
+    p3 = ts.Plant.from_statespace(_StateSpace(q.A, B, q.C1, D), disturbance=[0], control=[1], measured=[1])
+    np.testing.assert_array_equal(p3.C2, q.C1[[1], :])
+    assert p.C2 is None
+    with pytest.raises(ValueError, match="sys.D: a measured output has a direct feedthrough"):
         ts.Plant.from_statespace(_StateSpace(q.A, B, q.C1, D), disturbance=[0], control=[1], measured=[0])
