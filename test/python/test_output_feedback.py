@@ -171,6 +171,8 @@ def test_output_feedback_bad_input_names_the_matrix_and_shape():
         ts.design(ts.Plant.quarter_car(), controller=ts.Controller("static_output"))
     with pytest.raises(ValueError, match=r"ms: needs min < max"):
         ts.Robust(ms=(1000, 900))
+    with pytest.raises(ValueError, match="ms: is also given to Plant.quarter_car"):
+        ts.analyze(ts.Plant.quarter_car(ms=950.0), [[-3292.0, -6361, -10125, -20]], robust=ts.Robust(ms=(900, 1000)))
     with pytest.raises(ValueError, match="parameter intervals need a quarter-car plant"):
         ts.design(ts.Plant(**TWO), robust=ts.Robust(ms=(900, 1000)))
     with pytest.raises(ValueError, match="measured: expected indices in"):
@@ -179,3 +181,10 @@ def test_output_feedback_bad_input_names_the_matrix_and_shape():
     # What the file contract refuses, as the command line does (named key, the file "(python)").
     with pytest.raises(ValueError, match=r"\(python\): key 'robust.ms'"):
         ts.design(ts.Plant.quarter_car(), robust=ts.Robust(ms=(-1, 900)))
+
+
+def test_a_configs_fixed_parameter_is_not_an_interval(tmp_path):
+    cfg = tmp_path / "car.toml"
+    cfg.write_text('[plant]\ntype = "quarter_car"\nms = 950.0\n[design]\nmethod = "bessel_legendre"\ntau_bar = 0.02\n')
+    with pytest.raises(ValueError, match=r"car.toml.*key 'robust.ms': is also given in \[plant\]"):
+        ts.analyze(ts.Plant.from_config(cfg), [[-3292.0, -6361, -10125, -20]], robust=ts.Robust(ms=(900, 1000)))

@@ -7,6 +7,7 @@
 #include "tausynth/contract/ipopt_turn.h"
 #include "tausynth/contract/output.h"
 #include "tausynth/contract/problem_config.h"
+#include "tausynth/contract/toml_reader.h"
 
 namespace tausynth::python {
 namespace {
@@ -56,6 +57,11 @@ void ApplyProblem(const nlohmann::json& req, contract::Config* c) {
     Insert(&root, key, req[key]);
   }
   if (root.empty() && c->path != "(python)") return;  // a config's sections are read already
+  if (c->path != "(python)") {
+    // A config's [plant]: what it fixes cannot be an interval of the plant set.
+    const toml::table file = contract::ParseTomlFile(c->path);
+    if (const toml::table* plant = file["plant"].as_table()) root.insert("plant", *plant);
+  }
   contract::LoadProblemSections(c->path, root, c);
 }
 

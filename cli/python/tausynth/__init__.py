@@ -86,6 +86,7 @@ class Plant:
         self._gain = None if answer["gain"] is None else np.array(answer["gain"], dtype=float)
         self._config_path = config_path
         self._problem = {"controller_type": answer.get("controller_type"), "robust": bool(answer.get("robust"))}
+        self._fixed = ()
         self._C2 = None
         for k in ("A", "B1", "B2", "C1", "D12", "C2"):
             if k not in self._plant:
@@ -130,7 +131,9 @@ class Plant:
         req = {"kind": "quarter_car", "quarter_car": params, "alpha": alpha, "beta": beta}
         if C2 is not None:
             req["C2"] = _c2(C2, 4)
-        return cls._make(_call("plant", req))
+        p = cls._make(_call("plant", req))
+        p._fixed = tuple(params)  # fixed parameters: a plant set may not make them intervals
+        return p
 
     @classmethod
     def from_config(cls, path):

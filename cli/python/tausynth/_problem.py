@@ -161,6 +161,9 @@ class Robust:
                 raise ValueError("robust: parameter intervals need a quarter-car plant (give a matrix plant's set as "
                                  "plants=[...])")
             for k, (lo, hi) in self.intervals.items():
+                if k in plant._fixed:
+                    raise ValueError("%s: is also given to Plant.quarter_car: a parameter is either fixed (the plant) or "
+                                     "an interval (robust)" % k)
                 t[k] = {"min": lo, "max": hi}
             if self.grid is not None:
                 t["grid"] = self.grid
