@@ -87,9 +87,17 @@ def test_robust_vertices_static_output_from_statespace_equals_cli(tmp_path):
     # The same design from the config: its [plant] C2, [controller] and [[robust.plant]] are used,
     # and a controller= on top of its [controller] is refused.
     pc = ts.Plant.from_config(cfg)
-    assert_same(ts.design(pc, validate=False), j)
+    dc = ts.design(pc, validate=False)
+    assert_same(dc, j)
     with pytest.raises(ValueError, match=r"controller: the config .* has a \[controller\] already"):
         ts.design(pc, controller=ts.Controller("static_output"))
+    # The designed F analysed on the config's plant set, as `analyze -c --gain F` does.
+    ja = cli_json("analyze", "-c", cfg, "--gain=%r" % float(dc.controller.F[0, 0]), "--tau", "0,0.1")
+    a = ts.analyze(pc, dc, taus=[0, 0.1])
+    assert rel_close(a.hinf, [r["norm"] for r in ja["hinf"]]) and rel_close(a.delay_margin, ja["delay_margin_s"])
+    assert a.worst_case.plant == ja["worst_case"]["plant"] and rel_close(a.worst_case.norm, ja["worst_case"]["norm"])
+    with pytest.raises(ValueError, match="controller: the config .* has a static_output \\[controller\\]; this one is"):
+        ts.analyze(pc, controller=ts.Controller("dynamic_output", order=1, Ac=[[-1]], Bc=[[1]], Cc=[[1]], Dc=[[0]]))
 
 
 def test_structure_mask_design_equals_cli(tmp_path):

@@ -106,10 +106,21 @@ synth::Controller ControllerOf(const contract::Config& c, const nlohmann::json& 
     if (has_K)
       throw std::invalid_argument("K: is a state-feedback gain; a " + synth::ToString(type) +
                                   " controller is given in the controller (F, or Ac, Bc, Cc, Dc)");
-    if (!c.controller.given)
+    if (req.contains("given") && !req["given"].is_null()) {
+      // The matrices of a controller of the config's [controller] type (as `analyze --gain F`).
+      if (c.controller.given)
+        throw std::invalid_argument("controller: the config " + c.path + " gives the controller already (give one of them)");
+      const nlohmann::json& g = req["given"];
+      controller = type == synth::ControllerType::kStaticOutput
+                       ? synth::Controller::StaticOutput(MatrixOf(g, "F"))
+                       : synth::Controller::DynamicOutput(MatrixOf(g, "Ac"), MatrixOf(g, "Bc"), MatrixOf(g, "Cc"),
+                                                          MatrixOf(g, "Dc"));
+    } else if (c.controller.given) {
+      controller = *c.controller.given;
+    } else {
       throw std::invalid_argument("controller: give the " + synth::ToString(type) + " controller to analyse (" +
                                   (type == synth::ControllerType::kStaticOutput ? "F" : "Ac, Bc, Cc, Dc") + ")");
-    controller = *c.controller.given;
+    }
   }
   std::string why;
   if (!controller.IsValid(contract::ToSynthPlant(c.plant), &why, &c.controller.spec))

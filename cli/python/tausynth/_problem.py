@@ -207,9 +207,18 @@ def problem_request(plant, controller, robust, designing):
     if controller is not None:
         if not isinstance(controller, Controller):
             raise TypeError("controller: expected a tausynth.Controller, got %s" % type(controller).__name__)
-        if plant._problem["controller_type"] is not None:
+        config_type = plant._problem["controller_type"]
+        if config_type is not None and (designing or not controller.given):
             raise ValueError("controller: the config %s has a [controller] already (give one of them)" % plant.config_path)
-        req["controller"] = controller._request(plant, designing)
+        if config_type is not None:
+            # The matrices of a controller of the config's [controller] type (as `analyze --gain F`).
+            if controller.type != config_type:
+                raise ValueError("controller: the config %s has a %s [controller]; this one is %s" %
+                                 (plant.config_path, config_type, controller.type))
+            t = controller._request(plant, False)
+            req["given"] = {k: t[k] for k in ("F", "Ac", "Bc", "Cc", "Dc") if k in t}
+        else:
+            req["controller"] = controller._request(plant, designing)
     if robust is not None:
         if not isinstance(robust, Robust):
             raise TypeError("robust: expected a tausynth.Robust, got %s" % type(robust).__name__)
