@@ -68,16 +68,23 @@ def test_certify_progress_and_interrupt():
     solves = [e for e in events if e["kind"] == "solve"]
     assert len(solves) == c.solver.solves >= 1
     assert [e["done"] for e in solves] == sorted(e["done"] for e in solves)
-    # The Bessel-Legendre certificate of a given gain, stopped at its first event.
+    # The Bessel-Legendre certificate of a given gain (order 6 over 3 pieces: seconds), stopped at
+    # its first event: the solve returns within an iteration, a small part of the whole time.
+    kw = dict(gamma=11.0, tau_bar=0.09, method="bessel_legendre", order=6, pieces=3)
+    t0 = time.monotonic()
+    assert ts.certify(car, K1, **kw).certified
+    t_whole = time.monotonic() - t0
     seen = []
 
     def ctrl_c(event):
         seen.append(event)
         _thread.interrupt_main()
 
+    t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
-        ts.certify(car, K1, gamma=11.0, tau_bar=0.09, method="bessel_legendre", order=3, progress=ctrl_c)
-    assert seen
+        ts.certify(car, K1, progress=ctrl_c, **kw)
+    t_stopped = time.monotonic() - t0
+    assert seen and t_stopped < 0.6 * t_whole, (t_stopped, t_whole)
     # The module is usable afterwards, with the same answer.
     again = ts.certify(car, K1, gamma=11.0, tau_bar=0.026)
     assert again.certified and again.certificate_margin == c.certificate_margin
