@@ -3,7 +3,6 @@ KeyboardInterrupt through the stop token, as the other long calls do."""
 
 import _thread
 import json
-import time
 
 import pytest
 
@@ -37,12 +36,10 @@ def test_check_progress_counts_and_interrupt(tmp_path):
     assert {e["total"] for e in events} == {6} and all(e["kind"] == "design" and e["certified"] for e in events)
     assert events[0]["detail"] == "%s:1" % path and events[-1]["elapsed_s"] >= events[0]["elapsed_s"]
     # Ctrl-C at the first design: no result is returned, and the check stops before the next
-    # design (each re-validated in the simulator, validate=True): the interrupted call takes a
-    # small part of the whole check's time (a ratio, not a speed: both run on this machine).
+    # design (each re-validated in the simulator, validate=True): at most the design under way
+    # when the stop arrived reports after the first, of the 60.
     many = lines_file(tmp_path, 6, copies=10)
-    t0 = time.monotonic()
     whole = ts.check(str(many), validate=True)
-    t_whole = time.monotonic() - t0
     assert whole.passed and len(whole.designs) == 60
     seen = []
 
@@ -50,12 +47,9 @@ def test_check_progress_counts_and_interrupt(tmp_path):
         seen.append(event)
         _thread.interrupt_main()
 
-    t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
         ts.check(str(many), validate=True, progress=ctrl_c)
-    t_stopped = time.monotonic() - t0
-    assert 1 <= len(seen) < 60
-    assert t_stopped < 0.5 * t_whole, (t_stopped, t_whole)
+    assert 1 <= len(seen) <= 2, [e["done"] for e in seen]
     with pytest.raises(TypeError, match="progress: expected a callable"):
         ts.check(str(path), progress=3)
 
@@ -69,22 +63,20 @@ def test_certify_progress_and_interrupt():
     assert len(solves) == c.solver.solves >= 1
     assert [e["done"] for e in solves] == sorted(e["done"] for e in solves)
     # The Bessel-Legendre certificate of a given gain (order 6 over 3 pieces: seconds), stopped at
-    # its first event: the solve returns within an iteration, a small part of the whole time.
+    # its first event: the solve returns within an iteration, a small part of the whole work.
+    # Counted in progress events, not in seconds, so the machine's load does not enter.
     kw = dict(gamma=11.0, tau_bar=0.09, method="bessel_legendre", order=6, pieces=3)
-    t0 = time.monotonic()
-    assert ts.certify(car, K1, **kw).certified
-    t_whole = time.monotonic() - t0
+    whole_events = []
+    assert ts.certify(car, K1, progress=whole_events.append, **kw).certified
     seen = []
 
     def ctrl_c(event):
         seen.append(event)
         _thread.interrupt_main()
 
-    t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
         ts.certify(car, K1, progress=ctrl_c, **kw)
-    t_stopped = time.monotonic() - t0
-    assert seen and t_stopped < 0.6 * t_whole, (t_stopped, t_whole)
+    assert seen and len(seen) < 0.5 * len(whole_events), (len(seen), len(whole_events))
     # The module is usable afterwards, with the same answer.
     again = ts.certify(car, K1, gamma=11.0, tau_bar=0.026)
     assert again.certified and again.certificate_margin == c.certificate_margin
