@@ -139,7 +139,7 @@ int RunDesign(DesignCommandOptions o) {
                   c["true_tau_limit_s"].is_null() ? "never" : Ms(c["true_tau_limit_s"].get<double>(), 3).c_str(),
                   c["tau_bar_over_true_limit"].dump().c_str(), c["gamma_over_true_norm"].dump().c_str());
     }
-    if (problem_mode) std::printf("%s", ProblemText(d).c_str());
+    std::printf("%s", problem_mode ? ProblemText(d).c_str() : WorstCaseText(d).c_str());
     if (d.contains("order")) std::printf("hierarchy: order %s, %s pieces\n", d["order"].dump().c_str(), d["pieces"].dump().c_str());
     if (!d["validation"].is_null()) {
       const auto& v = d["validation"];

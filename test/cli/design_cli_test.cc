@@ -303,3 +303,31 @@ TEST(DesignCli, MinMarginFromTheConfigAtAFixedGamma) {
   // The flag overrides the key: 0 = certified is enough.
   EXPECT_EQ(Exec("design -c " + cfg + " --min-margin 0 -q -o " + out), 0);
 }
+
+// Every design result names its worst case by the true norm, plain state feedback on one plant
+// too: the nominal plant, the worst delay on [0, tau_bar] and sim's norm there, the same figure
+// as the validation's maximum over [0, tau_bar]; tau = 0 for the delay-free BRL.
+TEST(DesignCli, PlainStateFeedbackReportsItsWorstCase) {
+  const TestTempDir dir;
+  struct Case {
+    std::string flags;
+    double tau_bar;
+  };
+  for (const Case& c : {Case{"--method theorem1 --gamma 11 --tau-bar 0.026", 0.026}, Case{"--method brl --gamma 11", 0.0}}) {
+    const std::string out = dir.File("wc.json");
+    const CliResult r = RunCli(dir, "design -c " + kSrc + "/data/quarter_car.toml " + c.flags + " -q -o " + out);
+    ASSERT_EQ(r.code, 0) << c.flags << "\n" << r.err;
+    const nlohmann::json d = Read(out);
+    ASSERT_TRUE(d.contains("worst_case") && d["worst_case"].is_object()) << c.flags;
+    const nlohmann::json& w = d["worst_case"];
+    EXPECT_EQ(w["plant"], "nominal") << c.flags;
+    EXPECT_EQ(w["plant_index"], 0) << c.flags;
+    const double tau = w["tau_s"].get<double>(), norm = w["norm"].get<double>();
+    EXPECT_GE(tau, 0.0) << c.flags;
+    EXPECT_LE(tau, c.tau_bar + 1e-12) << c.flags;
+    EXPECT_GT(norm, 5.0) << c.flags;  // no gain beats the delay-free optimum (about 5.16)
+    EXPECT_LT(norm, 11.0) << c.flags;  // certified at gamma = 11
+    EXPECT_NEAR(norm, d["validation"]["max_hinf_norm"].get<double>(), 1e-6 * norm) << c.flags;
+    EXPECT_NE(r.out.find("worst case (true norm): plant nominal, tau "), std::string::npos) << r.out;
+  }
+}

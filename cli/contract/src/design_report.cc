@@ -18,6 +18,7 @@ DesignReport MakeDesignReport(const Config& config, const synth::DesignResult& r
   nlohmann::json d = DesignToJson(r);
   // [controller] and [robust]: the controller object, the set's claim and its worst case.
   if (HasProblemSections(config)) AttachProblem(config, r, o.cells, &d);
+  else d["worst_case"] = WorstCaseJson(config, r);  // the plain state feedback's worst delay
   // The simulator's validation is of the nominal plant's loop u = K x(t - tau) (K = F C2 for a
   // static output feedback); a dynamic controller's loop is not a gain, and its true figures are
   // synth's (true_norm, worst_case).

@@ -80,21 +80,42 @@ synth::DesignResult CertifyCells(const Config& config, const std::string& method
   return out;
 }
 
+nlohmann::json WorstCaseJson(const Config& config, const synth::DesignResult& r) {
+  if (r.worst_case) return WorstCaseToJson(*r.worst_case);
+  synth::WorstCase w;  // one plant: its worst delay on [0, tau_bar]
+  w.label = "nominal";
+  if (r.true_norm) {
+    w.tau_s = r.true_norm->tau_at_max_s;
+    w.norm = r.true_norm->max_norm;
+    return WorstCaseToJson(w);
+  }
+  // A state-feedback design of Theorem 1 or the BRL: sim's exact norm of its loop u = K x(t - tau)
+  // at 21 delays of [0, tau_bar] (one, tau = 0, for the BRL), refined around the largest.
+  const synth::Plant plant = ToSynthPlant(config.plant);
+  if (r.controller.type != synth::ControllerType::kState || r.K.rows() != plant.m() || r.K.cols() != plant.n() ||
+      !r.K.allFinite() || !synth::HasDisturbanceBlock(plant) || !synth::HasOutputBlock(plant) ||
+      !(r.tau_bar_s >= 0.0) || !std::isfinite(r.tau_bar_s))
+    return nullptr;
+  const synth::TrueNormFigures t = synth::EvaluateTrueNorm(plant, r.K, NAN, r.tau_bar_s, 21);
+  w.tau_s = t.tau_at_max_s;
+  w.norm = t.max_norm;
+  return WorstCaseToJson(w);
+}
+
+std::string WorstCaseText(const nlohmann::json& d) {
+  if (!d.contains("worst_case") || d["worst_case"].is_null()) return "";
+  const auto& w = d["worst_case"];
+  char b[256];
+  std::snprintf(b, sizeof b, "worst case (true norm): plant %s, tau %s s, norm %s\n", w["plant"].get<std::string>().c_str(),
+                w["tau_s"].dump().c_str(), w["norm"].is_null() ? "inf (unstable)" : w["norm"].dump().c_str());
+  return b;
+}
+
 void AttachProblem(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells,
                    nlohmann::json* d) {
   (*d)["controller"] = ControllerToJson(r.controller, config.controller.spec);
   if (r.controller.type == synth::ControllerType::kDynamicOutput) (*d)["K"] = nullptr;
-  if (r.worst_case) {
-    (*d)["worst_case"] = WorstCaseToJson(*r.worst_case);
-  } else if (r.true_norm) {  // one plant: its worst delay on [0, tau_bar]
-    synth::WorstCase w;
-    w.label = "nominal";
-    w.tau_s = r.true_norm->tau_at_max_s;
-    w.norm = r.true_norm->max_norm;
-    (*d)["worst_case"] = WorstCaseToJson(w);
-  } else {
-    (*d)["worst_case"] = nullptr;
-  }
+  (*d)["worst_case"] = WorstCaseJson(config, r);
   if (!config.robust.present) return;
   const synth::PlantSet set = BuildPlantSet(config);
   nlohmann::json rb = PlantSetToJson(set, r.set_claim);
@@ -125,12 +146,7 @@ std::string ProblemText(const nlohmann::json& d) {
                   c["matrices"].dump().c_str());
     s += b;
   }
-  if (d.contains("worst_case") && !d["worst_case"].is_null()) {
-    const auto& w = d["worst_case"];
-    std::snprintf(b, sizeof b, "worst case (true norm): plant %s, tau %s s, norm %s\n",
-                  w["plant"].get<std::string>().c_str(), w["tau_s"].dump().c_str(), w["norm"].dump().c_str());
-    s += b;
-  }
+  s += WorstCaseText(d);
   if (d.contains("robust")) {
     std::snprintf(b, sizeof b, "plant set: %s; proved: %s\n", d["robust"]["description"].get<std::string>().c_str(),
                   d["robust"].value("proved", std::string("(analysis, no claim)")).c_str());

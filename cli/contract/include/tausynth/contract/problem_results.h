@@ -27,6 +27,14 @@ synth::DesignResult CertifyCells(const Config& config, const std::string& method
 void AttachProblem(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells,
                    nlohmann::json* design);
 
+/// The design's `worst_case` {plant, plant_index, tau_s, norm} by the true norm (sim's exact norm):
+/// over a set its worst plant and delay; for one plant its worst delay on [0, τ̄] (the method's own
+/// true figures, else sim's norm of u = K x(t − τ) at 21 delays, refined; τ = 0 for the BRL). Null
+/// when there is nothing to evaluate (no H∞ channel, no valid gain).
+nlohmann::json WorstCaseJson(const Config& config, const synth::DesignResult& r);
+/// Its text line ("worst case (true norm): plant nominal, tau ... s, norm ..."), empty when null.
+std::string WorstCaseText(const nlohmann::json& design);
+
 /// Text lines of those objects for the terminal.
 std::string ProblemText(const nlohmann::json& design);
 
