@@ -183,31 +183,49 @@ inline CampaignCounts RunCampaign(int first, int count, bool verbose) {
 //  c. the static controller over a plant set: the plant and A perturbed by ±2 % of ‖A‖ along a
 //     random direction, the hull of the two claimed;
 // each certified at min γ over [0, τ̄] (τ̄ = a third of the gain's delay margin, the hierarchy
-// of order 2) and checked against the truth: the true worst-case norm over the set's vertices and
-// its midpoint at most γ. A certified result that fails this is a false certificate.
+// of the options' order) and checked against the truth: sim's true norm at `tau_points` delays of
+// [0, τ̄] (refined around the largest), for the set at `set_samples` plants evenly spaced on the
+// segment between its vertices (the hull it claims), at most γ. A certified result that fails
+// this is a false certificate.
 struct OutputFeedbackCounts {
-  int plants = 0, tried = 0, certified = 0, false_certificates = 0, errors = 0;
+  int plants = 0, skipped = 0, tried = 0, certified = 0, false_certificates = 0, errors = 0;
   std::string Report() const {
-    char b[240];
-    std::snprintf(b, sizeof b, "%d plants; output feedback and plant sets: %d of %d certified; %d false certificates; %d errors",
-                  plants, certified, tried, false_certificates, errors);
+    char b[280];
+    std::snprintf(b, sizeof b,
+                  "%d plants (%d skipped by size); output feedback and plant sets: %d of %d certified; %d false "
+                  "certificates; %d errors",
+                  plants, skipped, certified, tried, false_certificates, errors);
     return b;
   }
 };
 
-inline OutputFeedbackCounts RunOutputFeedbackCampaign(int first, int count, bool verbose) {
+struct OutputFeedbackCampaignOptions {
+  int order = 2;         ///< of the hierarchy
+  int max_pieces = 8;    ///< of its automatic pieces
+  int max_states = 5;    ///< plants with more states are skipped (counted in `skipped`)
+  int tau_points = 21;   ///< delays of the truth check
+  int set_samples = 9;   ///< plants of the set's segment in the truth check (its ends included)
+};
+
+inline OutputFeedbackCounts RunOutputFeedbackCampaign(int first, int count, bool verbose,
+                                                      const OutputFeedbackCampaignOptions& options = {}) {
   OutputFeedbackCounts c;
   const auto families = AllFamilies();
   for (int k = first; k < first + count; ++k) {
     const Family f = families[k % families.size()];
     const FamilyPlant fp = DrawPlant(f, k / static_cast<int>(families.size()));
     const Plant& p = fp.plant;
+    if (p.n() > options.max_states) {
+      ++c.skipped;
+      continue;
+    }
     ++c.plants;
     std::string line = fp.name() + ":";
     try {
       DesignOptions o;
       o.random_starts = 0;
-      o.order = 2;
+      o.order = options.order;
+      o.max_pieces = options.max_pieces;
       const double opt = RiccatiOptimalGamma(p);
       const DesignResult brl = DesignMinGamma(p, "brl", 0.0, o);
       const double ref = brl.certified && !(opt < 1e3 * brl.gamma) ? brl.gamma : opt;
@@ -271,7 +289,21 @@ inline OutputFeedbackCounts RunOutputFeedbackCampaign(int first, int count, bool
           continue;
         }
         ++c.certified;
-        const WorstCase w = EvaluateWorstCase(cs.problem.set, cs.controller, tau, 11);
+        // The truth on the whole claim: for the set, a dense sample of the segment between its
+        // vertices (its hull), not only the vertices the certificate was imposed at.
+        PlantSet truth = cs.problem.set;
+        if (truth.vertices.size() == 2) {
+          truth.interior.clear();
+          truth.interior_labels.clear();
+          for (int i = 1; i + 1 < options.set_samples; ++i) {
+            const double t = static_cast<double>(i) / (options.set_samples - 1);
+            Plant q = truth.vertices[0];
+            q.A = (1.0 - t) * truth.vertices[0].A + t * truth.vertices[1].A;
+            truth.interior.push_back(q);
+            truth.interior_labels.push_back("s=" + std::to_string(t));
+          }
+        }
+        const WorstCase w = EvaluateWorstCase(truth, cs.controller, tau, options.tau_points);
         if (!(w.norm <= r.gamma * (1.0 + 1e-6))) {
           ++c.false_certificates;
           line += " FALSE " + cs.name + " (gamma " + std::to_string(r.gamma) + ", true " + std::to_string(w.norm) + " at " +
