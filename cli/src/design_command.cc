@@ -102,9 +102,15 @@ int RunDesign(DesignCommandOptions o) {
   nlohmann::json cells;
   if (problem_mode) {
     const synth::Problem problem = ProblemOf(config);
+    // Quarter-car intervals at min gamma: the gain search alone, then CertifyCells below (one
+    // common functional over the whole box is rarely the smallest gamma).
+    if (o.min_gamma && !config.robust.intervals.empty()) opts.true_norm.certify = false;
     r = o.min_gamma ? synth::DesignMinGamma(problem, method, tau_bar, opts)
                     : synth::Design(problem, method, gamma, tau_bar, opts);
-    if (CellCount(config) > 1) r = CertifyCells(config, method, r, o.min_gamma, gamma, tau_bar, opts, &cells);
+    // Quarter-car intervals: the certificate cell by cell, cells split where it fails
+    // (CertifyCells; the design's own certificate over the whole box stands when it suffices).
+    if (!config.robust.intervals.empty())
+      r = CertifyCells(config, method, r, o.min_gamma, gamma, tau_bar, opts, &cells);
   } else {
     r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
                     : synth::Design(plant, method, gamma, tau_bar, opts);

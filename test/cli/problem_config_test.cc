@@ -75,6 +75,31 @@ TEST(ProblemConfig, MassIntervalIsABoxWithCells) {
   EXPECT_NEAR(cell1.vertices[0].B2(2, 0), 1.0 / (777.76 + 97.22), 1e-12);
   EXPECT_NEAR(cell1.vertices[1].B2(2, 0), 1.0 / (777.76 + 2 * 97.22), 1e-12);
   EXPECT_EQ(BuildPlantSet(c, 3).vertex_labels[1], "ms=1166.64");
+  EXPECT_EQ(c.robust.max_cells, 32);
+}
+
+// A cell is split at the midpoint of 1/ms (the coordinate the loop is affine in): the harmonic
+// mean of its ends; ks at its arithmetic mean; the widest interval (relative to its whole width
+// in those coordinates) first.
+TEST(ProblemConfig, CellsSplitAtTheMidpointOfTheAffineCoordinate) {
+  const Config c = Load(std::string(kQuarterCar) +
+                        "[robust]\nms = { min = 800, max = 1200 }\nks = { min = 40000, max = 44000 }\nmax_cells = 8\n");
+  ASSERT_EQ(UniformCells(c).size(), 1u);
+  const CellBox whole = UniformCells(c)[0];
+  auto [a, b] = SplitCell(c, whole);  // both coordinates are at full relative width: the first, ms
+  EXPECT_NEAR(a.hi[0], 2.0 / (1.0 / 800 + 1.0 / 1200), 1e-9);
+  EXPECT_DOUBLE_EQ(b.lo[0], a.hi[0]);
+  EXPECT_DOUBLE_EQ(a.lo[1], 40000.0);
+  EXPECT_DOUBLE_EQ(a.hi[1], 44000.0);
+  auto [a1, a2] = SplitCell(c, a);  // now ks is the wider one
+  EXPECT_DOUBLE_EQ(a1.hi[1], 42000.0);
+  EXPECT_DOUBLE_EQ(a2.lo[1], 42000.0);
+  EXPECT_DOUBLE_EQ(a1.hi[0], a.hi[0]);
+  // The box's plant set: its four corners, the loop's data at them.
+  const synth::PlantSet s = BuildPlantSetBox(c, a1);
+  ASSERT_EQ(s.vertices.size(), 4u);
+  EXPECT_NEAR(s.vertices[3].A(2, 0), -42000.0 / a.hi[0], 1e-9);
+  EXPECT_EQ(CellBoxToJson(c, a1)["ks"][1], 42000.0);
 }
 
 TEST(ProblemConfig, ExplicitVerticesClaimTheHullOnlyWithOneC2) {
@@ -113,6 +138,9 @@ TEST(ProblemConfig, BadInputNamesLineAndKey) {
   ExpectInputError(qc + "[robust]\nms = { min = 800, mx = 900 }\n", 4, "robust.ms.max", "");
   ExpectInputError(qc + "ms = 972.2\n[robust]\nms = { min = 800, max = 900 }\n", 5, "robust.ms", "also given in [plant]");
   ExpectInputError(qc + "[robust]\nms = { min = 800, max = 900 }\ncells = 0\n", 5, "robust.cells", ">= 1");
+  ExpectInputError(qc + "[robust]\nms = { min = 800, max = 900 }\ncells = 4\nmax_cells = 3\n", 6, "robust.max_cells",
+                   "[cells^intervals, 256]");
+  ExpectInputError(qc + "[robust]\nms = { min = 800, max = 900 }\nmax_cells = 257\n", 5, "robust.max_cells", "256");
   ExpectInputError(qc + "[robust]\nmass = { min = 800, max = 900 }\n", 4, "robust.mass", "");
   ExpectInputError(qc + "[robust]\nms = { min = 800, max = 900 }\n[sweep]\nms = [800, 900]\n", 4, "robust.ms",
                    "also swept");

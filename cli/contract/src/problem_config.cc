@@ -120,7 +120,7 @@ void LoadRobust(const std::string& file, const toml::table& root, Config* c) {
   rc.present = true;
   rc.line = LineOf(node);
   std::set<std::string> known(std::begin(kParams), std::end(kParams));
-  known.insert({"plant", "grid", "cells"});
+  known.insert({"plant", "grid", "cells", "max_cells"});
   r.RejectUnknown(known);
   const toml::table* plant_table = root.get("plant") ? root.get("plant")->as_table() : nullptr;
   for (const char* key : kParams) {
@@ -189,13 +189,27 @@ void LoadRobust(const std::string& file, const toml::table& root, Config* c) {
   if (rc.intervals.empty() && rc.vertex_plants.empty())
     throw InputError(file, rc.line, "robust", "lists no plant: give parameter intervals (ms = { min = ..., max = ... }) or [[robust.plant]] vertices");
   const int k = static_cast<int>(rc.intervals.size());
-  for (const char* key : {"grid", "cells"})
+  for (const char* key : {"grid", "cells", "max_cells"})
     if (r.Has(key) && k == 0) r.Fail(key, "applies to parameter intervals only");
   rc.grid = r.Int("grid", rc.grid);
   rc.cells = r.Int("cells", rc.cells);
   if (rc.grid < 2 || std::pow(rc.grid, k) > 400) r.Fail("grid", "must be >= 2, with grid^intervals <= 400 points");
   if (rc.cells < 1 || std::pow(rc.cells, k) > 64) r.Fail("cells", "must be >= 1, with cells^intervals <= 64 cells");
+  const double uniform = std::pow(rc.cells, k);
+  if (r.Has("max_cells")) {
+    rc.max_cells = r.Int("max_cells", rc.max_cells);
+    rc.max_cells_line = r.LineOf("max_cells");
+    if (rc.max_cells < uniform || rc.max_cells > 256)
+      r.Fail("max_cells", "must be in [cells^intervals, 256] (cells^intervals = " + std::to_string(static_cast<int>(uniform)) + ")");
+  } else {
+    rc.max_cells = std::max(rc.max_cells, static_cast<int>(uniform));
+  }
 }
+
+// The coordinate the quarter-car loop is affine in (BuildPlantSet): 1/m for a mass, the
+// parameter itself otherwise.
+double Affine(const std::string& key, double x) { return key == "ms" || key == "mu" ? 1.0 / x : x; }
+double FromAffine(const std::string& key, double t) { return key == "ms" || key == "mu" ? 1.0 / t : t; }
 
 synth::Plant QuarterCarAt(const Config& c, const std::vector<RobustInterval>& iv, const std::vector<double>& x) {
   PlantConfig p = c.plant;
@@ -272,23 +286,74 @@ synth::PlantSet BuildPlantSet(const Config& c, int cell) {
                     (same_c2 ? "their convex hull" : "the vertices only (their C2 differ)");
     return s;
   }
-  // Parameter box (or one cell of it): corners as vertices, the grid inside as interior points.
+  // Parameter box (or one cell of it).
+  if (cell < 0) {
+    CellBox whole;
+    for (const RobustInterval& in : rc.intervals) {
+      whole.lo.push_back(in.min);
+      whole.hi.push_back(in.max);
+    }
+    return BuildPlantSetBox(c, whole);
+  }
+  return BuildPlantSetBox(c, UniformCells(c).at(cell));
+}
+
+std::vector<CellBox> UniformCells(const Config& c) {
+  const RobustConfig& rc = c.robust;
   const int k = static_cast<int>(rc.intervals.size());
-  std::vector<double> lo(k), hi(k);
-  int rest = cell;
-  for (int i = 0; i < k; ++i) {
-    const RobustInterval& in = rc.intervals[i];
-    if (cell < 0) {
-      lo[i] = in.min;
-      hi[i] = in.max;
-    } else {
+  std::vector<CellBox> out;
+  for (int cell = 0; cell < CellCount(c); ++cell) {
+    CellBox b;
+    b.lo.resize(k);
+    b.hi.resize(k);
+    int rest = cell;
+    for (int i = 0; i < k; ++i) {
+      const RobustInterval& in = rc.intervals[i];
       const int j = rest % rc.cells;
       rest /= rc.cells;
       const double h = (in.max - in.min) / rc.cells;
-      lo[i] = in.min + j * h;
-      hi[i] = j + 1 == rc.cells ? in.max : in.min + (j + 1) * h;
+      b.lo[i] = in.min + j * h;
+      b.hi[i] = j + 1 == rc.cells ? in.max : in.min + (j + 1) * h;
+    }
+    out.push_back(b);
+  }
+  return out;
+}
+
+std::pair<CellBox, CellBox> SplitCell(const Config& c, const CellBox& box) {
+  const std::vector<RobustInterval>& iv = c.robust.intervals;
+  size_t widest = 0;
+  double width = -1.0;
+  for (size_t i = 0; i < iv.size(); ++i) {
+    const std::string& key = iv[i].key;
+    const double w = std::abs(Affine(key, box.hi[i]) - Affine(key, box.lo[i])) /
+                     std::abs(Affine(key, iv[i].max) - Affine(key, iv[i].min));
+    if (w > width) {
+      width = w;
+      widest = i;
     }
   }
+  const std::string& key = iv[widest].key;
+  const double mid = FromAffine(key, 0.5 * (Affine(key, box.lo[widest]) + Affine(key, box.hi[widest])));
+  std::pair<CellBox, CellBox> out{box, box};
+  out.first.hi[widest] = mid;
+  out.second.lo[widest] = mid;
+  return out;
+}
+
+nlohmann::json CellBoxToJson(const Config& c, const CellBox& box) {
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t i = 0; i < c.robust.intervals.size(); ++i) j[c.robust.intervals[i].key] = {box.lo[i], box.hi[i]};
+  return j;
+}
+
+synth::PlantSet BuildPlantSetBox(const Config& c, const CellBox& box) {
+  // Corners as vertices, the grid inside as interior points.
+  synth::PlantSet s;
+  const RobustConfig& rc = c.robust;
+  const int k = static_cast<int>(rc.intervals.size());
+  const std::vector<double>& lo = box.lo;
+  const std::vector<double>& hi = box.hi;
   for (int corner = 0; corner < (1 << k); ++corner) {
     std::vector<double> x(k);
     for (int i = 0; i < k; ++i) x[i] = (corner >> i) & 1 ? hi[i] : lo[i];

@@ -9,74 +9,190 @@
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/output.h"
 #include "tausynth/contract/problem_config.h"
+#include "tausynth/contract/value_checks.h"
 #include "tausynth/synth/true_norm.h"
 
 namespace tausynth::contract {
+
+namespace {
+
+// Why a common functional at a cell's corners proves the whole cell. For the quarter car every
+// entry of A, B1, B2, C1, D12 (Eqs. 3, 5) is a sum of products of distinct factors among (1/ms,
+// 1/mu, ks, cs, kt, ct), each to the first power: the plant is multi-affine in those coordinates,
+// and for a fixed controller so is the closed loop (A + B2 K, B1, C1 + D12 K, or the augmented
+// loop of an output feedback). The Bessel-Legendre matrix of a piece in its Schur form
+// (bessel_legendre_certificate.h) is affine in the closed loop's matrices for fixed (P, S, R, tau),
+// so it is multi-affine in the coordinates; on a box it is then a convex combination (the
+// multilinear interpolation weights, all >= 0) of its values at the box's corners, and a convex
+// combination of negative definite matrices is negative definite. The cell is a box in those
+// coordinates: each is a monotone function of one parameter, so the parameter box maps onto it
+// exactly (no overbounding), and a split at the midpoint in 1/ms keeps both halves boxes.
+struct Cell {
+  CellBox box;
+  bool done = false;
+  synth::DesignResult r;
+};
+
+// One cell's certificate at gamma: the order raised from options.order up to
+// true_norm.max_order until it certifies.
+synth::DesignResult CertifyCell(const Config& config, const CellBox& box, const std::string& method,
+                                const synth::Controller& c, double gamma, double tau_bar_s,
+                                const synth::DesignOptions& options, synth::DesignSummary* spent) {
+  synth::Problem pb;
+  pb.set = BuildPlantSetBox(config, box);
+  pb.controller = config.controller.spec;
+  synth::DesignResult best;
+  synth::DesignOptions oc = options;
+  const int top = std::max(options.order, options.true_norm.max_order);
+  for (oc.order = options.order; oc.order <= top && !options.stop.StopRequested(); ++oc.order) {
+    synth::DesignResult t = synth::Certify(pb, method, c, gamma, tau_bar_s, oc);
+    spent->Accumulate(t.summary);
+    spent->wall_time_s += t.summary.wall_time_s;
+    if (t.certified || oc.order == options.order) best = std::move(t);
+    if (best.certified) break;
+  }
+  return best;
+}
+
+void Stage(const synth::DesignOptions& o, const std::string& what, int done, int total) {
+  if (!o.progress) return;
+  synth::ProgressEvent ev;
+  ev.kind = "stage";
+  ev.detail = what;
+  ev.done = done;
+  ev.total = total;
+  o.progress(ev);
+}
+
+}  // namespace
 
 synth::DesignResult CertifyCells(const Config& config, const std::string& method, const synth::DesignResult& design,
                                  bool min_gamma, double gamma, double tau_bar_s, const synth::DesignOptions& options,
                                  nlohmann::json* cells_json) {
   *cells_json = nlohmann::json::array();
-  if (!design.diagnosis.empty()) return design;
+  if (!design.diagnosis.empty() || config.robust.intervals.empty()) return design;
   const synth::Controller& c = design.controller;
   if (!c.IsValid(ToSynthPlant(config.plant), nullptr)) return design;
+  const double tol = options.true_norm.gamma_tolerance;
+  // The controller's true worst case over the box's grid: no certificate goes below it. It is
+  // the floor of the min-gamma ladder, not a claim.
+  const double floor = synth::EvaluateWorstCase(BuildPlantSet(config), c, tau_bar_s, 11).norm;
+  // The design's own certificate over the whole box (one common functional) stands when it is
+  // all that was asked: one cell, and at min gamma within the tolerance of the floor.
+  if (design.certified && CellCount(config) == 1 &&
+      (!min_gamma || (std::isfinite(floor) && design.gamma <= floor * (1.0 + tol))))
+    return design;
   synth::DesignResult out = design;
-  out.certified = true;
+  out.certified = false;
   out.certificate.clear();
   out.checks.clear();
   out.certificate_message.clear();
+  std::vector<Cell> cells;
+  for (const CellBox& b : UniformCells(config)) cells.push_back({b, false, {}});
+  const size_t max_cells = static_cast<size_t>(config.robust.max_cells);
+  synth::DesignSummary spent;
+  std::string how;
+  if (!min_gamma) {
+    // At gamma: a cell that does not certify is split in two where the loop is affine (SplitCell),
+    // and its halves tried in its place, while the count allows.
+    for (size_t i = 0; i < cells.size() && !options.stop.StopRequested(); ++i) {
+      Stage(options, "certifying cell " + std::to_string(i + 1) + " of " + std::to_string(cells.size()) + " at gamma " +
+                         Fmt(gamma), static_cast<int>(i), static_cast<int>(cells.size()));
+      cells[i].r = CertifyCell(config, cells[i].box, method, c, gamma, tau_bar_s, options, &spent);
+      cells[i].done = cells[i].r.certified;
+      if (!cells[i].done && cells.size() < max_cells) {
+        const auto halves = SplitCell(config, cells[i].box);
+        cells[i] = {halves.first, false, {}};
+        cells.insert(cells.begin() + static_cast<long>(i) + 1, Cell{halves.second, false, {}});
+        --i;
+      }
+    }
+    how = "at gamma " + Fmt(gamma);
+  } else if (std::isfinite(floor) && floor > 0.0) {
+    // Min gamma for the set: a ladder gamma_f = J (1 + f tol) above the true worst case J. At
+    // each rung the cells not yet certified are tried; one that fails is split in two (while the
+    // count allows) and its halves wait for the next rung, so the cells become small where the
+    // certificate is loosest. A cell certified at a rung keeps that gamma (a certificate at
+    // gamma_c holds at every gamma >= gamma_c: the -gamma^2 I block only grows more negative);
+    // the set's gamma is the largest cell's.
+    for (double f : {1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0, 32.0}) {
+      if (options.stop.StopRequested()) break;
+      const double g = floor * (1.0 + f * tol);
+      std::vector<Cell> next;
+      int pending = 0;
+      for (const Cell& cell : cells) pending += !cell.done;
+      int tried = 0;
+      for (size_t i = 0; i < cells.size(); ++i) {
+        Cell& cell = cells[i];
+        if (cell.done || options.stop.StopRequested()) {
+          next.push_back(std::move(cell));
+          continue;
+        }
+        Stage(options, "certifying " + std::to_string(pending) + " of " + std::to_string(cells.size()) +
+                           " cells at gamma " + Fmt(g) + " (true worst case x " + Fmt(1.0 + f * tol) + ")",
+              tried++, pending);
+        cell.r = CertifyCell(config, cell.box, method, c, g, tau_bar_s, options, &spent);
+        cell.done = cell.r.certified;
+        // The count once this cell is split: the cells kept so far, its two halves, the rest.
+        if (cell.done || next.size() + 2 + (cells.size() - i - 1) > max_cells) {
+          next.push_back(std::move(cell));
+          continue;
+        }
+        const auto halves = SplitCell(config, cell.box);
+        next.push_back({halves.first, false, {}});
+        next.push_back({halves.second, false, {}});
+      }
+      cells = std::move(next);
+      bool all = true;
+      for (const Cell& cell : cells) all = all && cell.done;
+      if (all) break;
+    }
+    how = "min gamma above the true worst case " + Fmt(floor);
+  }
+  out.summary.Accumulate(spent);
+  out.summary.wall_time_s += spent.wall_time_s;
+  out.certified = !cells.empty();
   double worst_gamma = 0.0;
   std::string failed;
-  const int n = CellCount(config);
-  for (int i = 0; i < n; ++i) {
-    const synth::Problem pb = ProblemOf(config, i);
-    // The cell's true worst case (its corners and grid) is the floor of its min-gamma bisection:
-    // no certificate goes below it.
-    const double floor = synth::EvaluateWorstCase(pb.set, c, tau_bar_s, 5).norm;
-    // The order is raised (as the design's certification does, TrueNormOptions::max_order) until
-    // the cell's gamma is within gamma_tolerance of that floor, or it certifies at gamma.
-    synth::DesignResult rc;
-    synth::DesignOptions oc = options;
-    const int top = std::max(options.order, options.true_norm.max_order);
-    for (; oc.order <= top; ++oc.order) {
-      synth::DesignResult t = min_gamma ? synth::CertifyMinGamma(pb, method, c, tau_bar_s, oc, nullptr,
-                                                                 std::isfinite(floor) ? floor : 0.0)
-                                        : synth::Certify(pb, method, c, gamma, tau_bar_s, oc);
-      out.summary.Accumulate(t.summary);
-      out.summary.wall_time_s += t.summary.wall_time_s;
-      const bool better = t.certified && (!rc.certified || t.gamma < rc.gamma);
-      if (better || oc.order == options.order) rc = std::move(t);
-      if (rc.certified && (!min_gamma || !std::isfinite(floor) ||
-                           rc.gamma <= floor * (1.0 + options.true_norm.gamma_tolerance)))
-        break;
-    }
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const Cell& cell = cells[i];
+    const synth::DesignResult& rc = cell.r;
+    const synth::PlantSet set = BuildPlantSetBox(config, cell.box);
     nlohmann::json e = DesignToJson(rc);
-    nlohmann::json cell = {{"index", i},
+    cells_json->push_back({{"index", static_cast<int>(i)},
+                           {"box", CellBoxToJson(config, cell.box)},
                            {"certified", rc.certified},
-                           {"gamma", e["gamma"]},
+                           {"gamma", e.contains("gamma") ? e["gamma"] : nlohmann::json(nullptr)},
                            {"order", rc.order},
                            {"breakpoints_s", rc.breakpoints_s},
-                           {"certificate", e["certificate"]},
-                           {"certificate_margin", e["certificate_margin"]},
+                           {"certificate", e.contains("certificate") ? e["certificate"] : nlohmann::json::object()},
+                           {"certificate_margin", e.contains("certificate_margin") ? e["certificate_margin"] : nlohmann::json(nullptr)},
                            {"certificate_message", rc.certificate_message},
-                           {"robust", PlantSetToJson(pb.set, rc.certified ? "hull" : "")}};
-    cells_json->push_back(cell);
+                           {"robust", PlantSetToJson(set, rc.certified ? "hull" : "")}});
     for (synth::CertificateCheck k : rc.checks) {
       k.name = "cell" + std::to_string(i) + "." + k.name;
       out.checks.push_back(k);
     }
     if (!rc.certified) {
       out.certified = false;
-      failed += (failed.empty() ? "" : ", ") + std::string("cell ") + std::to_string(i) + " (" + pb.set.description + ")";
+      failed += (failed.empty() ? "" : ", ") + std::string("cell ") + std::to_string(i) + " (" + set.description + ")";
     } else {
       worst_gamma = std::max(worst_gamma, rc.gamma);
     }
   }
-  if (min_gamma && out.certified) out.gamma = worst_gamma;
+  if (min_gamma) out.gamma = out.certified ? worst_gamma : (std::isfinite(floor) ? floor : out.gamma);
   if (!min_gamma) out.gamma = gamma;
   out.set_claim = out.certified ? "hull" : "";
-  out.certificate_message = out.certified ? "" : "not certified in " + failed;
-  if (out.true_norm && std::isfinite(out.gamma)) out.true_norm->gamma = out.gamma;
+  out.certificate_message = out.certified ? ""
+                            : !std::isfinite(floor) && min_gamma
+                                ? "the controller is unstable at some plant of the box on [0, tau_bar] (true norm)"
+                                : "not certified in " + failed;
+  out.summary.message += "; " + std::to_string(cells.size()) + " cells (" + std::to_string(CellCount(config)) +
+                         " uniform, split where a certificate failed, at most " + std::to_string(max_cells) + "), " + how;
+  if (out.true_norm && std::isfinite(out.gamma)) {
+    out.true_norm->gamma = out.gamma;
+    if (out.true_norm->max_norm > 0.0) out.true_norm->gamma_ratio = out.gamma / out.true_norm->max_norm;
+  }
   return out;
 }
 
@@ -119,7 +235,7 @@ void AttachProblem(const Config& config, const synth::DesignResult& r, const nlo
   if (!config.robust.present) return;
   const synth::PlantSet set = BuildPlantSet(config);
   nlohmann::json rb = PlantSetToJson(set, r.set_claim);
-  const int n = CellCount(config);
+  const int n = cells.is_array() && !cells.empty() ? static_cast<int>(cells.size()) : 1;
   std::string proved;
   if (!r.certified) proved = "nothing (not certified)";
   else if (n > 1)

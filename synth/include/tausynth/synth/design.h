@@ -132,6 +132,10 @@ struct TrueNormOptions {
   int max_order = 4;
   /// Also start from the best Theorem 1 design at the same (γ, τ̄) (one Theorem 1 design).
   bool theorem1_start = true;
+  /// Min-γ design: certify the gain found (false: the gain search alone, the result uncertified
+  /// with its true figures, for a caller that certifies it its own way, e.g. cell by cell over a
+  /// plant set).
+  bool certify = true;
 
   bool IsValid(std::string* why) const;
 };

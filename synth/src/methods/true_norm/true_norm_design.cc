@@ -274,7 +274,7 @@ DesignResult DesignTrueNormMinGamma(const Problem& problem, double tau_bar, cons
   bool done = false;
   double failed_f = 0.0;  // the largest factor tried that did not certify
   for (double f : {1.0, 2.0, 4.0, 8.0, 16.0, 32.0}) {
-    if (stop.StopRequested()) break;
+    if (stop.StopRequested() || !o.true_norm.certify) break;
     const double g = true_norm * (1.0 + f * tol);
     const int top = f == 1.0 ? std::max(o.order, o.true_norm.max_order) : o.order;
     for (int N = o.order; N <= top && !done; ++N) {

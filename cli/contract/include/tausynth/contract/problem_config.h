@@ -7,6 +7,7 @@
 /// design file, and the checks that refuse what a command or method does not use.
 
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,16 @@ struct RobustConfig {
   /// Cells per interval of the certificate: the box is split into cells^k boxes, each with its
   /// own common functional (>= 1).
   int cells = 1;
+  /// At most this many cells in all (>= cells^k): a cell whose certificate fails is split in two
+  /// (problem_results.h, CertifyCells) while the count allows.
+  int max_cells = 32;
+  int max_cells_line = 0;
+};
+
+/// One cell of the [robust] box: a sub-box, lo and hi per interval (SI, in the order of
+/// RobustConfig::intervals).
+struct CellBox {
+  std::vector<double> lo, hi;
 };
 
 /// Reads [controller] and [robust] (and refuses [gain] K where it does nothing). Throws InputError
@@ -75,6 +86,17 @@ void LoadProblemSections(const std::string& file, const toml::table& root, Confi
 synth::PlantSet BuildPlantSet(const Config& config, int cell = -1);
 /// Number of cells of the [robust] box (1 without [robust] or for explicit vertices).
 int CellCount(const Config& config);
+/// The uniform cells of the box (CellCount(config) of them, in BuildPlantSet's order).
+std::vector<CellBox> UniformCells(const Config& config);
+/// The plant set of one box of [robust]'s quarter-car intervals: its corners as vertices, the
+/// grid inside as interior plants (BuildPlantSet's cells are such boxes).
+synth::PlantSet BuildPlantSetBox(const Config& config, const CellBox& box);
+/// A box split in two at the midpoint of its widest interval, measured in the coordinate the loop
+/// is affine in (1/ms, 1/mu: the midpoint is the harmonic mean of the ends; ks, cs, kt, ct
+/// themselves), relative to the whole interval's width in that coordinate.
+std::pair<CellBox, CellBox> SplitCell(const Config& config, const CellBox& box);
+/// {"ms": [lo, hi], ...} of a box.
+nlohmann::json CellBoxToJson(const Config& config, const CellBox& box);
 /// The synth problem of the config: plant set and controller spec.
 synth::Problem ProblemOf(const Config& config, int cell = -1);
 /// The config asks for more than state feedback on one plant.
