@@ -13,6 +13,8 @@
 #include "../common/test_temp_dir.h"
 #include "tausynth/contract/config.h"
 #include "tausynth/contract/design_file.h"
+#include "tausynth/contract/design_report.h"
+#include "../common/cli_run.h"
 #include "tausynth/contract/output.h"
 #include "tausynth/contract/problem_config.h"
 #include "tausynth/contract/problem_results.h"
@@ -66,6 +68,28 @@ TEST(PlantSetCells, ControllerIOverTheMassIntervalCertifiedCellByCellAboveItsTru
     s.vertices = VerticesFromJson(cell["robust"]["vertices"], "cells");
     s.set_claim = "hull";
     EXPECT_TRUE(synth::CheckStoredDesign(s, synth::CertificateOptions()).certified);
+  }
+  // `check` re-verifies the design file cell by cell and finds that the cells tile the box; a
+  // file with a cell left out claims a box its certificates do not cover, and fails.
+  {
+    synth::DesignResult full = r;
+    full.method = "bessel_legendre";
+    full.tau_bar_s = 0.026;
+    full.order = cells[0]["order"].get<int>();
+    full.breakpoints_s = cells[0]["breakpoints_s"].get<std::vector<double>>();
+    DesignReportOptions ro;
+    ro.validate = false;
+    ro.cells = cells;
+    nlohmann::json file = MakeDesignReport(c, full, ro).file;
+    const test_support::TestTempDir dir;
+    std::ofstream(dir.File("d.json")) << file.dump();
+    const test_support::CliResult ok = test_support::RunCli(dir, "check " + dir.File("d.json") + " -q");
+    EXPECT_EQ(ok.code, 0) << ok.err;
+    file["cells"].erase(file["cells"].begin());
+    std::ofstream(dir.File("gap.json")) << file.dump();
+    const test_support::CliResult gap = test_support::RunCli(dir, "check " + dir.File("gap.json") + " -q");
+    EXPECT_EQ(gap.code, 1);
+    EXPECT_NE(gap.out.find("do not cover the box"), std::string::npos) << gap.out;
   }
   // The true norm below the certified gamma at 50 masses inside the interval.
   double worst = 0.0;

@@ -120,14 +120,87 @@ std::string DescribePoint(const nlohmann::json& p) {
   return s;
 }
 
+// Whether the cells' boxes tile the [robust] box of quarter-car intervals (robust.intervals) and
+// each cell's vertices are the quarter car at its box's corners: the claim "every plant of the
+// box" needs both. The boxes lie inside the whole box, their interiors are disjoint and their
+// volumes (in the coordinates the loop is affine in, 1/ms, 1/mu, ks, ...) add up to the whole's.
+std::string CellCoverage(const nlohmann::json& d, const PlantConfig& plant, const std::string& where) {
+  const nlohmann::json& iv = d["robust"]["intervals"];
+  if (!iv.is_object() || iv.empty()) throw InputError(where, 0, "robust.intervals", "expected {key: [min, max]}");
+  std::vector<std::string> keys;
+  std::vector<double> lo, hi;
+  auto affine = [](const std::string& k, double x) { return k == "ms" || k == "mu" ? 1.0 / x : x; };
+  for (auto it = iv.begin(); it != iv.end(); ++it) {
+    keys.push_back(it.key());
+    lo.push_back(it.value().at(0).get<double>());
+    hi.push_back(it.value().at(1).get<double>());
+  }
+  const size_t k = keys.size();
+  std::vector<std::vector<double>> blo, bhi;
+  double whole = 1.0, sum = 0.0;
+  for (size_t i = 0; i < k; ++i) whole *= std::abs(affine(keys[i], hi[i]) - affine(keys[i], lo[i]));
+  const nlohmann::json& cells = d["cells"];
+  for (size_t c = 0; c < cells.size(); ++c) {
+    const std::string key = "cells[" + std::to_string(c) + "]";
+    if (!cells[c].contains("box") || !cells[c]["box"].is_object())
+      throw InputError(where, 0, key + ".box", "a cell of quarter-car intervals needs its box {key: [lo, hi]}");
+    std::vector<double> a(k), b(k);
+    double vol = 1.0;
+    for (size_t i = 0; i < k; ++i) {
+      const nlohmann::json& e = cells[c]["box"].value(keys[i], nlohmann::json());
+      if (!e.is_array() || e.size() != 2 || !e[0].is_number() || !e[1].is_number())
+        throw InputError(where, 0, key + ".box." + keys[i], "expected [lo, hi]");
+      a[i] = e[0].get<double>();
+      b[i] = e[1].get<double>();
+      const double slack = 1e-12 * std::abs(hi[i]);
+      if (!(a[i] < b[i]) || a[i] < lo[i] - slack || b[i] > hi[i] + slack) return key + " lies outside the box";
+      vol *= std::abs(affine(keys[i], b[i]) - affine(keys[i], a[i]));
+    }
+    sum += vol;
+    for (size_t o = 0; o < blo.size(); ++o) {
+      bool apart = false;
+      for (size_t i = 0; i < k && !apart; ++i)
+        apart = std::min(b[i], bhi[o][i]) - std::max(a[i], blo[o][i]) <= 1e-12 * std::abs(hi[i]);
+      if (!apart) return key + " overlaps cells[" + std::to_string(o) + "]";
+    }
+    // Its vertices: the quarter car at the corners (BuildPlantSetBox's order, bit i: key i at hi).
+    const std::vector<synth::Plant> v = VerticesFromJson(cells[c]["robust"]["vertices"], where);
+    if (v.size() != (size_t{1} << k)) return key + " does not have one vertex per corner of its box";
+    for (size_t corner = 0; corner < v.size(); ++corner) {
+      std::vector<double> x(k);
+      for (size_t i = 0; i < k; ++i) x[i] = (corner >> i) & 1 ? b[i] : a[i];
+      const synth::Plant q = QuarterCarPlantAt(plant, keys, x);
+      auto same = [](const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y) {
+        return X.rows() == Y.rows() && X.cols() == Y.cols() && (X - Y).norm() <= 1e-9 * std::max(1.0, Y.norm());
+      };
+      if (!same(v[corner].A, q.A) || !same(v[corner].B1, q.B1) || !same(v[corner].B2, q.B2) ||
+          !same(v[corner].C1, q.C1) || !same(v[corner].D12, q.D12))
+        return key + ": vertex " + std::to_string(corner) + " is not the quarter car at its box's corner";
+    }
+    blo.push_back(a);
+    bhi.push_back(b);
+  }
+  if (std::abs(sum - whole) > 1e-9 * whole) return "the cells do not cover the box (their volumes add up to " +
+                                                     Fmt(sum / whole) + " of it)";
+  return "";
+}
+
 // The cells of a plant set's certificate (problem_results.h), each re-verified from its own
 // vertices, gamma, order, breakpoints and matrices; the design's gamma must bound every cell's.
 synth::CertificateReport CheckCells(const nlohmann::json& d, const synth::StoredDesign& stored,
-                                    const synth::CertificateOptions& co, const std::string& where) {
+                                    const synth::CertificateOptions& co, const std::string& where,
+                                    const PlantConfig& plant) {
   const nlohmann::json& cells = d["cells"];
   if (!cells.is_array() || cells.empty()) throw InputError(where, 0, "cells", "expected a non-empty array of cells");
   synth::CertificateReport all;
   all.certified = true;
+  if (d.contains("robust") && d["robust"].is_object() && d["robust"].contains("intervals")) {
+    const std::string gap = CellCoverage(d, plant, where);
+    if (!gap.empty()) {
+      all.certified = false;
+      all.message = gap;
+    }
+  }
   for (size_t i = 0; i < cells.size(); ++i) {
     const nlohmann::json& c = cells[i];
     const std::string key = "cells[" + std::to_string(i) + "]";
@@ -216,7 +289,7 @@ CheckedDesign CheckDesign(PlantSource* plants, const JsonlLine& doc, const Check
     if (d.contains("cells")) {
       // A plant set proved cell by cell (problem_results.h): each cell's common functional at
       // its own corners and its own gamma (<= the design's), re-verified one by one.
-      rep = CheckCells(d, stored, co, where);
+      rep = CheckCells(d, stored, co, where, plant_config);
     } else {
       rep = synth::CheckStoredDesign(stored, co);
     }

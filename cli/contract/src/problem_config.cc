@@ -212,11 +212,9 @@ double Affine(const std::string& key, double x) { return key == "ms" || key == "
 double FromAffine(const std::string& key, double t) { return key == "ms" || key == "mu" ? 1.0 / t : t; }
 
 synth::Plant QuarterCarAt(const Config& c, const std::vector<RobustInterval>& iv, const std::vector<double>& x) {
-  PlantConfig p = c.plant;
-  for (size_t i = 0; i < iv.size(); ++i) SetQuarterCarParam(iv[i].key, x[i], &p.quarter_car);
-  p.dynamics = sim::QuarterCarPlant(p.quarter_car);
-  p.performance = sim::QuarterCarPerformance(p.quarter_car, p.alpha, p.beta);
-  return ToSynthPlant(p);
+  std::vector<std::string> keys;
+  for (const RobustInterval& in : iv) keys.push_back(in.key);
+  return QuarterCarPlantAt(c.plant, keys, x);
 }
 
 std::string Label(const std::vector<RobustInterval>& iv, const std::vector<double>& x) {
@@ -230,6 +228,15 @@ std::string Label(const std::vector<RobustInterval>& iv, const std::vector<doubl
 }
 
 }  // namespace
+
+synth::Plant QuarterCarPlantAt(const PlantConfig& plant, const std::vector<std::string>& keys,
+                               const std::vector<double>& values) {
+  PlantConfig p = plant;
+  for (size_t i = 0; i < keys.size(); ++i) SetQuarterCarParam(keys[i], values.at(i), &p.quarter_car);
+  p.dynamics = sim::QuarterCarPlant(p.quarter_car);
+  p.performance = sim::QuarterCarPerformance(p.quarter_car, p.alpha, p.beta);
+  return ToSynthPlant(p);
+}
 
 void LoadProblemSections(const std::string& file, const toml::table& root, Config* c) {
   LoadController(file, root, c);

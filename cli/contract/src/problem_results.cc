@@ -248,6 +248,14 @@ void AttachProblem(const Config& config, const synth::DesignResult& r, const nlo
     proved = "one common functional at the " + std::to_string(set.vertices.size()) + " vertices: those plants only";
   rb["proved"] = proved;
   rb["cells"] = n;
+  if (!config.robust.intervals.empty()) {  // the whole box, which `check` finds the cells tile
+    CellBox whole;
+    for (const RobustInterval& in : config.robust.intervals) {
+      whole.lo.push_back(in.min);
+      whole.hi.push_back(in.max);
+    }
+    rb["intervals"] = CellBoxToJson(config, whole);
+  }
   (*d)["robust"] = rb;
   if (n > 1) (*d)["cells"] = cells;
 }

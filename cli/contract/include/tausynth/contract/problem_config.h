@@ -95,6 +95,9 @@ synth::PlantSet BuildPlantSetBox(const Config& config, const CellBox& box);
 /// is affine in (1/ms, 1/mu: the midpoint is the harmonic mean of the ends; ks, cs, kt, ct
 /// themselves), relative to the whole interval's width in that coordinate.
 std::pair<CellBox, CellBox> SplitCell(const Config& config, const CellBox& box);
+/// The quarter car of `plant` with the parameters `keys` (ms, mu, ks, cs, kt, ct) set to `values`.
+synth::Plant QuarterCarPlantAt(const PlantConfig& plant, const std::vector<std::string>& keys,
+                               const std::vector<double>& values);
 /// {"ms": [lo, hi], ...} of a box.
 nlohmann::json CellBoxToJson(const Config& config, const CellBox& box);
 /// The synth problem of the config: plant set and controller spec.
