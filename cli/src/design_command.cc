@@ -102,9 +102,15 @@ int RunDesign(DesignCommandOptions o) {
   nlohmann::json cells;
   if (problem_mode) {
     const synth::Problem problem = ProblemOf(config);
+    // Quarter-car intervals at min gamma: the gain search alone, then CertifyCells below (one
+    // common functional over the whole box is rarely the smallest gamma).
+    if (o.min_gamma && !config.robust.intervals.empty()) opts.true_norm.certify = false;
     r = o.min_gamma ? synth::DesignMinGamma(problem, method, tau_bar, opts)
                     : synth::Design(problem, method, gamma, tau_bar, opts);
-    if (CellCount(config) > 1) r = CertifyCells(config, method, r, o.min_gamma, gamma, tau_bar, opts, &cells);
+    // Quarter-car intervals: the certificate cell by cell, cells split where it fails
+    // (CertifyCells; the design's own certificate over the whole box stands when it suffices).
+    if (!config.robust.intervals.empty())
+      r = CertifyCells(config, method, r, o.min_gamma, gamma, tau_bar, opts, &cells);
   } else {
     r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
                     : synth::Design(plant, method, gamma, tau_bar, opts);
@@ -139,7 +145,7 @@ int RunDesign(DesignCommandOptions o) {
                   c["true_tau_limit_s"].is_null() ? "never" : Ms(c["true_tau_limit_s"].get<double>(), 3).c_str(),
                   c["tau_bar_over_true_limit"].dump().c_str(), c["gamma_over_true_norm"].dump().c_str());
     }
-    if (problem_mode) std::printf("%s", ProblemText(d).c_str());
+    std::printf("%s", problem_mode ? ProblemText(d).c_str() : WorstCaseText(d).c_str());
     if (d.contains("order")) std::printf("hierarchy: order %s, %s pieces\n", d["order"].dump().c_str(), d["pieces"].dump().c_str());
     if (!d["validation"].is_null()) {
       const auto& v = d["validation"];
