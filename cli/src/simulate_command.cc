@@ -25,12 +25,6 @@
 namespace tausynth::cli {
 namespace {
 
-std::string FormatNumber(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
 struct SimulateOptions {
   CommonOptions common;
   std::string gain, gain_file, road;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "tausynth/contract/errors.h"
@@ -45,6 +46,12 @@ roads::HarmonicRoadParams HarmonicRoadFromConfig(const RoadConfig& road) {
 }
 
 std::string DataDir() { return TAUSYNTH_DATA_DIR; }
+
+std::string FormatNumber(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
 
 std::string Ms(double seconds, int digits) {
   if (!std::isfinite(seconds)) return seconds > 0 ? "inf" : "nan";

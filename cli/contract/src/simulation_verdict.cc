@@ -10,15 +10,6 @@
 #include "tausynth/contract/output.h"
 
 namespace tausynth::contract {
-namespace {
-
-std::string FormatNumber(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
-}  // namespace
 
 SimulationVerdict JudgeSimulation(const sim::DelayedPlant& g, const Eigen::MatrixXd& K, double tau_s,
                                   const sim::SimulationResult& r, const Eigen::MatrixXd& outputs) {

@@ -238,16 +238,7 @@ class ProfileRoad:
     linear between samples; the run lasts length / speed unless t_end is given."""
 
     def __init__(self, profile, speed=20.0, dx=None):
-        if isinstance(profile, road.Profile):
-            if dx is not None:
-                raise ValueError("dx: not with a Profile (it has its own spacing)")
-            z, dx, x0 = profile.z, profile.dx, profile.x0
-        else:
-            if dx is None:
-                raise TypeError("dx: required with an elevation array (the sample spacing, m)")
-            z, dx, x0 = np.asarray(profile, dtype=float).reshape(-1), _c.positive(dx, "dx", "m"), 0.0
-        if z.size < 2 or not np.all(np.isfinite(z)):
-            raise ValueError("profile: needs at least 2 finite elevations")
+        z, dx, x0 = road._elevations(profile, dx, "profile")
         self.profile = road.Profile(z, dx, x0)
         self.speed = _c.positive(speed, "speed", "m/s")
 

@@ -53,6 +53,22 @@ def generate(iso=None, length=1000.0, dx=0.05, seed=1, Sg0=None, n1=None, n2=Non
     return Profile(j["z_m"], j["dx_m"], j["x0_m"], Record(j["psd"]), j["iso8608_class"])
 
 
+def _elevations(profile, dx, name):
+    """(z, dx, x0) of a Profile, or of an elevation array with its spacing dx (m); at least 2
+    finite elevations. `name` is the argument's name in the messages."""
+    if isinstance(profile, Profile):
+        if dx is not None:
+            raise ValueError("dx: not with a Profile (it has its own spacing)")
+        z, dx, x0 = profile.z, profile.dx, profile.x0
+    else:
+        if dx is None:
+            raise TypeError("dx: required with an elevation array (the sample spacing, m)")
+        z, dx, x0 = np.asarray(profile, dtype=float).reshape(-1), _c.positive(dx, "dx", "m"), 0.0
+    if z.size < 2 or not np.all(np.isfinite(z)):
+        raise ValueError("%s: needs at least 2 finite elevations" % name)
+    return z, dx, x0
+
+
 def fit(road, dx=None, *, Omega0=None, band=None, loss="huber", segment=None, despike=None):
     """Fit (S_g(Omega0), n1, n2) of Eq. (31) to a Profile (or an elevation array with dx=), as
     `tausynth road fit`: Omega0 the reference frequency (rad/m, default 1/(2 pi)), band=(lo, hi)
@@ -61,16 +77,7 @@ def fit(road, dx=None, *, Omega0=None, band=None, loss="huber", segment=None, de
     False to keep spikes (only with a robust loss). A profile shorter than the fit needs is
     refused, as the command line refuses it (without band=). Returns a Record with Sg0, n1, n2,
     Omega0, stderr, iso8608_class, termination, message, band, bins, residuals, despike, psd."""
-    if isinstance(road, Profile):
-        if dx is not None:
-            raise ValueError("dx: not with a Profile (it has its own spacing)")
-        z, dx, x0 = road.z, road.dx, road.x0
-    else:
-        if dx is None:
-            raise TypeError("dx: required with an elevation array (the sample spacing, m)")
-        z, dx, x0 = np.asarray(road, dtype=float).reshape(-1), _c.positive(dx, "dx", "m"), 0.0
-    if z.size < 2 or not np.all(np.isfinite(z)):
-        raise ValueError("road: needs at least 2 finite elevations")
+    z, dx, x0 = _elevations(road, dx, "road")
     req = {"z_m": z.tolist(), "dx_m": dx, "x0_m": x0, "loss": _c.choice(loss, ("huber", "cauchy", "none"), "loss")}
     if Omega0 is not None:
         req["Omega0"] = _c.positive(Omega0, "Omega0", "rad/m")

@@ -27,5 +27,7 @@ std::string DataDir();
 /// Format seconds as milliseconds for text output (digits decimals; more below 1 ms, for two
 /// significant digits).
 std::string Ms(double seconds, int digits = 2);
+/// A number for text output with 4 significant digits (%.4g).
+std::string FormatNumber(double v);
 
 }  // namespace tausynth::contract
