@@ -13,7 +13,7 @@ set(TAUSYNTH_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "The importa
 file(GLOB _py_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 pybind11_add_module(tausynth_python NO_EXTRAS ${_py_src})  # no LTO: minutes of linking for nothing measurable
 target_link_libraries(tausynth_python PRIVATE tausynth::contract)
-target_compile_options(tausynth_python PRIVATE -Wall -Wextra)
+target_compile_options(tausynth_python PRIVATE -Wall -Wextra ${TAUSYNTH_FRONT_END_RELEASE_FLAGS})
 set_target_properties(tausynth_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${TAUSYNTH_PYTHON_DIR}/tausynth)
 

@@ -78,18 +78,16 @@ void RunWith(const Problem& pr, SimulationResult* res) {
   integ.Run(res);
 }
 
-template <int M>
-void DispatchN(const Problem& pr, SimulationResult* res) {
-  switch (pr.plant->n()) {
-    case 1: return RunWith<1, M>(pr, res);
-    case 2: return RunWith<2, M>(pr, res);
-    case 3: return RunWith<3, M>(pr, res);
-    case 4: return RunWith<4, M>(pr, res);
-    case 5: return RunWith<5, M>(pr, res);
-    case 6: return RunWith<6, M>(pr, res);
-    case 8: return RunWith<8, M>(pr, res);
-    default: return RunWith<Eigen::Dynamic, M>(pr, res);
+// Fixed sizes only where they pay: the quarter car (n = 4, one actuator), which the Monte Carlo
+// tables and figures run for hours of simulated time. Every other size takes the dynamic path
+// (test/bench/simulator_bench.cc measures both); each fixed size costs the build seconds of
+// compile time.
+void Dispatch(const Problem& pr, SimulationResult* res) {
+  if (pr.plant->m() == 1) {
+    if (pr.plant->n() == 4) return RunWith<4, 1>(pr, res);
+    return RunWith<Eigen::Dynamic, 1>(pr, res);
   }
+  return RunWith<Eigen::Dynamic, Eigen::Dynamic>(pr, res);
 }
 
 }  // namespace
@@ -124,10 +122,7 @@ SimulationResult Simulate(const DelayedPlant& plant, const PlantOutputs& outputs
   const bool beyond = options.dt_s * rho > kRk4ResolvedLimit;
   Problem pr{&plant, &outputs, K, tau_s, &w, options, std::max(0L, steps), no_delay && beyond};
   SimulationResult res;
-  if (plant.m() == 1)
-    DispatchN<1>(pr, &res);
-  else
-    DispatchN<Eigen::Dynamic>(pr, &res);
+  Dispatch(pr, &res);
   res.integrator = pr.exponential ? SimulationIntegrator::kExponential : SimulationIntegrator::kRk4;
   res.fastest_rate_per_s = rho;
   res.rk4_step_limit_s = rho > 0 ? kRk4ResolvedLimit / rho : std::numeric_limits<double>::infinity();
