@@ -50,8 +50,10 @@ ExactRmsResult Evaluate(const DelayedPlant& plant, const PlantOutputs& outputs, 
   g.B1 = plant.B1.col(idx);
   PlantOutputs o = outputs;
   o.E = outputs.E.col(idx);
+  const Eigen::MatrixXd K0 = Eigen::MatrixXd::Zero(g.m(), g.n());
+  FrequencyResponse response(g, o, K ? *K : K0, K ? tau_s : 0.0);
   for (int n = 0; n < a.size(); ++n) {
-    const Eigen::MatrixXcd H = K ? ClosedLoopResponse(g, o, *K, tau_s, omega(n)) : OpenLoopResponse(g, o, omega(n));
+    const Eigen::MatrixXcd& H = response.At(omega(n));
     for (int i = 0; i < o.q(); ++i) {
       // A cosine of amplitude a|H| has mean square a²|H|²/2 over whole periods.
       const double mag2 = std::norm(H(i, 0));

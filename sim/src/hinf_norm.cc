@@ -22,11 +22,6 @@ double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-double SigmaMax(const Eigen::MatrixXcd& H) {
-  if (H.rows() == 1 || H.cols() == 1) return H.norm();  // a vector: its 2-norm
-  return SingularValues(H)(0);
-}
-
 double SigmaMaxReal(const Eigen::MatrixXd& H) {
   if (H.size() == 0) return 0.0;
   if (H.rows() == 1 || H.cols() == 1) return H.norm();
@@ -230,7 +225,7 @@ bool HinfNormSummary::IsUsable() const {
 double ClosedLoopGain(const DelayedPlant& g, const PlantOutputs& out, const Eigen::MatrixXd& K, double tau,
                       double omega) {
   if (omega == 0.0) return DcGain(g, out, K);
-  return SigmaMax(ClosedLoopResponse(g, out, K, tau, omega));
+  return FrequencyResponse(g, out, K, tau).Gain(omega);
 }
 
 HinfNormResult DelayedHinfNormAssumingStable(const DelayedPlant& g, const PlantOutputs& out,
@@ -246,9 +241,10 @@ HinfNormResult DelayedHinfNormAssumingStable(const DelayedPlant& g, const PlantO
   res.stable = true;
   HinfNormSummary& sum = res.summary;
   int evals = 0;
+  FrequencyResponse response(g, out, K, tau);
   auto gain = [&](double w) {
     ++evals;
-    return SigmaMax(ClosedLoopResponse(g, out, K, tau, w));
+    return response.Gain(w);
   };
 
   // Mode magnitudes set the band: resonances sit near them, and beyond 10³ times the largest
@@ -296,7 +292,11 @@ HinfNormResult DelayedHinfNormAssumingStable(const DelayedPlant& g, const PlantO
     for (int i = 1; i <= nl; ++i) grid.push_back(i * step);
   }
   std::sort(grid.begin(), grid.end());
-  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+  // Points closer than 1e-9 relative are one point: σ_max differs between them by rounding only,
+  // and such a pair can make a false local maximum whose bracket is that pair, in which the
+  // golden section cannot reach the true peak beside it.
+  grid.erase(std::unique(grid.begin(), grid.end(), [](double a, double b) { return b - a <= 1e-9 * std::abs(b); }),
+             grid.end());
   grid.erase(std::remove_if(grid.begin(), grid.end(), [&](double w) { return !(w > 0); }), grid.end());
   sum.grid_points = static_cast<int>(grid.size());
 
@@ -495,11 +495,8 @@ HinfNormResult DelayFreeHinfNormHamiltonian(const DelayedPlant& g, const PlantOu
   // off it, so "γ < norm" also needs a witness: a candidate ω (or a midpoint between consecutive
   // candidates, where σ_max exceeds γ if the candidates bound such an interval) with
   // σ_max(H(jω)) >= γ. Then the bracket lower <= norm holds by evaluation, not by tolerance.
-  const Eigen::MatrixXcd Ac = A.cast<Cd>(), Bc = B.cast<Cd>(), Cc = C.cast<Cd>(), Ec = E.cast<Cd>();
-  auto sigma = [&](double w) {
-    const Eigen::MatrixXcd M = Cd(0.0, w) * Eigen::MatrixXcd::Identity(n, n) - Ac;
-    return SigmaMax(Cc * M.partialPivLu().solve(Bc) + Ec);
-  };
+  FrequencyResponse response(A, Eigen::MatrixXd::Zero(n, n), B, C, Eigen::MatrixXd::Zero(C.rows(), n), E, 0.0);
+  auto sigma = [&](double w) { return response.Gain(w); };
   std::vector<double> axis;
   auto has_axis_eigenvalue = [&](double gamma, double* omega_hit) {
     if (!HamiltonianAxisFrequencies(A, B, C, E, gamma, o.axis_tolerance, &axis)) return false;
@@ -519,8 +516,7 @@ HinfNormResult DelayFreeHinfNormHamiltonian(const DelayedPlant& g, const PlantOu
                                                                    : std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
     const double w = std::abs(mu(i));
-    const Eigen::MatrixXcd M = Cd(0.0, w) * Eigen::MatrixXcd::Identity(n, n) - A.cast<Cd>();
-    const double s = SigmaMax(C.cast<Cd>() * M.partialPivLu().solve(B.cast<Cd>()) + E.cast<Cd>());
+    const double s = sigma(w);
     if (s > lb) {
       lb = s;
       lb_w = w;

@@ -1,7 +1,9 @@
 // The one norm routine of every report (hinf_norm.h): at τ = 0 it agrees with the Hamiltonian
 // bisection to 1e-9 relative on seeded random stable loops of several families (generic MIMO
 // with feedthrough, lightly damped, two close peaks, badly scaled, stiff), and the maximum over
-// [0, τ̄] does not depend on the τ grid's spacing.
+// [0, τ̄] does not depend on the τ grid's spacing. With a delay, each norm agrees with a dense
+// sweep of σ_max computed independently (Eigen's LU of jωI − A − B2 K e^{−jωτ}), polished by a
+// golden section, to 1e-9 relative.
 
 #include "tausynth/sim/hinf_norm.h"
 
@@ -12,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tausynth/sim/closed_loop_response.h"
 #include "tausynth/sim/quarter_car.h"
 
 namespace tausynth::sim {
@@ -132,6 +135,82 @@ TEST(HinfNormAccuracy, ReportedNormAtZeroDelayAgreesWithHamiltonianBisectionTo1e
   }
   std::printf("%d loops, worst relative difference from the bisection %.2e\n", checked, worst);
   EXPECT_EQ(checked, 40);
+}
+
+// σ_max(H(jω)) by Eigen's LU, apart from the routine's own evaluation (closed_loop_response.h).
+double ReferenceGain(const Loop& l, double tau, double w) {
+  using C = std::complex<double>;
+  const C e = std::exp(C(0.0, -w * tau));
+  const Eigen::MatrixXcd M = C(0.0, w) * Eigen::MatrixXcd::Identity(l.g.n(), l.g.n()) - l.g.A.cast<C>() -
+                             e * (l.g.B2 * l.K).cast<C>();
+  const Eigen::MatrixXcd H =
+      (l.z.C.cast<C>() + e * (l.z.D * l.K).cast<C>()) * M.partialPivLu().solve(l.g.B1.cast<C>()) + l.z.E.cast<C>();
+  return Eigen::JacobiSVD<Eigen::MatrixXcd>(H).singularValues()(0);
+}
+
+// The supremum by a dense log grid over [lo, hi] (every local maximum polished by a golden section
+// between its neighbours), the DC gain and the ω → ∞ limit σ_max(E).
+double DenseSweepNorm(const Loop& l, double tau, double lo, double hi, int points) {
+  std::vector<double> w(points), f(points);
+  for (int i = 0; i < points; ++i) {
+    w[i] = lo * std::pow(hi / lo, static_cast<double>(i) / (points - 1));
+    f[i] = ReferenceGain(l, tau, w[i]);
+  }
+  double best = std::max({l.z.E.size() ? Eigen::JacobiSVD<Eigen::MatrixXd>(l.z.E).singularValues()(0) : 0.0,
+                           ReferenceGain(l, tau, 0.0), f.front(), f.back()});
+  for (int i = 1; i + 1 < points; ++i) {
+    if (!(f[i] >= f[i - 1] && f[i] >= f[i + 1])) continue;
+    double a = w[i - 1], b = w[i + 1];
+    const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+    double x1 = b - r * (b - a), x2 = a + r * (b - a), f1 = ReferenceGain(l, tau, x1), f2 = ReferenceGain(l, tau, x2);
+    for (int k = 0; k < 200 && b - a > 1e-13 * b; ++k) {
+      if (f1 < f2) {
+        a = x1; x1 = x2; f1 = f2; x2 = a + r * (b - a); f2 = ReferenceGain(l, tau, x2);
+      } else {
+        b = x2; x2 = x1; f2 = f1; x1 = b - r * (b - a); f1 = ReferenceGain(l, tau, x1);
+      }
+    }
+    best = std::max({best, f[i], f1, f2});
+  }
+  return best;
+}
+
+TEST(HinfNormAccuracy, ReportedNormWithDelayAgreesWithADenseSweepTo1e9) {
+  int checked = 0;
+  double worst = 0.0;
+  auto check = [&](const Loop& l, double tau_bar, int delays, const std::string& what) {
+    const HinfDelaySweep s = HinfNormOverDelays(l.g, l.z, l.K, tau_bar, delays);
+    for (const HinfDelayPoint& pt : s.points) {
+      if (!pt.stable) continue;
+      const Eigen::VectorXcd mu = (l.g.A + l.g.B2 * l.K).eigenvalues();
+      double top = 1.0;
+      for (int i = 0; i < mu.size(); ++i) top = std::max(top, std::abs(mu(i)));
+      const double dense = DenseSweepNorm(l, pt.tau_s, 1e-3, 1e3 * top, 40000);
+      const double rel = std::abs(pt.norm - dense) / dense;
+      worst = std::max(worst, rel);
+      EXPECT_LE(rel, 1e-9) << what << " at tau = " << pt.tau_s << ": " << pt.norm << " vs dense " << dense;
+      ++checked;
+    }
+  };
+  // The quarter car with the gain of `search --max-tau-bar --gamma 11` on data/quarter_car.toml,
+  // on [0, 44.1 ms]: near-coincident grid points once made a false local maximum at 4.4 ms
+  // (6.825640 against 6.825670).
+  const QuarterCarParams p;
+  Loop qc;
+  qc.g = QuarterCarPlant(p);
+  qc.z = QuarterCarPerformance(p, 21.0, 42.0);
+  qc.K.resize(1, 4);
+  qc.K << -5056.815207210208, -7091.051443678454, -8976.842202924132, -564.655914734745;
+  check(qc, 0.044118534762747, 21, "quarter car");
+  for (Family f : {Family::kGeneric, Family::kLightlyDamped, Family::kClosePeaks}) {
+    for (int i = 0; i < 4; ++i) {
+      const Loop l = Draw(f, i);
+      // A delay range inside the loop's delay margin (the unstable points are skipped).
+      check(l, 0.2 / std::max(1.0, (l.g.B2 * l.K).norm()), 3, Name(f) + std::string(" ") + std::to_string(i));
+    }
+  }
+  std::printf("%d (loop, delay) points, worst relative difference from the dense sweep %.2e\n", checked, worst);
+  EXPECT_GE(checked, 40);
 }
 
 TEST(HinfNormAccuracy, MaximumOverDelaysDoesNotDependOnTheGrid) {
