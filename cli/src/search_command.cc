@@ -5,6 +5,9 @@
 // With --fixed-gain (K from --gain, --gain-file or [gain]) the condition is Theorem 1 with K fixed
 // (Eqs. 27, 19: an LMI), so the bracket is a true one for that gain. Theorem 1 with K free is
 // non-convex and Ipopt is local: the far end of a bracket is "not found", never "infeasible".
+// With [controller] (output feedback, structure masks) or [robust] (a plant set) the max-tau_bar
+// and min-gamma searches probe designs of that problem (bessel_legendre: the controller found on
+// the true worst-case norm, then certified by the hierarchy from its matrices).
 
 #include <cmath>
 #include <cstdio>
@@ -48,7 +51,27 @@ int RunSearch(SearchCommandOptions o) {
   const char* mode = o.max_tau_bar ? "--max-tau-bar" : o.min_gamma ? "--min-gamma" : "--frontier";
   const Config config = LoadConfigOrDefault(o.common.config_path);
   RefuseDesignOnlyKeys(config, "search");
-  RefuseProblemSections(config, "search");
+  // [controller] and [robust] (problem_config.h): --max-tau-bar and --min-gamma search designs of
+  // the problem, each probe certified by the hierarchy from its matrices; --frontier and
+  // --fixed-gain are state feedback on one plant.
+  const bool problem_mode = HasProblemSections(config);
+  if (problem_mode) {
+    const bool ctl = config.controller.present;
+    const std::string section = ctl ? "controller" : "robust";
+    const int line = ctl ? config.controller.line : config.robust.line;
+    if (o.frontier)
+      throw InputError(config.path, line, section,
+                       "search --frontier takes state feedback on one plant; a [" + section +
+                           "] problem is searched by --max-tau-bar and --min-gamma (or `sweep` over tau_bar)");
+    if (o.fixed_gain)
+      throw InputError(config.path, line, section,
+                       "--fixed-gain certifies a state-feedback K on one plant; a [" + section +
+                           "] problem's given controller is analysed by `analyze` (search designs one)");
+    if (config.controller.given)
+      throw InputError(config.path, config.controller.given_line, "controller",
+                       "a given controller is analysed by `analyze` and re-verified by `check`; search finds one "
+                       "(remove F, or Ac, Bc, Cc, Dc)");
+  }
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path, o.gain_file});
   CheckOutputPath(o.csv_path, "--csv", {o.common.config_path, o.gain_file});
   CheckDistinctOutputs(o.common.output_path, "-o", o.csv_path, "--csv");
@@ -74,6 +97,13 @@ int RunSearch(SearchCommandOptions o) {
   req.gamma = given("--gamma") ? CheckGamma(o.gamma, "--gamma") : config.design.gamma;
   req.tau_bar_s = given("--tau-bar") ? CheckDelay(o.tau_bar_s, "--tau-bar", true) : config.design.tau_bar_s;
   const bool delay_free = o.min_gamma && req.tau_bar_s == 0.0;
+  if (delay_free && problem_mode) {
+    const std::string why = "the delay-free optimum (tau_bar = 0) is the BRL's, state feedback on one plant; a [" +
+                            std::string(config.controller.present ? "controller" : "robust") +
+                            "] problem needs tau_bar > 0 s";
+    if (given("--tau-bar")) throw UsageError("--tau-bar: " + why);
+    throw InputError(config.path, config.design.tau_bar_line, "design.tau_bar", why + "; give --tau-bar");
+  }
   given.RefuseUnless(!delay_free, {"--rel-tol", "--algorithm"},
                      "at tau_bar = 0 (the delay-free optimum is one convex solve, no bracket)");
   // The condition: --method, else [design] method. A brl config has no tau_bar to search; at
@@ -90,6 +120,7 @@ int RunSearch(SearchCommandOptions o) {
   if (o.min_gamma && !given("--tau-bar") && !(req.tau_bar_s >= 0))
     throw InputError(config.path, config.design.tau_bar_line, "design.tau_bar", "must be >= 0 s; give --tau-bar");
   CheckSolverFlags(o.solver, given, method);
+  if (problem_mode) CheckProblemMethod(config, method, given("--method"));
   req.method = method;
   if (!o.common.quiet) {
     req.on_probe = [tau = o.max_tau_bar](const synth::SearchProbe& p) {
@@ -157,6 +188,9 @@ void AddSearchCommand(CLI::App& app, CommandRunner* run) {
       "delay margin, true H-inf norm over [0, tau_bar]) with the conservatism ratios.\n"
       "--algorithm bisection is the baseline: bisection with independent probes (full multi-start,\n"
       "no warm start). 'solves' counts NLP solves (one per start), 'probe_count' the probes.\n"
+      "With [controller] (static or dynamic output feedback, structure masks) or [robust] (a plant\n"
+      "set), --max-tau-bar and --min-gamma search designs of that problem by bessel_legendre; the\n"
+      "result carries the controller and the true worst case, and `check` re-verifies its design.\n"
       "Example: tausynth search -c data/quarter_car.toml --max-tau-bar --gamma 11 --json");
   AddCommonOptions(sub, &o->common, false);
   sub->add_flag("--max-tau-bar", o->max_tau_bar, "search the largest certified tau_bar at --gamma");

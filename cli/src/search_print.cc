@@ -7,6 +7,7 @@
 
 #include "command_support.h"
 #include "design_flags.h"
+#include "tausynth/contract/problem_results.h"
 
 namespace tausynth::cli {
 
@@ -43,6 +44,8 @@ void PrintSearch(const nlohmann::json& j) {
   if (j["termination"] != "converged" && j["message"].is_string())
     std::printf("note: %s\n", j["message"].get<std::string>().c_str());
   if (!j["design"].is_null()) std::printf("design: %s\n", DesignBrief(j["design"]).c_str());
+  // [controller] / [robust]: the controller, the true worst case, the plant set's claim.
+  if (!j["design"].is_null() && j["design"].contains("controller")) std::printf("%s", ProblemText(j["design"]).c_str());
   if (!j["conservatism"].is_null()) {
     const auto& c = j["conservatism"];
     // An infinite delay margin has the ratio 0 in the JSON; the text says what it means.

@@ -60,7 +60,6 @@ int RunSweep(SweepOptions o) {
                      "without -o (the lines go to stdout already); with -o it also prints them");
   Config base = LoadConfig(o.common.config_path);
   RefuseDesignOnlyKeys(base, "sweep");
-  RefuseProblemSections(base, "sweep");
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path});
   if (!o.method.empty()) {
     if (!MethodHasRole(o.method, MethodRole::kDesign))
@@ -73,6 +72,8 @@ int RunSweep(SweepOptions o) {
                        MethodList(MethodRole::kSearch));
     base.sweep.method = o.method;
   }
+  // [controller] / [robust]: the method must take them (the grid checks the rest, sweep_plan.h).
+  if (HasProblemSections(base)) CheckProblemMethod(base, base.sweep.method.empty() ? base.design.method : base.sweep.method, !o.method.empty());
   const Shard shard = ParseShard(o.shard);
   o.solver.paper_seeds = !o.no_paper_seeds;
   const SweepGrid grid(base);
@@ -171,6 +172,9 @@ void AddSweepCommand(CLI::App& app, CommandRunner* run) {
       "a point's answer does not depend on --jobs, --shard, resuming or the order of points (no\n"
       "warm start across points). --shard I/N runs every N-th point (cluster arrays, see\n"
       "scripts/sweep_slurm.sh); `tausynth merge` joins shards; `tausynth check -c` gates on them.\n"
+      "With [controller] (output feedback, structure masks) or [robust] (a plant set) every point\n"
+      "designs or searches that problem by bessel_legendre; its line carries the controller and the\n"
+      "true worst case.\n"
       "Example: tausynth sweep -c data/examples/sweep.toml -o sweep.jsonl --jobs 2");
   CommonFlagsSpec spec;
   spec.config_required = true;

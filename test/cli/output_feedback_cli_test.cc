@@ -49,7 +49,7 @@ TEST(OutputFeedbackCli, MethodsAndCommandsThatDoNotTakeThemRefuseWithExit2) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(set + ":3"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("robust"), std::string::npos) << r.err;
-  for (const char* command : {"search --max-tau-bar --gamma 11", "simulate --gain \"-1,-1\""}) {
+  for (const char* command : {"search --frontier", "simulate --gain \"-1,-1\""}) {
     r = RunCli(tmp, std::string(command) + " -c " + cfg + " -q");
     EXPECT_EQ(r.code, 2) << command << ": " << r.err;
     EXPECT_NE(r.err.find("[controller]"), std::string::npos) << command << ": " << r.err;

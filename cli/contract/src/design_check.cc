@@ -53,11 +53,22 @@ DesignFile LoadDesignFile(const std::string& path) {
     if (!j.is_object()) throw InputError(path, 0, "", "expected a JSON object (a design) or JSON Lines (a sweep)");
     const std::string schema = j.contains("schema") && j["schema"].is_string() ? j["schema"].get<std::string>() : "";
     f.sweep = j.contains("point") || schema.rfind("tausynth.sweep/", 0) == 0;
+    // A `search --max-tau-bar` or `--min-gamma` result: its best design (under "design", with its
+    // plant) is re-verified as a design file is; a search that certified nothing has none.
+    const bool bracket = j.contains("quantity") && (j["quantity"] == "tau_bar" || j["quantity"] == "gamma");
+    if (!f.sweep && schema.rfind("tausynth.search/", 0) == 0 && bracket) {
+      nlohmann::json d = j.contains("design") && j["design"].is_object()
+                             ? j["design"]
+                             : nlohmann::json{{"certified", false}, {"method", j.value("condition", nlohmann::json(""))}};
+      if (!d.contains("plant") && j.contains("plant")) d["plant"] = j["plant"];
+      f.docs.push_back({std::move(d), path, 0});
+      return f;
+    }
     // Another command's result is not a design: say what the file is and what check takes.
     if (!f.sweep && schema.rfind("tausynth.", 0) == 0 && schema.rfind("tausynth.design/", 0) != 0) {
       const std::string what = schema.substr(9, schema.find('/') - 9);
       std::string hint;
-      if (what == "search") hint = " (its best design is under \"design\"; write it with `tausynth design` to check it)";
+      if (what == "search") hint = " (a frontier: each point's design is under \"points\"; write one with `tausynth design` to check it)";
       throw InputError(path, 0, "schema",
                        "is a `tausynth " + what + "` result (" + schema + "), not a design: check takes a design file "
                        "(tausynth design -o design.json) or a sweep's JSON Lines" + hint);
@@ -262,10 +273,17 @@ CheckedDesign CheckDesign(PlantSource* plants, const JsonlLine& doc, const Check
   r["gamma"] = d.value("gamma", nlohmann::json());
   r["tau_bar_s"] = d.value("tau_bar_s", nlohmann::json());
   r["min_margin"] = o.min_margin;
-  const bool has_matrices = d.contains("K") && d["K"].is_array() && d.contains("certificate") && d["certificate"].is_object();
+  // A dynamic controller has no K (its loop is not a gain): its matrices are the controller's.
+  const bool dynamic = d.contains("controller") && d["controller"].is_object() &&
+                       StringOr(d["controller"], "type") == "dynamic_output";
+  const bool has_matrices = ((d.contains("K") && d["K"].is_array()) || dynamic) && d.contains("certificate") &&
+                            d["certificate"].is_object();
   // A design stopped before any solve: the plant allows no certificate (its "diagnosis").
   const bool diagnosed = d.contains("diagnosis") && d["diagnosis"].is_string();
-  if (!has_matrices || diagnosed) {
+  // An uncertified design over a plant set claims no set (robust.claim ""): nothing to re-verify.
+  const bool unclaimed = d.contains("robust") && d["robust"].is_object() && StringOr(d["robust"], "claim").empty() &&
+                         !BoolOr(d, "certified");
+  if (!has_matrices || diagnosed || unclaimed) {
     // A point without a design (a search that certified nothing, a rejected point): nothing to
     // re-verify. A design that claims a certificate must carry its matrices.
     if (BoolOr(d, "certified")) throw InputError(where, 0, "certificate", "certified, but K or the certificate is missing");
@@ -275,6 +293,7 @@ CheckedDesign CheckDesign(PlantSource* plants, const JsonlLine& doc, const Check
     r["checks"] = nlohmann::json::array();
     r["message"] = d.contains("error")  ? d["error"].get<std::string>()
                    : diagnosed           ? "no solve run: " + d["diagnosis"].get<std::string>()
+                   : unclaimed           ? std::string("the design claims no plant of its set")
                                          : "no design to re-verify (nothing was certified)";
     out.Fail("uncertified", "not certified: " + r["message"].get<std::string>());
     return out;

@@ -11,21 +11,28 @@
 
 namespace tausynth::contract {
 
+bool AttachDesignFields(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells, bool validate,
+                        nlohmann::json* d) {
+  // [controller] and [robust]: the controller object, the set's claim and its worst case.
+  if (HasProblemSections(config)) AttachProblem(config, r, cells, d);
+  else (*d)["worst_case"] = WorstCaseJson(config, r);  // the plain state feedback's worst delay
+  // The simulator's validation is of the nominal plant's loop u = K x(t - tau) (K = F C2 for a
+  // static output feedback); a dynamic controller's loop is not a gain, and its true figures are
+  // synth's (true_norm, worst_case).
+  const bool gain_loop = r.controller.type != synth::ControllerType::kDynamicOutput;
+  bool consistent = true;
+  if (validate && gain_loop) consistent = AttachValidation(config, r, d);
+  if (!gain_loop) (*d)["validation"] = nullptr;
+  if (validate && r.certified && gain_loop) (*d)["conservatism"] = TrueNormJson(config, r);
+  return consistent;
+}
+
 DesignReport MakeDesignReport(const Config& config, const synth::DesignResult& r, const DesignReportOptions& o) {
   DesignReport out;
   nlohmann::json j = Envelope("design", config, {o.seed});
   j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
   nlohmann::json d = DesignToJson(r);
-  // [controller] and [robust]: the controller object, the set's claim and its worst case.
-  if (HasProblemSections(config)) AttachProblem(config, r, o.cells, &d);
-  else d["worst_case"] = WorstCaseJson(config, r);  // the plain state feedback's worst delay
-  // The simulator's validation is of the nominal plant's loop u = K x(t - tau) (K = F C2 for a
-  // static output feedback); a dynamic controller's loop is not a gain, and its true figures are
-  // synth's (true_norm, worst_case).
-  const bool gain_loop = r.controller.type != synth::ControllerType::kDynamicOutput;
-  if (o.validate && gain_loop) out.consistent = AttachValidation(config, r, &d);
-  if (!gain_loop) d["validation"] = nullptr;
-  if (o.validate && r.certified && gain_loop) d["conservatism"] = TrueNormJson(config, r);
+  out.consistent = AttachDesignFields(config, r, o.cells, o.validate, &d);
   if (o.min_margin > 0.0)
     d["margin_target"] = {{"min_margin", o.min_margin}, {"met", synth::MeetsMarginTarget(r, o.min_margin)}};
   d["warnings"] = DesignWarnings(config.plant, r, o.min_gamma, d.value("validation", nlohmann::json()));

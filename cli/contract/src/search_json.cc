@@ -8,8 +8,10 @@
 #include <sstream>
 
 #include "tausynth/contract/common.h"
+#include "tausynth/contract/design_report.h"
 #include "tausynth/contract/errors.h"
 #include "tausynth/contract/output.h"
+#include "tausynth/contract/problem_config.h"
 #include "tausynth/contract/validation_policy.h"
 
 namespace tausynth::contract {
@@ -67,6 +69,25 @@ nlohmann::json SearchToJson(const Config& config, const SearchRequest& req, cons
       ev.detail = "validating the best design in the simulator and its true figures";
       req.progress(ev);
     }
+    // The plant, so that `check` re-verifies the design from this file alone, as a design file.
+    d["plant"] = PlantToJson(config.plant);
+    if (HasProblemSections(config)) {
+      // [controller] / [robust]: the design's fields as a design file has them (controller,
+      // worst_case, robust; the validation of a gain loop and its true figures).
+      AttachDesignFields(config, *s.design, nlohmann::json::array(), req.validate, &d);
+      j["controller"] = d["controller"];
+      j["worst_case"] = d["worst_case"];
+      j["conservatism"] = DelayMarginConservatism(d);
+      const nlohmann::json t = d.value("conservatism", nlohmann::json());
+      if (t.is_object()) {
+        if (j["conservatism"].is_null()) j["conservatism"] = nlohmann::json::object();
+        j["conservatism"]["true_tau_limit_s"] = t["true_tau_limit_s"];
+        j["conservatism"]["tau_bar_over_true_limit"] = t["tau_bar_over_true_limit"];
+        j["conservatism"]["true_max_hinf_norm_refined"] = t["true_max_hinf_norm"];
+      }
+      j["design"] = d;
+      return j;
+    }
     if (req.validate) AttachValidation(config, *s.design, &d);
     j["conservatism"] = DelayMarginConservatism(d);
     // The ratios against the gain's true figures: τ̄ over the delay where the true norm reaches γ
@@ -83,6 +104,10 @@ nlohmann::json SearchToJson(const Config& config, const SearchRequest& req, cons
   } else {
     j["design"] = nullptr;
     j["conservatism"] = nullptr;
+    if (HasProblemSections(config)) {
+      j["controller"] = nullptr;
+      j["worst_case"] = nullptr;
+    }
   }
   return j;
 }
@@ -91,7 +116,11 @@ nlohmann::json SearchToJson(const Config& config, const SearchRequest& req, cons
 
 nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
   const synth::SearchOptions o = MakeSearchOptions(config, req);
-  const synth::SearchSummary s = synth::SearchMaxTauBar(ToSynthPlant(config.plant), req.gamma, o);
+  // [controller] / [robust]: the searches of the problem (output feedback, structure masks, a
+  // plant set with one common functional), each probe a design of the problem and its certificate.
+  const synth::SearchSummary s = HasProblemSections(config)
+                                     ? synth::SearchMaxTauBar(ProblemOf(config), req.gamma, o)
+                                     : synth::SearchMaxTauBar(ToSynthPlant(config.plant), req.gamma, o);
   nlohmann::json j = SearchToJson(config, req, s);
   j["gamma"] = req.gamma;
   return j;
@@ -99,7 +128,9 @@ nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
 
 nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req) {
   const synth::SearchOptions o = MakeSearchOptions(config, req);
-  const synth::SearchSummary s = synth::SearchMinGamma(ToSynthPlant(config.plant), req.tau_bar_s, o);
+  const synth::SearchSummary s = HasProblemSections(config)
+                                     ? synth::SearchMinGamma(ProblemOf(config), req.tau_bar_s, o)
+                                     : synth::SearchMinGamma(ToSynthPlant(config.plant), req.tau_bar_s, o);
   nlohmann::json j = SearchToJson(config, req, s);
   j["tau_bar_s"] = req.tau_bar_s;
   if (s.estimate)

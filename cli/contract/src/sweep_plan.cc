@@ -13,6 +13,9 @@
 #include "tausynth/contract/output.h"
 #include "tausynth/contract/sha256.h"
 #include "tausynth/contract/design_file.h"
+#include "tausynth/contract/design_report.h"
+#include "tausynth/contract/problem_config.h"
+#include "tausynth/contract/problem_results.h"
 #include "tausynth/contract/validation_policy.h"
 #include "tausynth/synth/search.h"
 
@@ -50,6 +53,52 @@ void MoveSolverTime(nlohmann::json* d, nlohmann::json* timing) {
     (*timing)["solver_wall_s"] = (*d)["solver"]["wall_s"];
     (*d)["solver"].erase("wall_s");
   }
+}
+
+// [controller] / [robust] in a sweep: what the points cannot take is refused at its key.
+void CheckSweepProblem(const Config& c, const std::string& method) {
+  const bool ctl = c.controller.present;
+  const std::string section = ctl ? "controller" : "robust";
+  const int line = ctl ? c.controller.line : c.robust.line;
+  if (c.controller.given)
+    throw InputError(c.path, c.controller.given_line, "controller",
+                     "a given controller is analysed by `analyze` and re-verified by `check`; a sweep designs one "
+                     "per point (remove F, or Ac, Bc, Cc, Dc)");
+  if (c.sweep.fixed_gain)
+    throw InputError(c.path, c.sweep.line, "sweep.fixed_gain",
+                     "a fixed-gain sweep certifies [gain] K, state feedback on one plant; with [" + section + "] (line " +
+                         std::to_string(line) + ") each point designs the problem's controller");
+  if (!c.robust.vertex_plants.empty() &&
+      (!c.sweep.plant.empty() || !c.sweep.alpha.empty() || !c.sweep.beta.empty()))
+    throw InputError(c.path, c.robust.line, "robust.plant",
+                     "explicit [[robust.plant]] vertices are fixed matrices: a sweep of plant parameters, alpha or "
+                     "beta would not change them (sweep gamma or tau_bar, or give quarter-car intervals)");
+  for (const RobustInterval& in : c.robust.intervals)
+    for (const auto& [key, values] : c.sweep.plant)
+      if (key == in.key)
+        throw InputError(c.path, in.line, "robust." + in.key,
+                         in.key + " is both swept ([sweep] " + key + ") and an interval of [robust]: give it in one of them");
+  CheckProblemMethod(c, method, false);
+}
+
+// What of [controller] / [robust] changes every point's result: the controller's type, order and
+// masks, and the plant set (intervals, grid, cells; explicit vertices).
+nlohmann::json ProblemIdentity(const Config& c) {
+  nlohmann::json j;
+  const synth::ControllerSpec& s = c.controller.spec;
+  auto mask = [](const Eigen::MatrixXd& M) { return M.size() ? MatrixToJson(M) : nlohmann::json(nullptr); };
+  if (c.controller.present)
+    j["controller"] = {{"type", synth::ToString(s.type)}, {"order", s.order}, {"structure", mask(s.mask)},
+                       {"structure_Ac", mask(s.mask_Ac)}, {"structure_Bc", mask(s.mask_Bc)},
+                       {"structure_Cc", mask(s.mask_Cc)}};
+  if (c.robust.present) {
+    nlohmann::json iv = nlohmann::json::array();
+    for (const RobustInterval& in : c.robust.intervals) iv.push_back({in.key, in.min, in.max});
+    j["robust"] = {{"intervals", iv}, {"grid", c.robust.grid}, {"cells", c.robust.cells},
+                   {"max_cells", c.robust.max_cells}};
+    if (!c.robust.vertex_plants.empty()) j["robust"]["vertices"] = PlantSetToJson(BuildPlantSet(c), "")["vertices"];
+  }
+  return j;
 }
 
 }  // namespace
@@ -113,6 +162,10 @@ SweepGrid::SweepGrid(const Config& config) : config_(config) {
   if (fixed_gain_ && method_ == "bessel_legendre") identity_["fixed_gain"] = true;
   if (mode_ == "max_tau_bar") identity_["tau_bar_tol_s"] = sw.tau_bar_tol_s;
   if (mode_ == "min_gamma") identity_["gamma_rel_tol"] = sw.gamma_rel_tol;
+  if (HasProblemSections(config)) {
+    CheckSweepProblem(config, design_method_);
+    identity_["problem"] = ProblemIdentity(config);
+  }
   grid_hash_ = JsonHash(identity_);
 }
 
@@ -201,13 +254,27 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
   line["point"] = grid.Point(index);
   line["plant"] = PlantToJson(c.plant);
   nlohmann::json timing = nlohmann::json::object();
+  const bool problem = HasProblemSections(c);
   try {
     const synth::Plant plant = ToSynthPlant(c.plant);
     synth::DesignOptions opts = MakeDesignOptions(c, o.solver);
     opts.stop = o.stop;
     std::unique_lock<std::mutex> ipopt_turn(IpoptMutex(), std::defer_lock);
     if (opts.backend == synth::Backend::kIpopt) ipopt_turn.lock();
-    if (mode == "design") {
+    if (problem && mode == "design") {
+      // [controller] / [robust]: the problem's design, as `design` makes it (quarter-car intervals
+      // certified cell by cell where one common functional does not suffice, CertifyCells).
+      synth::DesignResult r = synth::Design(ProblemOf(c), grid.design_method(), gamma, tau, opts);
+      nlohmann::json cells = nlohmann::json::array();
+      if (!c.robust.intervals.empty()) r = CertifyCells(c, grid.design_method(), r, false, gamma, tau, opts, &cells);
+      if (ipopt_turn.owns_lock()) ipopt_turn.unlock();
+      nlohmann::json d = DesignToJson(r);
+      MoveSolverTime(&d, &timing);
+      AttachDesignFields(c, r, cells, o.validate, &d);
+      line.update(d);
+      line["gamma"] = gamma;
+      line["tau_bar_s"] = r.tau_bar_s;
+    } else if (mode == "design") {
       // A fixed-gain sweep certifies [gain] K by the method's certificate for a given gain.
       const synth::DesignResult r = grid.fixed_gain()
                                         ? synth::Certify(plant, grid.design_method(), *c.gain, gamma, tau, opts)
@@ -231,10 +298,19 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
       so.method = grid.design_method();
       so.tau_tolerance_s = c.sweep.tau_bar_tol_s;
       so.gamma_relative_tolerance = c.sweep.gamma_rel_tol;
-      const synth::SearchSummary s = mode == "max_tau_bar" ? synth::SearchMaxTauBar(plant, gamma, so)
-                                                           : synth::SearchMinGamma(plant, tau, so);
+      // [controller] / [robust]: the searches of the problem (each probe a design of it).
+      const synth::SearchSummary s =
+          problem ? (mode == "max_tau_bar" ? synth::SearchMaxTauBar(ProblemOf(c), gamma, so)
+                                           : synth::SearchMinGamma(ProblemOf(c), tau, so))
+                  : (mode == "max_tau_bar" ? synth::SearchMaxTauBar(plant, gamma, so)
+                                           : synth::SearchMinGamma(plant, tau, so));
       if (ipopt_turn.owns_lock()) ipopt_turn.unlock();
-      if (s.design) {
+      if (s.design && problem) {
+        nlohmann::json d = DesignToJson(*s.design);
+        MoveSolverTime(&d, &timing);
+        AttachDesignFields(c, *s.design, nlohmann::json::array(), o.validate, &d);
+        line.update(d);
+      } else if (s.design) {
         nlohmann::json d = DesignToJson(*s.design);
         MoveSolverTime(&d, &timing);
         if (o.validate) AttachValidation(c, *s.design, &d);

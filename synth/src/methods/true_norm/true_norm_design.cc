@@ -71,6 +71,20 @@ std::vector<TrueNormStart> StateFeedbackStarts(const Plant& plant, double gamma,
       so.design = o;
       so.design.time_limit_s = 0.0;
       so.design.stop = stop;
+      // This search's probes find a start, they are not the caller's probes: its progress says
+      // what runs ("gain_search"), without a best value (a Theorem 1 tau_bar of a state-feedback
+      // gain is no certificate of the controller sought), so that a caller's probe count and
+      // best certified value are its own summary's.
+      if (o.progress)
+        so.design.progress = [inner = o.progress](const ProgressEvent& e) {
+          if (e.kind != "probe") return inner(e);
+          ProgressEvent g = e;
+          g.kind = "gain_search";
+          g.detail = "theorem1 start: " + e.detail;
+          g.best = std::numeric_limits<double>::quiet_NaN();
+          g.best_name.clear();
+          inner(g);
+        };
       const SearchSummary s = t1.MaxTauBar(Problem::Of(plant), gamma, so, stop);
       spent->solves += s.solves;
       spent->newton_steps += static_cast<int>(s.newton_steps);

@@ -31,6 +31,16 @@ struct DesignReport {
   bool below_target = false;
 };
 
+/// The fields a design of a [controller] / [robust] problem carries beside DesignToJson's, in a
+/// design file and in a search's or a sweep point's design alike: `controller`, `worst_case`,
+/// `robust` and `cells` (problem_results.h, AttachProblem), the simulator's validation of the
+/// nominal loop u = K x(t - tau) (K = F C2 for a static output feedback; a dynamic controller's
+/// loop is not a gain: `validation` null, its true figures are synth's) and, certified, the true
+/// figures (`conservatism`). Without those sections: `worst_case` of the plain state feedback, the
+/// validation and the true figures. Returns false when a certified design fails its validation.
+bool AttachDesignFields(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells, bool validate,
+                        nlohmann::json* design);
+
 /// The design file of `r`, designed on `config`'s plant.
 DesignReport MakeDesignReport(const Config& config, const synth::DesignResult& r, const DesignReportOptions& options);
 
