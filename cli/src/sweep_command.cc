@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <set>
 #include <thread>
@@ -17,6 +18,7 @@
 #include "app.h"
 #include "tausynth/contract/problem_config.h"
 #include "command_support.h"
+#include "progress_reporter.h"
 #include "design_flags.h"
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/validation_policy.h"
@@ -124,6 +126,17 @@ int RunSweep(SweepOptions o) {
 
   SweepProgress progress(static_cast<long>(mine.size()), static_cast<long>(finished.size()), finished_certified,
                          o.common.quiet);
+  // Inside the points, at least every 5 s: the solves and probes of every point so far and what
+  // runs. A best value belongs to one point's search, and a point's stage (its validation) does
+  // not end the sweep's solving: the heartbeat gets neither.
+  ProgressReporter work("sweep work", o.common.quiet);
+  run.progress = [sink = work.Sink()](const synth::ProgressEvent& e) {
+    synth::ProgressEvent w = e;
+    w.best = std::numeric_limits<double>::quiet_NaN();
+    w.best_name.clear();
+    if (w.kind == "stage") w.kind = "point_stage";
+    sink(w);
+  };
   try {
     SolveSweepPoints(grid, todo, run, header, jobs, [&](long, const nlohmann::json& line) {
       const std::string text = line.dump() + "\n";
@@ -139,9 +152,11 @@ int RunSweep(SweepOptions o) {
       progress.Point(BoolOr(line, "certified"));
     });
   } catch (...) {
+    work.Finish();
     progress.Finish();
     throw;
   }
+  work.Finish();
   progress.Finish();
 
   const long certified = progress.certified();  // resumed points included, as the progress lines

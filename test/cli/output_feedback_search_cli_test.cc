@@ -170,14 +170,25 @@ TEST(OutputFeedbackSearchCli, SweepOverGammaIsMonotoneAndEachPointIsTheSingleSea
   const TestTempDir tmp;
   const std::string cfg = tmp.File("sweep.toml"), out = tmp.File("sweep.jsonl");
   WriteText(cfg, std::string(kSmall) + kSmallDesign + "[sweep]\nmode = \"max_tau_bar\"\ngamma = [2.5, 3]\ntau_bar_tol = 0.005\n");
-  CliResult r = RunCli(tmp, "sweep -c " + cfg + " --jobs 2 --random-starts 0 -q -o " + out);
+  CliResult r = RunCli(tmp, "sweep -c " + cfg + " --jobs 2 --random-starts 0 -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
   std::map<double, nlohmann::json> by_gamma;
+  int solves = 0, probes = 0;
   for (const std::string& l : CompleteLines(Slurp(out))) {
     const nlohmann::json j = nlohmann::json::parse(l);
     by_gamma[j["point"]["gamma"].get<double>()] = j;
+    solves += j["search"]["solves"].get<int>();
+    probes += j["search"]["probe_count"].get<int>();
   }
   ASSERT_EQ(by_gamma.size(), 2u);
+  // The last line of the points' heartbeat counts what the lines count.
+  const std::string err = r.err;
+  const size_t at = err.rfind("sweep work: ");
+  ASSERT_NE(at, std::string::npos) << err;
+  EXPECT_EQ(err.substr(at, err.find('\n', at) - at).rfind("sweep work: " + std::to_string(solves) + " solves, " +
+                                                          std::to_string(probes) + " probes", 0),
+            0u)
+      << err;
   double previous = 0.0;
   for (const auto& [gamma, j] : by_gamma) {
     SCOPED_TRACE("gamma " + Num(gamma));

@@ -422,10 +422,12 @@ void CheckProblemMethod(const Config& c, const std::string& method, bool method_
 void RefuseProblemSections(const Config& c, const std::string& command) {
   if (c.controller.present)
     throw InputError(c.path, c.controller.line, "controller",
-                     "[controller] is used by design, check and analyze; " + command + " does not take it");
+                     "[controller] is used by design, search (--max-tau-bar, --min-gamma), sweep, check and analyze; " +
+                         command + " does not take it");
   if (c.robust.present)
     throw InputError(c.path, c.robust.line, "robust",
-                     "[robust] is used by design, check and analyze; " + command + " does not take it");
+                     "[robust] is used by design, search (--max-tau-bar, --min-gamma), sweep, check and analyze; " +
+                         command + " does not take it");
 }
 
 nlohmann::json ControllerToJson(const synth::Controller& c, const synth::ControllerSpec& spec) {

@@ -259,6 +259,7 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
     const synth::Plant plant = ToSynthPlant(c.plant);
     synth::DesignOptions opts = MakeDesignOptions(c, o.solver);
     opts.stop = o.stop;
+    opts.progress = o.progress;
     std::unique_lock<std::mutex> ipopt_turn(IpoptMutex(), std::defer_lock);
     if (opts.backend == synth::Backend::kIpopt) ipopt_turn.lock();
     if (problem && mode == "design") {

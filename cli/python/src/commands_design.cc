@@ -158,7 +158,8 @@ contract::SearchRequest SearchRequestOf(const json& req, const CallContext& ctx)
 // As `tausynth search --max-tau-bar / --min-gamma / --frontier`.
 json SearchCommand(const std::string& what, const json& req, const CallContext& ctx) {
   const contract::Config config = ConfigOf(req);
-  contract::RefuseProblemSections(config, "search");
+  // The command line's search takes [controller] / [robust] (its flag checks are the command's).
+  contract::RefuseProblemSections(config, "the Python search (use `tausynth search`)");
   const contract::SearchRequest r = SearchRequestOf(req, ctx);
   json j = contract::Envelope("search", config, {r.solver.seed});
   IpoptTurn turn(r.solver);

@@ -99,6 +99,9 @@ struct SweepRunOptions {
   /// Cancellation (Python's Ctrl-C): the running points end within one backend iteration and
   /// their lines are dropped (a stopped point is not finished); no further point starts.
   synth::StopToken stop;
+  /// Progress events of every point's solves (may be empty; called from the points' threads):
+  /// the command's heartbeat. Not part of a result.
+  synth::ProgressSink progress;
 };
 /// {"solver", "max_iterations", "random_starts", "seed", "brl_seed", "paper_seeds", "validate"}.
 nlohmann::json OptionsJson(const SweepRunOptions& o);
