@@ -49,7 +49,7 @@ std::map<std::string, std::string> Snapshot(const std::string& dir) {
   return m;
 }
 
-// A design file (brl: fast) and a search result, made once per process.
+// A design file (brl: fast) and another command's result, made once per process.
 const std::string& DesignText() {
   static const std::string text = [] {
     const std::string dir = std::filesystem::temp_directory_path() / ("tausynth_bad_input_design_" + std::to_string(::getpid()));
@@ -65,12 +65,13 @@ const std::string& DesignText() {
   return text;
 }
 
-const std::string& SearchText() {
+// Another command's result (check takes designs, search results and sweeps, not an analysis).
+const std::string& AnalyzeText() {
   static const std::string text = [] {
-    const std::string dir = std::filesystem::temp_directory_path() / ("tausynth_bad_input_search_" + std::to_string(::getpid()));
+    const std::string dir = std::filesystem::temp_directory_path() / ("tausynth_bad_input_analyze_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const std::string out = dir + "/s.json";
-    const int st = std::system((std::string(TAUSYNTH_BINARY) + " search -q --min-gamma --tau-bar 0 -c " + kSrc +
+    const int st = std::system((std::string(TAUSYNTH_BINARY) + " analyze -q -c " + kSrc +
                                 "/data/quarter_car.toml -o " + out + " >/dev/null 2>&1").c_str());
     EXPECT_EQ(WEXITSTATUS(st), 0);
     std::string t = Slurp(out);
@@ -99,7 +100,7 @@ class BadInputCli : public ::testing::TestWithParam<BadInput> {
         {"{sweepcfg}", d + "/sweep.toml"},
         {"{design}", d + "/design.json"},
         {"{lines}", d + "/two_designs.jsonl"},
-        {"{search}", d + "/search.json"},
+        {"{analysis}", d + "/analysis.json"},
         {"{profile}", d + "/profile.csv"},
         {"{cfg}", d + "/cfg.toml"},
         {"{out}", d + "/out.json"},
@@ -132,7 +133,7 @@ class BadInputCli : public ::testing::TestWithParam<BadInput> {
       t.replace(t.find("123456789"), 9, "1e999");
       WriteText(v.at("{design_overflow}"), t);
     }
-    if (c.args.find("{search}") != std::string::npos) WriteText(v.at("{search}"), SearchText());
+    if (c.args.find("{analysis}") != std::string::npos) WriteText(v.at("{analysis}"), AnalyzeText());
   }
   TestTempDir dir_;
 };
@@ -281,7 +282,7 @@ const std::vector<BadInput> kCases = {
     {"CheckOutputIsTheDesign", "check {design} -o {design}", "-o {design}: is an input"},
     {"CheckJunitFolderMissing", "check {design} --junit {dir}/no_such_folder/r.xml", "--junit {dir}/no_such_folder/r.xml: the folder"},
     {"CheckOutputAndJunitTheSame", "check {design} -o {out} --junit {out}", "-o and --junit: both name"},
-    {"CheckASearchResult", "check {search} -o {out}", "{search}: key 'schema': is a `tausynth search` result"},
+    {"CheckAnAnalysis", "check {analysis} -o {out}", "{analysis}: key 'schema': is a `tausynth analyze` result"},
     {"CheckTauBarAString", "check {design_tau_string} -o {out}", "{design_tau_string}: key 'tau_bar_s': must be a number (s), got \"0.026\""},
     {"CheckGammaAString", "check {design_gamma_string} -o {out}", "{design_gamma_string}: key 'gamma': must be a number, got \"11\""},
     {"CheckNegativeGamma", "check {design_gamma_negative} -o {out}", "key 'gamma': must be a finite number > 0, got -11"},
