@@ -301,6 +301,24 @@ TEST(OutputFeedbackSearchCli, TimeLimitEndsWithTimeLimitAndTheCountsOfTheProgres
   EXPECT_EQ(std::stoi(probes), j["probe_count"].get<int>()) << r.err;
 }
 
+// A state-feedback search result is re-verified the same way (its design embeds its plant).
+TEST(OutputFeedbackSearchCli, CheckReverifiesAStateFeedbackSearchResult) {
+  const TestTempDir tmp;
+  const std::string cfg = tmp.File("brl.toml"), out = tmp.File("s.json");
+  WriteText(cfg, "[plant]\ntype = \"quarter_car\"\n[design]\nmethod = \"brl\"\ntau_bar = 0\n");
+  CliResult r = RunCli(tmp, "search -c " + cfg + " --min-gamma --tau-bar 0 -q --json -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = Read(out);
+  EXPECT_EQ(j["design"]["plant"]["type"], "quarter_car");
+  r = RunCli(tmp, "check " + out);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("1 passed, 0 failed"), std::string::npos) << r.out;
+  for (auto& v : j["design"]["K"][0]) v = 0.5 * v.get<double>();  // not the certified gain
+  WriteText(out, j.dump());
+  r = RunCli(tmp, "check " + out);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+}
+
 TEST(OutputFeedbackSearchCli, CombinationsThatDoNothingExit2NamingFileLineKey) {
   const TestTempDir tmp;
   const std::string cfg = tmp.File("static.toml"), out = tmp.File("o.json");
