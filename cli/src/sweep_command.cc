@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <set>
 #include <thread>
@@ -17,6 +18,7 @@
 #include "app.h"
 #include "tausynth/contract/problem_config.h"
 #include "command_support.h"
+#include "progress_reporter.h"
 #include "design_flags.h"
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/validation_policy.h"
@@ -60,7 +62,6 @@ int RunSweep(SweepOptions o) {
                      "without -o (the lines go to stdout already); with -o it also prints them");
   Config base = LoadConfig(o.common.config_path);
   RefuseDesignOnlyKeys(base, "sweep");
-  RefuseProblemSections(base, "sweep");
   CheckOutputPath(o.common.output_path, "-o", {o.common.config_path});
   if (!o.method.empty()) {
     if (!MethodHasRole(o.method, MethodRole::kDesign))
@@ -73,6 +74,8 @@ int RunSweep(SweepOptions o) {
                        MethodList(MethodRole::kSearch));
     base.sweep.method = o.method;
   }
+  // [controller] / [robust]: the method must take them (the grid checks the rest, sweep_plan.h).
+  if (HasProblemSections(base)) CheckProblemMethod(base, base.sweep.method.empty() ? base.design.method : base.sweep.method, !o.method.empty());
   const Shard shard = ParseShard(o.shard);
   o.solver.paper_seeds = !o.no_paper_seeds;
   const SweepGrid grid(base);
@@ -123,6 +126,17 @@ int RunSweep(SweepOptions o) {
 
   SweepProgress progress(static_cast<long>(mine.size()), static_cast<long>(finished.size()), finished_certified,
                          o.common.quiet);
+  // Inside the points, at least every 5 s: the solves and probes of every point so far and what
+  // runs. A best value belongs to one point's search, and a point's stage (its validation) does
+  // not end the sweep's solving: the heartbeat gets neither.
+  ProgressReporter work("sweep work", o.common.quiet);
+  run.progress = [sink = work.Sink()](const synth::ProgressEvent& e) {
+    synth::ProgressEvent w = e;
+    w.best = std::numeric_limits<double>::quiet_NaN();
+    w.best_name.clear();
+    if (w.kind == "stage") w.kind = "point_stage";
+    sink(w);
+  };
   try {
     SolveSweepPoints(grid, todo, run, header, jobs, [&](long, const nlohmann::json& line) {
       const std::string text = line.dump() + "\n";
@@ -138,9 +152,11 @@ int RunSweep(SweepOptions o) {
       progress.Point(BoolOr(line, "certified"));
     });
   } catch (...) {
+    work.Finish();
     progress.Finish();
     throw;
   }
+  work.Finish();
   progress.Finish();
 
   const long certified = progress.certified();  // resumed points included, as the progress lines
@@ -171,6 +187,9 @@ void AddSweepCommand(CLI::App& app, CommandRunner* run) {
       "a point's answer does not depend on --jobs, --shard, resuming or the order of points (no\n"
       "warm start across points). --shard I/N runs every N-th point (cluster arrays, see\n"
       "scripts/sweep_slurm.sh); `tausynth merge` joins shards; `tausynth check -c` gates on them.\n"
+      "With [controller] (output feedback, structure masks) or [robust] (a plant set) every point\n"
+      "designs or searches that problem by bessel_legendre; its line carries the controller and the\n"
+      "true worst case.\n"
       "Example: tausynth sweep -c data/examples/sweep.toml -o sweep.jsonl --jobs 2");
   CommonFlagsSpec spec;
   spec.config_required = true;
