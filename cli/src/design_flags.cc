@@ -43,7 +43,8 @@ void AddSolverFlags(CLI::App* sub, SolverSettings* f, bool* no_paper_seeds) {
   sub->add_option("--time-limit", f->time_limit_s,
                   "wall-clock limit in s (0 = none, the default; Ipopt's own share is CPU time): design ends with\n"
                   "termination time_limit and"
-                  " the best point so far; search: of the whole search (the bracket so far); sweep: of each point");
+                  " the best point so far; search: of the whole search (the bracket so far; exit 4, incomplete,\n"
+                  "if it stopped before the bracket closed); sweep: of each point");
   sub->add_option("--memory-limit", f->memory_limit_gb,
                   "GB one backend solve may need, > 0 (default 4.29 = 4 GiB, or half the RAM if less): each\n"
                   "solve's memory is estimated before it runs and a larger one is refused (exit 2) with its figure");

@@ -143,7 +143,12 @@ int RunSearch(SearchCommandOptions o) {
   if (o.max_tau_bar || o.min_gamma) {
     const nlohmann::json r = o.max_tau_bar ? SearchMaxTauBar(config, req) : SearchMinGamma(config, req);
     j.update(r);
-    code = r["best_certified"].is_null() ? kExitNotCertified : kExitOk;
+    // A search stopped before its bracket closed (--time-limit, Ctrl-C) is incomplete: the
+    // bracket so far is written, exit 4; with nothing certified, exit 1.
+    const std::string t = r.value("termination", std::string());
+    code = r["best_certified"].is_null() ? kExitNotCertified
+           : (t == "time_limit" || t == "cancelled") ? kExitIncomplete
+                                                     : kExitOk;
   } else {
     req.points = o.points;
     // The frontier needs a range: [0, tau_bar_max] with tau_bar_max > 0 (an empty range would

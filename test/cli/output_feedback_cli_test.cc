@@ -104,3 +104,33 @@ TEST(OutputFeedbackCli, AnalyzeStaticWithGainFlagAndDynamicCertified) {
 }
 
 }  // namespace
+
+namespace {
+
+// An inverted pendulum measured by its position alone: no static gain u = F y stabilises it (the
+// loop s² − 9.81 − F has a root s >= 0 or a pair on the axis for every F), so no controller is
+// designed. The file says so in the controller asked for, and `check` reads it: FAIL, exit 1.
+TEST(OutputFeedbackCli, ADesignWithoutAControllerIsWrittenAsSuchAndCheckFailsIt) {
+  const TestTempDir tmp;
+  const std::string cfg = tmp.File("pend.toml");
+  WriteText(cfg,
+            "[plant]\ntype = \"matrices\"\nA = [[0, 1], [9.81, 0]]\nB1 = [[0], [1]]\nB2 = [[0], [1]]\n"
+            "C1 = [[1, 0], [0, 0]]\nD12 = [[0], [0.1]]\nC2 = [[1, 0]]\n"
+            "[controller]\ntype = \"static_output\"\n"
+            "[design]\nmethod = \"bessel_legendre\"\ngamma = 5.0\ntau_bar = 0.05\n");
+  const std::string out = tmp.File("d.json");
+  CliResult r = RunCli(tmp, "design -c " + cfg + " -o " + out);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("controller: static_output, none designed"), std::string::npos) << r.out;
+  const nlohmann::json d = Read(out);
+  ASSERT_TRUE(d.is_object());
+  EXPECT_FALSE(d["certified"].get<bool>());
+  EXPECT_EQ(d["controller"]["type"], "static_output");
+  EXPECT_TRUE(d["controller"]["matrices"].is_null());
+  EXPECT_TRUE(d["K"].is_null());
+  r = RunCli(tmp, "check " + out);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("no controller was designed"), std::string::npos) << r.out;
+}
+
+}  // namespace

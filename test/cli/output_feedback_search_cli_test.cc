@@ -286,7 +286,7 @@ TEST(OutputFeedbackSearchCli, TimeLimitEndsWithTimeLimitAndTheCountsOfTheProgres
   const nlohmann::json j = Read(out);
   ASSERT_TRUE(j.is_object()) << r.err;
   EXPECT_EQ(j["termination"], "time_limit");
-  EXPECT_EQ(r.code, j["best_certified"].is_null() ? 1 : 0) << r.err;
+  EXPECT_EQ(r.code, j["best_certified"].is_null() ? 1 : 4) << r.err;  // 4: incomplete
   // The last progress line counts what the result counts.
   const std::regex line("search: ([0-9]+) solves(, ([0-9]+) probes)?");
   std::string solves, probes = "0";

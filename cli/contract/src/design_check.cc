@@ -276,8 +276,12 @@ CheckedDesign CheckDesign(PlantSource* plants, const JsonlLine& doc, const Check
   // A dynamic controller has no K (its loop is not a gain): its matrices are the controller's.
   const bool dynamic = d.contains("controller") && d["controller"].is_object() &&
                        StringOr(d["controller"], "type") == "dynamic_output";
-  const bool has_matrices = ((d.contains("K") && d["K"].is_array()) || dynamic) && d.contains("certificate") &&
-                            d["certificate"].is_object();
+  // A design without a controller (no start was stable): "controller.matrices" null, or an empty K.
+  const bool no_controller = (d.contains("controller") && d["controller"].is_object() &&
+                              d["controller"].contains("matrices") && d["controller"]["matrices"].is_null()) ||
+                             (!dynamic && d.contains("K") && d["K"].is_array() && d["K"].empty());
+  const bool has_matrices = !no_controller && ((d.contains("K") && d["K"].is_array()) || dynamic) &&
+                            d.contains("certificate") && d["certificate"].is_object();
   // A design stopped before any solve: the plant allows no certificate (its "diagnosis").
   const bool diagnosed = d.contains("diagnosis") && d["diagnosis"].is_string();
   // An uncertified design over a plant set claims no set (robust.claim ""): nothing to re-verify.
@@ -294,6 +298,7 @@ CheckedDesign CheckDesign(PlantSource* plants, const JsonlLine& doc, const Check
     r["message"] = d.contains("error")  ? d["error"].get<std::string>()
                    : diagnosed           ? "no solve run: " + d["diagnosis"].get<std::string>()
                    : unclaimed           ? std::string("the design claims no plant of its set")
+                   : no_controller       ? std::string("no controller was designed")
                                          : "no design to re-verify (nothing was certified)";
     out.Fail("uncertified", "not certified: " + r["message"].get<std::string>());
     return out;

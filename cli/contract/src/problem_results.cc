@@ -229,8 +229,21 @@ std::string WorstCaseText(const nlohmann::json& d) {
 
 void AttachProblem(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells,
                    nlohmann::json* d) {
-  (*d)["controller"] = ControllerToJson(r.controller, config.controller.spec);
-  if (r.controller.type == synth::ControllerType::kDynamicOutput) (*d)["K"] = nullptr;
+  // No controller designed (no start was stable, a diagnosed plant): the controller asked for,
+  // without matrices, and no gain.
+  const synth::Controller& c = r.controller;
+  const bool designed = c.K.size() > 0 || c.F.size() > 0 || c.Dc.size() > 0;
+  if (designed) {
+    (*d)["controller"] = ControllerToJson(c, config.controller.spec);
+  } else {
+    synth::Controller asked;
+    asked.type = config.controller.spec.type;
+    (*d)["controller"] = ControllerToJson(asked, config.controller.spec);
+    (*d)["controller"]["order"] = config.controller.spec.order;
+    (*d)["controller"]["matrices"] = nullptr;
+    (*d)["K"] = nullptr;
+  }
+  if (c.type == synth::ControllerType::kDynamicOutput) (*d)["K"] = nullptr;
   (*d)["worst_case"] = WorstCaseJson(config, r);
   if (!config.robust.present) return;
   const synth::PlantSet set = BuildPlantSet(config);
@@ -267,7 +280,7 @@ std::string ProblemText(const nlohmann::json& d) {
     const auto& c = d["controller"];
     std::snprintf(b, sizeof b, "controller: %s%s, %s\n", c["type"].get<std::string>().c_str(),
                   c["order"].get<int>() > 0 ? (" of order " + c["order"].dump()).c_str() : "",
-                  c["matrices"].dump().c_str());
+                  c["matrices"].is_null() ? "none designed" : c["matrices"].dump().c_str());
     s += b;
   }
   s += WorstCaseText(d);

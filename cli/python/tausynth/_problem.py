@@ -71,7 +71,8 @@ class Controller:
     def _from_json(cls, j):
         """A design file's controller object {type, order, matrices, structure}."""
         m, s = j.get("matrices") or {}, j.get("structure") or {}
-        arr = lambda v: None if v is None else np.array(v, dtype=float).reshape(len(v), -1)
+        # An empty matrix is none (a design that found no controller).
+        arr = lambda v: None if v is None or len(v) == 0 else np.array(v, dtype=float).reshape(len(v), -1)
         t = j["type"]
         c = cls(t, order=j.get("order") if t == "dynamic_output" else None,
                 structure=arr(s.get({"state": "K", "static_output": "F"}.get(t, "Dc"))),

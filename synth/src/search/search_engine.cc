@@ -76,8 +76,10 @@ SearchSummary SearchRun::Finish(const BracketSearchSummary& s, const std::string
   if (stop_.StopRequested() && s.termination != BracketTermination::kConverged) {
     const bool cancelled = stop_.reason() == StopReason::kCancelled;
     out.termination = cancelled ? BracketTermination::kCancelled : BracketTermination::kTimeLimit;
-    out.message = std::string(cancelled ? "stopped on request" : "time limit") + " (" + ToString(s.termination) + ": " +
-                  s.message + ")";
+    const std::string detail = s.termination == BracketTermination::kNotRun
+                                   ? std::string("before the bracket search began")
+                                   : std::string(ToString(s.termination)) + ": " + s.message;
+    out.message = std::string(cancelled ? "stopped on request" : "time limit") + " (" + detail + ")";
   } else {
     out.termination = s.termination;
     out.message = s.message;
