@@ -99,18 +99,22 @@ int RunDesign(DesignCommandOptions o) {
   ProgressReporter progress("design", o.common.quiet);
   opts.progress = progress.Sink();
   synth::DesignResult r;
-  nlohmann::json cells;
+  nlohmann::json cells, gain_design;
   if (problem_mode) {
     const synth::Problem problem = ProblemOf(config);
-    // Quarter-car intervals at min gamma: the gain search alone, then CertifyCells below (one
-    // common functional over the whole box is rarely the smallest gamma).
-    if (o.min_gamma && !config.robust.intervals.empty()) opts.true_norm.certify = false;
-    r = o.min_gamma ? synth::DesignMinGamma(problem, method, tau_bar, opts)
-                    : synth::Design(problem, method, gamma, tau_bar, opts);
-    // Quarter-car intervals: the certificate cell by cell, cells split where it fails
-    // (CertifyCells; the design's own certificate over the whole box stands when it suffices).
-    if (!config.robust.intervals.empty())
-      r = CertifyCells(config, method, r, o.min_gamma, gamma, tau_bar, opts, &cells);
+    if (o.min_gamma && !config.robust.intervals.empty()) {
+      // Quarter-car intervals at min gamma: the gain searches alone (at tau_bar and slightly
+      // beyond), each certified cell by cell; the smallest certified gamma kept
+      // (DesignMinGammaOverCells; one common functional over the whole box is rarely the smallest).
+      r = DesignMinGammaOverCells(config, method, tau_bar, opts, &cells, &gain_design);
+    } else {
+      r = o.min_gamma ? synth::DesignMinGamma(problem, method, tau_bar, opts)
+                      : synth::Design(problem, method, gamma, tau_bar, opts);
+      // Quarter-car intervals: the certificate cell by cell, cells split where it fails
+      // (CertifyCells; the design's own certificate over the whole box stands when it suffices).
+      if (!config.robust.intervals.empty())
+        r = CertifyCells(config, method, r, o.min_gamma, gamma, tau_bar, opts, &cells);
+    }
   } else {
     r = o.min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts)
                     : synth::Design(plant, method, gamma, tau_bar, opts);
@@ -126,6 +130,7 @@ int RunDesign(DesignCommandOptions o) {
   ro.min_gamma = o.min_gamma;
   ro.min_margin = min_margin;
   ro.cells = cells;
+  ro.gain_design = gain_design;
   const DesignReport report = MakeDesignReport(config, r, ro);
   progress.Finish();
   const nlohmann::json& j = report.file;

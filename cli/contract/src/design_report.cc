@@ -17,7 +17,7 @@ DesignReport MakeDesignReport(const Config& config, const synth::DesignResult& r
   j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
   nlohmann::json d = DesignToJson(r);
   // [controller] and [robust]: the controller object, the set's claim and its worst case.
-  if (HasProblemSections(config)) AttachProblem(config, r, o.cells, &d);
+  if (HasProblemSections(config)) AttachProblem(config, r, o.cells, &d, o.gain_design);
   else d["worst_case"] = WorstCaseJson(config, r);  // the plain state feedback's worst delay
   // The simulator's validation is of the nominal plant's loop u = K x(t - tau) (K = F C2 for a
   // static output feedback); a dynamic controller's loop is not a gain, and its true figures are

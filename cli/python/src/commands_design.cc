@@ -89,12 +89,18 @@ json DesignCommand(const json& req, const CallContext& ctx) {
   const double gamma = req.at("gamma"), tau_bar = req.at("tau_bar");
   IpoptTurn turn(s);
   synth::DesignResult r;
-  json cells;
+  json cells, gain_design;
   if (problem_mode) {
     const synth::Problem problem = contract::ProblemOf(config);
-    r = min_gamma ? synth::DesignMinGamma(problem, method, tau_bar, opts) : synth::Design(problem, method, gamma, tau_bar, opts);
-    if (contract::CellCount(config) > 1 && !ctx.stop.StopRequested())
-      r = contract::CertifyCells(config, method, r, min_gamma, gamma, tau_bar, opts, &cells);
+    if (min_gamma && !config.robust.intervals.empty()) {
+      // As `tausynth design`: the gains designed at tau_bar and slightly beyond, certified by cells.
+      r = contract::DesignMinGammaOverCells(config, method, tau_bar, opts, &cells, &gain_design);
+    } else {
+      r = min_gamma ? synth::DesignMinGamma(problem, method, tau_bar, opts)
+                    : synth::Design(problem, method, gamma, tau_bar, opts);
+      if (contract::CellCount(config) > 1 && !ctx.stop.StopRequested())
+        r = contract::CertifyCells(config, method, r, min_gamma, gamma, tau_bar, opts, &cells);
+    }
   } else {
     r = min_gamma ? synth::DesignMinGamma(plant, method, tau_bar, opts) : synth::Design(plant, method, gamma, tau_bar, opts);
   }
@@ -106,6 +112,7 @@ json DesignCommand(const json& req, const CallContext& ctx) {
   ro.min_gamma = min_gamma;
   ro.min_margin = opts.min_certificate_margin;
   ro.cells = cells;
+  ro.gain_design = gain_design;
   const contract::DesignReport report = contract::MakeDesignReport(config, r, ro);
   return {{"file", report.file}, {"brief", contract::DesignBrief(report.file)}, {"consistent", report.consistent},
           {"below_target", report.below_target}};

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <random>
@@ -220,17 +221,55 @@ DesignResult DesignTrueNorm(const Problem& problem, double gamma, double tau_bar
     MarkStopped(stop, &r.summary);
     return r;
   }
-  const std::vector<ClosedLoop> loops = VertexLoops(problem, gain.controller);
-  DesignResult r = RaiseOrder(
-      o, stop, [&](const DesignOptions& on) { return AnalyzeBesselLegendre(loops, gamma, tau_bar, on, stop); },
-      [](const DesignResult&) { return true; },
-      [](const DesignResult& a, const DesignResult& b) {
-        return a.certified != b.certified ? a.certified : a.margin.relative > b.margin.relative;
-      });
-  Decorate(problem, gain, gamma, tau_bar, &r);
+  auto certify = [&](const Controller& c) {
+    const std::vector<ClosedLoop> loops = VertexLoops(problem, c);
+    return RaiseOrder(
+        o, stop, [&](const DesignOptions& on) { return AnalyzeBesselLegendre(loops, gamma, tau_bar, on, stop); },
+        [](const DesignResult&) { return true; },
+        [](const DesignResult& a, const DesignResult& b) {
+          return a.certified != b.certified ? a.certified : a.margin.relative > b.margin.relative;
+        });
+  };
+  DesignResult r = certify(gain.controller);
+  TrueNormGain kept = gain;
+  std::string retreat;
+  if (!r.certified && !stop.StopRequested()) {
+    // The optimum of the true norm can sit at the edge of the stable set: a closed-loop pole
+    // tending to 0 (on the half car a deflection feedback that cancels the suspension spring) keeps
+    // the norm finite while every Lyapunov certificate degenerates (its P and S become singular).
+    // Then the points theta* + s (theta_0 - theta*) towards the start theta_0 the search came from,
+    // s = 1/8, 1/4, 1/2, whose true norm on [0, tau_bar] stays below gamma (1 - gamma_tolerance),
+    // are certified in turn; the first certified is kept and the result says so. Only a design
+    // whose certificate failed pays for this.
+    const ControllerParameters params(problem.nominal(), problem.controller);
+    const auto from = std::find_if(starts.begin(), starts.end(), [&](const TrueNormStart& t) { return t.label == gain.start; });
+    if (from != starts.end() && params.size() > 0) {
+      const Eigen::VectorXd t_opt = params.Theta(gain.controller), t_0 = params.Theta(from->Of());
+      for (double step : {0.125, 0.25, 0.5}) {
+        if (stop.StopRequested()) break;
+        const Controller c = params.FromTheta(t_opt + step * (t_0 - t_opt));
+        if (!c.IsValid(problem.nominal(), nullptr, &problem.controller)) continue;
+        const double j = WorstNorm(problem, c, tau_bar);
+        if (!(j <= gamma * (1.0 - o.true_norm.gamma_tolerance))) continue;
+        DesignResult rc = certify(c);
+        r.summary.Accumulate(rc.summary);
+        if (!rc.certified) continue;
+        rc.summary.SetCounts(r.summary);
+        r = std::move(rc);
+        kept.controller = c;
+        kept.K = c.type == ControllerType::kDynamicOutput ? Eigen::MatrixXd() : c.StateGain(problem.nominal());
+        char b[200];
+        std::snprintf(b, sizeof b, "; the true-norm optimum (norm %.6g) did not certify: kept the point %.3g of the way "
+                      "to its start (norm %.6g)", gain.max_norm, step, j);
+        retreat = b;
+        break;
+      }
+    }
+  }
+  Decorate(problem, kept, gamma, tau_bar, &r);
   r.summary.start = "true norm (" + gain.start + ")";
   r.summary.message += "; true-norm search: " + std::to_string(gain.evaluations) + " evaluations, " +
-                       std::to_string(gain.local_solves) + " local solves";
+                       std::to_string(gain.local_solves) + " local solves" + retreat;
   r.summary.Accumulate(spent);
   r.summary.wall_time_s = Since(t0);
   MarkStopped(stop, &r.summary);

@@ -21,6 +21,8 @@ struct DesignReportOptions {
   double min_margin = 0.0;   ///< the margin target (> 0: "margin_target" is attached)
   /// [robust] split into cells: each cell's certificate (problem_results.h); null otherwise.
   nlohmann::json cells;
+  /// A plant-set min-γ design: at which τ̄ its gain was designed (DesignMinGammaOverCells); null otherwise.
+  nlohmann::json gain_design;
 };
 
 struct DesignReport {

@@ -22,10 +22,21 @@ synth::DesignResult CertifyCells(const Config& config, const std::string& method
                                  bool min_gamma, double gamma, double tau_bar_s, const synth::DesignOptions& options,
                                  nlohmann::json* cells_json);
 
+/// The min-γ design over the [robust] box of intervals at τ̄ (bessel_legendre): the controller
+/// designed on the true norm at τ̄ × 1.0, 1.1, 1.2 (and further by 0.1 × τ̄, up to 1.5 × τ̄, while
+/// the largest one wins), each certified at τ̄ by the cells' ladder of CertifyCells, the ladders
+/// run best first (the smallest γ of any candidate next); the smallest certified γ is kept. The
+/// result is at τ̄ (its true figures and worst case too); *gain_design says at which τ̄ the kept
+/// gain was designed and what each candidate reached {design_tau_bar_s, rule, candidates}.
+synth::DesignResult DesignMinGammaOverCells(const Config& config, const std::string& method, double tau_bar_s,
+                                            const synth::DesignOptions& options, nlohmann::json* cells_json,
+                                            nlohmann::json* gain_design);
+
 /// Adds `controller`, `robust` {claim, description, vertices, proved}, `worst_case` and `cells`
-/// to a design's JSON object (`K` null for a dynamic controller).
+/// to a design's JSON object (`K` null for a dynamic controller); gain_design (when not null, from
+/// DesignMinGammaOverCells) as `robust.gain_design`.
 void AttachProblem(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells,
-                   nlohmann::json* design);
+                   nlohmann::json* design, const nlohmann::json& gain_design = nullptr);
 
 /// The design's `worst_case` {plant, plant_index, tau_s, norm} by the true norm (sim's exact norm):
 /// over a set its worst plant and delay; for one plant its worst delay on [0, τ̄] (the method's own
