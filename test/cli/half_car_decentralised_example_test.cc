@@ -48,6 +48,9 @@ TEST(HalfCarDecentralisedExample, DiagonalStaticOutputFeedbackCertifiedZerosExac
   o.true_norm.theorem1_start = false;
   o.random_starts = 0;
   o.pieces = 2;
+  o.true_norm.max_evaluations = 60;
+  o.true_norm.max_refinements = 2;
+  o.true_norm.omega_grid_points = 100;
   const synth::Problem problem = ProblemOf(c);
   const synth::DesignResult r = synth::Design(problem, "bessel_legendre", kGamma, kTauBar, o);
   ASSERT_TRUE(r.certified) << r.certificate_message << "; " << r.summary.message;

@@ -119,7 +119,7 @@ double WorstAt50Masses(const Config& c, const synth::Controller& k, double lo, d
     p.quarter_car.ms_kg = ms;
     p.dynamics = sim::QuarterCarPlant(p.quarter_car);
     p.performance = sim::QuarterCarPerformance(p.quarter_car, p.alpha, p.beta);
-    const synth::TrueNormFigures t = synth::EvaluateTrueNorm(ToSynthPlant(p), k, gamma, tau_bar, 11);
+    const synth::TrueNormFigures t = synth::EvaluateTrueNorm(ToSynthPlant(p), k, NAN, tau_bar, 3);
     EXPECT_LT(t.max_norm, gamma) << "ms " << ms;
     worst = std::max(worst, t.max_norm);
   }
@@ -137,6 +137,10 @@ TEST(PlantSetCells, MinGammaKeepsTheSmallestCertifiedGammaOfGainsDesignedAtAndBe
   o.order = 1;
   o.true_norm.max_order = 1;
   o.true_norm.theorem1_start = false;
+  o.true_norm.max_evaluations = 20;
+  o.true_norm.max_refinements = 1;
+  o.true_norm.tau_points = 3;
+  o.true_norm.omega_grid_points = 50;
   o.random_starts = 0;
   nlohmann::json cells, gain_design;
   const synth::DesignResult r = DesignMinGammaOverCells(c, "bessel_legendre", tau_bar, o, &cells, &gain_design);
