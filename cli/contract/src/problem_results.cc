@@ -269,15 +269,14 @@ synth::DesignResult DesignMinGammaOverCells(const Config& config, const std::str
     designs.push_back(d);
     factors.push_back(factor);
   };
-  // The candidates: the gain designed at tau_bar x 1.0, 1.1, 1.2, each from the design's own
-  // starts (the first gain is no start for the others: its delay margin at some plant of the set
-  // may lie inside their delay range).
-  // The gain designed at tau_bar has its true worst case J at the ends of the set and of
-  // [0, tau_bar], where the certificate of a piece is loosest (the plant-set corner and tau =
-  // tau_bar); a gain designed on a slightly larger delay range is a little worse on the true norm
-  // at tau_bar but has slack there, and often certifies a smaller gamma. Which one wins depends on
-  // the plant set, so each is certified, and while the largest candidate wins the next 0.1 x
-  // tau_bar beyond it is tried, up to 1.5 x tau_bar.
+  // The candidates. The gain designed at tau_bar can have its true worst case J at the ends of
+  // the set and of [0, tau_bar], where the certificate of a piece is loosest (the plant-set corner
+  // and tau = tau_bar); a gain designed on a slightly larger delay range is a little worse on the
+  // true norm at tau_bar but has slack there, and may certify a smaller gamma. Which one wins
+  // depends on the plant set, so the gains designed at tau_bar x 1.0, 1.1, 1.2 are each
+  // certified, and while the largest candidate wins the next 0.1 x tau_bar beyond it is tried, up
+  // to 1.5 x tau_bar. Each design runs from its own starts (the first gain is no start for the
+  // others: its delay margin at some plant of the set may lie inside their delay range).
   auto design_at = [&](double factor) {
     return synth::DesignMinGamma(problem, method, tau_bar_s * factor, od);
   };
