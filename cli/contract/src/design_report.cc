@@ -12,9 +12,9 @@
 namespace tausynth::contract {
 
 bool AttachDesignFields(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells, bool validate,
-                        nlohmann::json* d) {
+                        nlohmann::json* d, const nlohmann::json& gain_design) {
   // [controller] and [robust]: the controller object, the set's claim and its worst case.
-  if (HasProblemSections(config)) AttachProblem(config, r, cells, d);
+  if (HasProblemSections(config)) AttachProblem(config, r, cells, d, gain_design);
   else (*d)["worst_case"] = WorstCaseJson(config, r);  // the plain state feedback's worst delay
   // The simulator's validation is of the nominal plant's loop u = K x(t - tau) (K = F C2 for a
   // static output feedback); a dynamic controller's loop is not a gain, and its true figures are
@@ -32,7 +32,7 @@ DesignReport MakeDesignReport(const Config& config, const synth::DesignResult& r
   nlohmann::json j = Envelope("design", config, {o.seed});
   j["plant"] = PlantToJson(config.plant);  // self-contained: `check` needs no config
   nlohmann::json d = DesignToJson(r);
-  out.consistent = AttachDesignFields(config, r, o.cells, o.validate, &d);
+  out.consistent = AttachDesignFields(config, r, o.cells, o.validate, &d, o.gain_design);
   if (o.min_margin > 0.0)
     d["margin_target"] = {{"min_margin", o.min_margin}, {"met", synth::MeetsMarginTarget(r, o.min_margin)}};
   d["warnings"] = DesignWarnings(config.plant, r, o.min_gamma, d.value("validation", nlohmann::json()));

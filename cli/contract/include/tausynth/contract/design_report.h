@@ -21,6 +21,8 @@ struct DesignReportOptions {
   double min_margin = 0.0;   ///< the margin target (> 0: "margin_target" is attached)
   /// [robust] split into cells: each cell's certificate (problem_results.h); null otherwise.
   nlohmann::json cells;
+  /// A plant-set min-γ design: at which τ̄ its gain was designed (DesignMinGammaOverCells); null otherwise.
+  nlohmann::json gain_design;
 };
 
 struct DesignReport {
@@ -39,7 +41,7 @@ struct DesignReport {
 /// figures (`conservatism`). Without those sections: `worst_case` of the plain state feedback, the
 /// validation and the true figures. Returns false when a certified design fails its validation.
 bool AttachDesignFields(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells, bool validate,
-                        nlohmann::json* design);
+                        nlohmann::json* design, const nlohmann::json& gain_design = nullptr);
 
 /// The design file of `r`, designed on `config`'s plant.
 DesignReport MakeDesignReport(const Config& config, const synth::DesignResult& r, const DesignReportOptions& options);
