@@ -94,7 +94,7 @@ def test_solver_trouble_is_a_status(car):
     d = ts.design(car, gamma=0.5, tau_bar=0.026, random_starts=0, validate=False)
     assert d.certified is False
     # The solve converged to a point with a negative margin: the certificate says no.
-    assert d.termination == "converged" and d.margin.raw < 0 and "infeasible at this point" in d.certificate_message
+    assert d.termination == "converged" and d.margin.raw < 0 and "no feasible point found from these starts" in d.certificate_message
     assert repr(d).startswith("theorem1 gamma=0.5 tau_bar=0.026 s: not certified")
     # A time limit ends the call with the best point so far, termination time_limit.
     t = ts.design(car, method="bessel_legendre", gamma=11.0, tau_bar=0.04, time_limit=0.3, validate=False)

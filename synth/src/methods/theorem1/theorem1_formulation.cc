@@ -14,7 +14,10 @@
 namespace tausynth::synth {
 namespace {
 
-void CertifyTheorem1(const Plant& plant, const ConditionSpec& spec, const CertificateOptions& o, DesignResult* r) {
+// given_gain: the gain was given (Theorem 1's condition is then convex, and a negative margin says
+// the point is infeasible for it); else it was designed, and a start may have missed a gain.
+void CertifyTheorem1(const Plant& plant, const ConditionSpec& spec, const CertificateOptions& o, bool given_gain,
+                     DesignResult* r) {
   AddTheorem1LForm(r->K, &r->certificate);
   const CertificateReport rep = CheckTheorem1(plant, r->K, r->gamma, spec.tau, r->certificate, o);
   r->checks = rep.checks;
@@ -22,7 +25,13 @@ void CertifyTheorem1(const Plant& plant, const ConditionSpec& spec, const Certif
   r->certified = rep.certified;
   r->certificate_message = rep.message;
   if (!r->certified && std::isfinite(r->margin.raw) && r->margin.raw <= 0.0)
-    r->certificate_message = "margin " + std::to_string(r->margin.raw) + " <= 0 (infeasible at this point); " + rep.message;
+    r->certificate_message =
+        "margin " + std::to_string(r->margin.raw) + " <= 0 (" +
+        (given_gain ? std::string("infeasible at this point for the given gain")
+                    : std::string("no feasible point found from these starts: Theorem 1 is bilinear in K, and "
+                                  "`search --max-tau-bar`, which continues from a smaller tau_bar, can find a gain "
+                                  "the starts miss")) +
+        "); " + rep.message;
 }
 
 }  // namespace
@@ -74,7 +83,7 @@ bool Theorem1Formulation::StartFromResult(const DesignResult& r, const PlantScal
 
 void Theorem1Formulation::Certify(const Plant& plant, const ConditionSpec& spec, const CertificateOptions& o,
                                   DesignResult* r) const {
-  CertifyTheorem1(plant, spec, o, r);
+  CertifyTheorem1(plant, spec, o, false, r);
 }
 
 const std::string& FixedGainFormulation::name() const {
@@ -98,7 +107,7 @@ bool FixedGainFormulation::StartFromResult(const DesignResult& r, const PlantSca
 
 void FixedGainFormulation::Certify(const Plant& plant, const ConditionSpec& spec, const CertificateOptions& o,
                                    DesignResult* r) const {
-  CertifyTheorem1(plant, spec, o, r);
+  CertifyTheorem1(plant, spec, o, true, r);
 }
 
 CertificateReport CheckStoredTheorem1(const StoredDesign& d, const CertificateOptions& co) {
