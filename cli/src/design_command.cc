@@ -157,7 +157,8 @@ int RunDesign(DesignCommandOptions o) {
       const bool resolved = !v.contains("bump") || v["bump"]["resolved"].get<bool>();
       std::printf("validation: delay margin %s, max H-inf norm over [0, tau_bar] %s, stable on grid %s, bump bounded %s",
                   v["delay_margin_s"].is_null() ? "none (stable for all delays)" : Ms(v["delay_margin_s"].get<double>(), 3).c_str(),
-                  v["max_hinf_norm"].dump().c_str(), v["stable_on_grid"].get<bool>() ? "yes" : "no",
+                  v["max_hinf_norm"].is_null() ? "inf (unstable)" : v["max_hinf_norm"].dump().c_str(),
+                  v["stable_on_grid"].get<bool>() ? "yes" : "no",
                   v["bump_bounded"].get<bool>() ? "yes" : resolved ? "no" : "unresolved (inconclusive)");
       if (v.contains("bump") && !v["bump"]["integrator"].get<std::string>().empty())
         std::printf(" (%s steps of %s)", v["bump"]["integrator"].get<std::string>().c_str(),

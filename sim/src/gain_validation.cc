@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "tausynth/roads/bump_road.h"
@@ -54,9 +55,10 @@ GainValidation ValidateGain(const DelayedPlant& g, const PlantOutputs& performan
     v.stable_on_grid = sweep.stable_on_grid;
     v.hinf_within_gamma = sweep.stable_on_grid && sweep.max_norm <= gamma * (1 + options.hinf_tolerance);
   } else {
+    // No performance output: the norm is 0 where the loop is stable, and not finite where not.
     v.stable_on_grid = v.margin_exceeds_tau_bar;
-    v.max_hinf_norm = 0;
-    v.hinf_within_gamma = true;
+    v.max_hinf_norm = v.stable_on_grid ? 0.0 : std::numeric_limits<double>::infinity();
+    v.hinf_within_gamma = v.stable_on_grid;
   }
 
   if (g.B1.isZero(0.0)) {

@@ -154,5 +154,37 @@ TEST(GainValidation, InvalidArgumentsThrow) {
   EXPECT_TRUE(GainValidationOptions().IsValid(nullptr));
 }
 
+
+// A stability problem (no performance output, no disturbance): the norm is 0 for a loop stable on
+// [0, tau_bar], not finite (and not within gamma) for one that is not. The inverted pendulum
+// x'' = 9.81 x + u(t - tau), u = K x: K = [-20, -5] has a delay margin of about 0.13 s.
+TEST(GainValidation, WithoutAPerformanceOutputTheNormIsZeroOnlyForAStableLoop) {
+  DelayedPlant g;
+  g.A = (Eigen::MatrixXd(2, 2) << 0, 1, 9.81, 0).finished();
+  g.B1 = Eigen::MatrixXd::Zero(2, 1);
+  g.B2 = (Eigen::MatrixXd(2, 1) << 0, 1).finished();
+  PlantOutputs none;
+  none.C = Eigen::MatrixXd::Zero(0, 2);
+  none.D = Eigen::MatrixXd::Zero(0, 1);
+  none.E = Eigen::MatrixXd::Zero(0, 1);
+  PlantOutputs position;  // the physical output the bump run reports
+  position.C = (Eigen::MatrixXd(1, 2) << 1, 0).finished();
+  position.D = Eigen::MatrixXd::Zero(1, 1);
+  position.E = Eigen::MatrixXd::Zero(1, 1);
+  position.names = {"x"};
+  position.units = {"m"};
+  const Eigen::MatrixXd K = (Eigen::MatrixXd(1, 2) << -20, -5).finished();
+  const GainValidation stable = ValidateGain(g, none, position, K, 0.05, 1.0);
+  EXPECT_TRUE(stable.stable_on_grid);
+  EXPECT_EQ(stable.max_hinf_norm, 0.0);
+  EXPECT_TRUE(stable.hinf_within_gamma);
+  ASSERT_GT(stable.delay_margin_s, 0.05);
+  const GainValidation beyond = ValidateGain(g, none, position, K, 2.0 * stable.delay_margin_s, 1.0);
+  EXPECT_FALSE(beyond.stable_on_grid);
+  EXPECT_FALSE(std::isfinite(beyond.max_hinf_norm));
+  EXPECT_FALSE(beyond.hinf_within_gamma);
+  EXPECT_FALSE(beyond.passed());
+}
+
 }  // namespace
 }  // namespace tausynth::sim
