@@ -14,6 +14,7 @@
 namespace {
 
 using tausynth::test_support::CliResult;
+using tausynth::test_support::ReadJson;
 using tausynth::test_support::CompleteLines;
 using tausynth::test_support::RunCli;
 using tausynth::test_support::Slurp;
@@ -24,20 +25,12 @@ const std::string kSrc = TAUSYNTH_SOURCE_DIR;
 
 int Code(const TestTempDir& dir, const std::string& args) { return RunCli(dir, args).code; }
 
-nlohmann::json Read(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  nlohmann::json j;
-  in >> j;
-  return j;
-}
-
 TEST(BesselLegendreCli, AnalyzeCertifiesTheStateDelayExampleBelowItsExactMargin) {
   const TestTempDir tmp;
   const std::string out = tmp.File("analyze.json");
   const std::string cfg = kSrc + "/data/examples/state_delay.toml";
   EXPECT_EQ(Code(tmp, "analyze -c " + cfg + " --certify --method bessel_legendre --order 1 --tau-bar 6.0 --gamma 1 -q -o " + out), 0);
-  const nlohmann::json j = Read(out);
+  const nlohmann::json j = ReadJson(out);
   ASSERT_FALSE(j.is_null());
   EXPECT_TRUE(j["certified"].get<bool>());
   EXPECT_EQ(j["certify"]["method"], "bessel_legendre");
@@ -53,7 +46,7 @@ TEST(BesselLegendreCli, FixedGainSearchMatchesTheWirtingerBound) {
   EXPECT_EQ(Code(tmp, "search -c " + kSrc + "/data/examples/state_delay.toml --max-tau-bar --fixed-gain --method bessel_legendre "
                 "--order 1 --tol 1e-3 -q -o " + out),
             0);
-  const nlohmann::json j = Read(out);
+  const nlohmann::json j = ReadJson(out);
   ASSERT_FALSE(j.is_null());
   EXPECT_EQ(j["condition"], "bessel_legendre");
   ASSERT_FALSE(j["best_certified"].is_null());
@@ -66,7 +59,7 @@ TEST(BesselLegendreCli, DesignFileIsReverifiedByCheck) {
   const std::string cfg = kSrc + "/data/examples/two_input_matrices.toml";
   const std::string design = tmp.File("design.json");
   ASSERT_EQ(Code(tmp, "design -c " + cfg + " --method bessel_legendre --gamma 5 --tau-bar 0.1 --order 2 -q -o " + design), 0);
-  nlohmann::json d = Read(design);
+  nlohmann::json d = ReadJson(design);
   ASSERT_FALSE(d.is_null());
   EXPECT_TRUE(d["certified"].get<bool>());
   EXPECT_EQ(d["method"], "bessel_legendre");

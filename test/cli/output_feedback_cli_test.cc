@@ -15,17 +15,10 @@
 namespace {
 
 using tausynth::test_support::CliResult;
+using tausynth::test_support::ReadJson;
 using tausynth::test_support::RunCli;
 using tausynth::test_support::TestTempDir;
 using tausynth::test_support::WriteText;
-
-nlohmann::json Read(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  nlohmann::json j;
-  in >> j;
-  return j;
-}
 
 const char kStatic[] =
     "[plant]\ntype = \"quarter_car\"\nC2 = [[1, 0, 0, 0], [0, 0, 1, 0]]\n"
@@ -76,7 +69,7 @@ TEST(OutputFeedbackCli, AnalyzeStaticWithGainFlagAndDynamicCertified) {
   const std::string out = tmp.File("a.json");
   CliResult r = RunCli(tmp, "analyze -c " + cfg + " --gain \"-56800.8,-26153.2\" --tau 0.026 -q --json -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
-  nlohmann::json j = Read(out);
+  nlohmann::json j = ReadJson(out);
   // K = F C2: the unmeasured states' columns exactly zero.
   EXPECT_DOUBLE_EQ(j["K"][0][0].get<double>(), -56800.8);
   EXPECT_DOUBLE_EQ(j["K"][0][1].get<double>(), 0.0);
@@ -93,7 +86,7 @@ TEST(OutputFeedbackCli, AnalyzeStaticWithGainFlagAndDynamicCertified) {
             "Dc = [[-56800.8, -26153.2]]\n[design]\nmethod = \"bessel_legendre\"\ntau_bar = 0.026\ngamma = 6\n");
   r = RunCli(tmp, "analyze -c " + dyn + " --tau 0,0.026 --certify -q --json -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
-  j = Read(out);
+  j = ReadJson(out);
   EXPECT_TRUE(j["certified"].get<bool>());
   EXPECT_EQ(j["controller"]["type"], "dynamic_output");
   EXPECT_EQ(j["K"][0].size(), 5u);
@@ -122,7 +115,7 @@ TEST(OutputFeedbackCli, ADesignWithoutAControllerIsWrittenAsSuchAndCheckFailsIt)
   CliResult r = RunCli(tmp, "design -c " + cfg + " -o " + out);
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("controller: static_output, none designed"), std::string::npos) << r.out;
-  const nlohmann::json d = Read(out);
+  const nlohmann::json d = ReadJson(out);
   ASSERT_TRUE(d.is_object());
   EXPECT_FALSE(d["certified"].get<bool>());
   EXPECT_EQ(d["controller"]["type"], "static_output");

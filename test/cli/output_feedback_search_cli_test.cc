@@ -22,19 +22,12 @@
 namespace {
 
 using tausynth::test_support::CliResult;
+using tausynth::test_support::ReadJson;
 using tausynth::test_support::CompleteLines;
 using tausynth::test_support::RunCli;
 using tausynth::test_support::Slurp;
 using tausynth::test_support::TestTempDir;
 using tausynth::test_support::WriteText;
-
-nlohmann::json Read(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  nlohmann::json j;
-  in >> j;
-  return j;
-}
 
 std::string Num(double v) {
   std::ostringstream s;
@@ -61,7 +54,7 @@ double AnalyzedMaxNorm(const TestTempDir& tmp, const std::string& cfg, const nlo
   const std::string out = tmp.File("analyze.json");
   const CliResult r = RunCli(tmp, "analyze -c " + cfg + " --gain \"" + gain + "\" --tau " + tau + " -q --json -o " + out);
   EXPECT_EQ(r.code, 0) << r.err;
-  const nlohmann::json a = Read(out);
+  const nlohmann::json a = ReadJson(out);
   if (a.is_null() || !a.contains("hinf")) return INFINITY;
   double worst = 0.0;
   EXPECT_EQ(a["hinf"].size(), taus.size());
@@ -77,7 +70,7 @@ TEST(OutputFeedbackSearchCli, MaxTauBarOfStaticOutputIsRecheckedAndBelowGammaInS
   const double gamma = 6.5;
   CliResult r = RunCli(tmp, "search -c " + cfg + " --max-tau-bar --gamma 6.5 --tol 0.005" + kFast + " -q --json -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
-  const nlohmann::json j = Read(out);
+  const nlohmann::json j = ReadJson(out);
   EXPECT_EQ(j["quantity"], "tau_bar");
   EXPECT_EQ(j["condition"], "bessel_legendre");
   EXPECT_EQ(j["termination"], "converged");
@@ -137,7 +130,7 @@ TEST(OutputFeedbackSearchCli, MinGammaOfStaticOutputIsAtLeastTheTrueWorstCase) {
   WriteText(cfg, kStatic);
   CliResult r = RunCli(tmp, "search -c " + cfg + " --min-gamma --tau-bar 0.026" + std::string(kFast) + " -q --json -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
-  const nlohmann::json j = Read(out);
+  const nlohmann::json j = ReadJson(out);
   EXPECT_EQ(j["quantity"], "gamma");
   EXPECT_EQ(j["termination"], "converged");
   EXPECT_DOUBLE_EQ(j["tau_bar_s"].get<double>(), 0.026);
@@ -207,7 +200,7 @@ TEST(OutputFeedbackSearchCli, SweepOverGammaIsMonotoneAndEachPointIsTheSingleSea
     r = RunCli(tmp, "search -c " + cfg + " --max-tau-bar --gamma " + Num(gamma) +
                         " --tol 0.005 --random-starts 0 -q --json -o " + single);
     ASSERT_EQ(r.code, 0) << r.err;
-    const nlohmann::json s = Read(single);
+    const nlohmann::json s = ReadJson(single);
     EXPECT_DOUBLE_EQ(s["best_certified"].get<double>(), tb);
     EXPECT_EQ(s["controller"], j["controller"]);
     EXPECT_EQ(s["design"]["certificate"], j["certificate"]);
@@ -234,7 +227,7 @@ TEST(OutputFeedbackSearchCli, PlantSetMinGammaBoundsEveryVertex) {
   WriteText(cfg, kTwoVertices);
   CliResult r = RunCli(tmp, "search -c " + cfg + " --min-gamma --tau-bar 0.1 --random-starts 0 -q --json -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
-  const nlohmann::json j = Read(out);
+  const nlohmann::json j = ReadJson(out);
   const double g = j["best_certified"].get<double>();
   EXPECT_GE(g, j["worst_case"]["norm"].get<double>());
   EXPECT_EQ(j["worst_case"]["plant"], "robust.plant[1]");  // the less stable vertex
@@ -283,7 +276,7 @@ TEST(OutputFeedbackSearchCli, TimeLimitEndsWithTimeLimitAndTheCountsOfTheProgres
   const std::string cfg = tmp.File("static.toml"), out = tmp.File("t.json");
   WriteText(cfg, kStatic);
   const CliResult r = RunCli(tmp, "search -c " + cfg + " --max-tau-bar --gamma 6.5 --time-limit 2 --json -o " + out);
-  const nlohmann::json j = Read(out);
+  const nlohmann::json j = ReadJson(out);
   ASSERT_TRUE(j.is_object()) << r.err;
   EXPECT_EQ(j["termination"], "time_limit");
   EXPECT_EQ(r.code, j["best_certified"].is_null() ? 1 : 4) << r.err;  // 4: incomplete
@@ -308,7 +301,7 @@ TEST(OutputFeedbackSearchCli, CheckReverifiesAStateFeedbackSearchResult) {
   WriteText(cfg, "[plant]\ntype = \"quarter_car\"\n[design]\nmethod = \"brl\"\ntau_bar = 0\n");
   CliResult r = RunCli(tmp, "search -c " + cfg + " --min-gamma --tau-bar 0 -q --json -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
-  nlohmann::json j = Read(out);
+  nlohmann::json j = ReadJson(out);
   EXPECT_EQ(j["design"]["plant"]["type"], "quarter_car");
   r = RunCli(tmp, "check " + out);
   EXPECT_EQ(r.code, 0) << r.out << r.err;

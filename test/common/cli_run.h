@@ -30,6 +30,15 @@ inline std::string Slurp(const std::string& path) {
   return s.str();
 }
 
+// A JSON file written by the executable; null when there is no such file (nothing was written).
+inline nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  nlohmann::json j;
+  in >> j;
+  return j;
+}
+
 inline void WriteText(const std::string& path, const std::string& text) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
 }

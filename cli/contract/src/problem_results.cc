@@ -138,7 +138,6 @@ synth::DesignResult CellsResult(const Config& config, const synth::DesignResult&
                                 const synth::DesignSummary& spent, nlohmann::json* cells_json) {
   const size_t max_cells = static_cast<size_t>(config.robust.max_cells);
   synth::DesignResult out = design;
-  out.certified = false;
   out.certificate.clear();
   out.checks.clear();
   out.certificate_message.clear();

@@ -271,6 +271,7 @@ DesignResult DesignTrueNorm(const Problem& problem, double gamma, double tau_bar
         rc.summary.SetCounts(r.summary);
         r = std::move(rc);
         kept.controller = c;
+        kept.max_norm = j;
         kept.K = c.type == ControllerType::kDynamicOutput ? Eigen::MatrixXd() : c.StateGain(problem.nominal());
         char b[200];
         std::snprintf(b, sizeof b, "; the true-norm optimum (norm %.6g) did not certify: kept the point %.3g of the way "
