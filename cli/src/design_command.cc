@@ -98,6 +98,8 @@ int RunDesign(DesignCommandOptions o) {
   // Progress at least every 5 s, its solve count the summary's.
   ProgressReporter progress("design", o.common.quiet);
   opts.progress = progress.Sink();
+  // --time-limit counts from here, for the design, its cells and the validation's bump run.
+  if (opts.time_limit_s > 0.0) opts.stop = opts.stop.WithTimeLimit(opts.time_limit_s);
   synth::DesignResult r;
   nlohmann::json cells, gain_design;
   if (problem_mode) {
@@ -131,6 +133,7 @@ int RunDesign(DesignCommandOptions o) {
   ro.min_margin = min_margin;
   ro.cells = cells;
   ro.gain_design = gain_design;
+  ro.stop = opts.stop;
   const DesignReport report = MakeDesignReport(config, r, ro);
   progress.Finish();
   const nlohmann::json& j = report.file;
@@ -147,7 +150,7 @@ int RunDesign(DesignCommandOptions o) {
       std::printf("true figures of the gain: max norm on [0, tau_bar] %s, norm reaches gamma at %s; tau_bar / that %s, "
                   "gamma / true norm %s\n",
                   c["true_max_hinf_norm"].dump().c_str(),
-                  c["true_tau_limit_s"].is_null() ? "never" : Ms(c["true_tau_limit_s"].get<double>(), 3).c_str(),
+                  c["true_tau_limit_s"].is_null() ? (c.value("true_tau_limit_computed", true) ? "never" : "not computed (time limit)") : Ms(c["true_tau_limit_s"].get<double>(), 3).c_str(),
                   c["tau_bar_over_true_limit"].dump().c_str(), c["gamma_over_true_norm"].dump().c_str());
     }
     std::printf("%s", problem_mode ? ProblemText(d).c_str() : WorstCaseText(d).c_str());
@@ -159,7 +162,10 @@ int RunDesign(DesignCommandOptions o) {
                   v["delay_margin_s"].is_null() ? "none (stable for all delays)" : Ms(v["delay_margin_s"].get<double>(), 3).c_str(),
                   v["max_hinf_norm"].is_null() ? "inf (unstable)" : v["max_hinf_norm"].dump().c_str(),
                   v["stable_on_grid"].get<bool>() ? "yes" : "no",
-                  v["bump_bounded"].get<bool>() ? "yes" : resolved ? "no" : "unresolved (inconclusive)");
+                  v["bump_bounded"].get<bool>() ? "yes"
+                  : resolved                    ? "no"
+                  : v["bump"]["termination"] == "time_limit" ? "not decided, stopped by the time limit (inconclusive)"
+                                                             : "unresolved (inconclusive)");
       if (v.contains("bump") && !v["bump"]["integrator"].get<std::string>().empty())
         std::printf(" (%s steps of %s)", v["bump"]["integrator"].get<std::string>().c_str(),
                     Ms(v["bump"]["dt_s"].get<double>(), 3).c_str());

@@ -73,7 +73,7 @@ void PrintCertifySummary(const nlohmann::json& j) {
     const auto& k = c["conservatism"];
     std::printf("true figures: norm reaches gamma at tau = %s (tau_bar / that = %s), max norm on [0, tau_bar] %s "
                 "(gamma / that = %s)\n",
-                k["true_tau_limit_s"].is_null() ? "never" : Ms(k["true_tau_limit_s"].get<double>(), 3).c_str(),
+                k["true_tau_limit_s"].is_null() ? (k.value("true_tau_limit_computed", true) ? "never" : "not computed (time limit)") : Ms(k["true_tau_limit_s"].get<double>(), 3).c_str(),
                 k["tau_bar_over_true_limit"].dump().c_str(), k["true_max_hinf_norm"].dump().c_str(),
                 k["gamma_over_true_norm"].dump().c_str());
   }

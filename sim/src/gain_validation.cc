@@ -20,6 +20,7 @@ bool GainValidationOptions::IsValid(std::string* why) const {
   if (grid_points < 2) return fail("grid_points must be >= 2");
   if (!(bump_duration_s > 0.0) || !std::isfinite(bump_duration_s)) return fail("bump_duration_s must be finite and > 0");
   if (!(hinf_tolerance >= 0.0) || !std::isfinite(hinf_tolerance)) return fail("hinf_tolerance must be finite and >= 0");
+  if (!(bump_wall_limit_s >= 0.0)) return fail("bump_wall_limit_s must be >= 0");
   return true;
 }
 
@@ -85,6 +86,7 @@ GainValidation ValidateGain(const DelayedPlant& g, const PlantOutputs& performan
     so.dt_s = std::max(so.dt_s, options.bump_duration_s / 2e7);
   }
   so.output_stride = std::max(1, static_cast<int>(std::lround(1e-3 / so.dt_s)));
+  so.wall_limit_s = options.bump_wall_limit_s;
   so.store_outputs = false;
   so.store_states = true;
   const SimulationResult r = Simulate(g, physical, K, tau_bar_s, w, so);
@@ -92,7 +94,7 @@ GainValidation ValidateGain(const DelayedPlant& g, const PlantOutputs& performan
   v.bump_integrator = ToString(r.integrator);
   v.bump_dt_s = so.dt_s;
   v.bump_fastest_rate_per_s = r.fastest_rate_per_s;
-  v.bump_resolved = r.termination != SimulationTermination::kUnresolved;
+  v.bump_resolved = r.termination != SimulationTermination::kUnresolved && r.termination != SimulationTermination::kTimeLimit;
   if (r.IsUsable() && r.x.cols() > 4) {
     // Bounded and decaying: the state norm over the last fifth of the run is below its peak.
     const long n = r.x.cols();

@@ -62,6 +62,11 @@ class Integrator {
     D_ = pr.out->D;
     E_ = pr.out->E;
     has_E_ = !E_.isZero(0.0);
+    has_deadline_ = std::isfinite(opt_.wall_limit_s);
+    if (has_deadline_)
+      deadline_ = std::chrono::steady_clock::now() +
+                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(opt_.wall_limit_s));
     bound2_ = opt_.divergence_bound * opt_.divergence_bound;
     if (!std::isfinite(bound2_)) bound2_ = std::numeric_limits<double>::max();
     // The generic path looks back at most d + 3 grid nodes.
@@ -120,9 +125,14 @@ class Integrator {
     if (ok) {
       res->termination = SimulationTermination::kCompleted;
     } else {
-      res->termination = SimulationTermination::kDiverged;
       std::ostringstream s;
-      s << "state not finite or beyond divergence_bound at t = " << res->t_end_s << " s";
+      if (timed_out_) {
+        res->termination = SimulationTermination::kTimeLimit;
+        s << "stopped by the wall-clock limit of " << opt_.wall_limit_s << " s at t = " << res->t_end_s << " s";
+      } else {
+        res->termination = SimulationTermination::kDiverged;
+        s << "state not finite or beyond divergence_bound at t = " << res->t_end_s << " s";
+      }
       res->message = s.str();
       const long kept = k / stride + 1;
       if (opt_.store_outputs) {
@@ -139,6 +149,13 @@ class Integrator {
   }
 
  private:
+  // SimulatorOptions::wall_limit_s, looked at every 4096 steps.
+  bool OutOfTime(long k) {
+    if ((k & 4095) != 0 || !has_deadline_) return false;
+    timed_out_ = std::chrono::steady_clock::now() > deadline_;
+    return timed_out_;
+  }
+
   // Outputs y_k = C x_k + D u(t_k − τ) + E w(t_k): metrics, and the stored columns.
   void Record(long k, const Vec& x, const UVec& ud) {
     for (int i = 0; i < q_; ++i) y_[i] = C_.row(i).dot(x) + D_.row(i).dot(ud);
@@ -192,6 +209,10 @@ class Integrator {
     const double* we = grid_.w_end;
     const double* wh = grid_.w_half;
     for (; k < N_; ++k) {
+      if (OutOfTime(k)) {
+        *kio = k;
+        return false;
+      }
       const long j0 = k - d - 1;
       history_.Interpolate(j0 + jh_off, wh, udh_);
       history_.Interpolate(j0 + 1, we, udb_);
@@ -217,6 +238,10 @@ class Integrator {
     long k = *kio;
     long i0 = 0;
     for (; k < N_; ++k) {
+      if (OutOfTime(k)) {
+        *kio = k;
+        return false;
+      }
       forcing_.OfStep(k, &i0, rk_.ch, rk_.cb);
       rk_.Stages(dt_);
       rk_.Advance();
@@ -240,6 +265,10 @@ class Integrator {
     ex.Reset(pr_.plant->A + pr_.plant->B2 * pr_.K, dt_);
     Vec ga = g_;  // B1 w(0)
     for (; k < N_; ++k) {
+      if (OutOfTime(k)) {
+        *kio = k;
+        return false;
+      }
       forcing_.OfStep(k, &i0, rk_.ch, rk_.cb);
       ex.Step(rk_.x, ga, rk_.ch, rk_.cb);
       ga = rk_.cb;
@@ -275,6 +304,8 @@ class Integrator {
   Eigen::VectorXd y_;
   MetricsAccumulator acc_;
   SimulationResult* res_ = nullptr;
+  bool has_deadline_ = false, timed_out_ = false;
+  std::chrono::steady_clock::time_point deadline_;
 };
 
 }  // namespace tausynth::sim::internal

@@ -28,6 +28,7 @@ bool SimulatorOptions::IsValid(std::string* why) const {
   if (max_delay_iterations < 1) return fail("max_delay_iterations must be >= 1");
   if (!(delay_iteration_tol > 0.0)) return fail("delay_iteration_tol must be > 0");
   if (!(divergence_bound > 0.0)) return fail("divergence_bound must be > 0");
+  if (!(wall_limit_s >= 0.0)) return fail("wall_limit_s must be >= 0");
   if (duration_s / dt_s > 4e12) return fail("duration_s / dt_s is too large");
   return true;
 }
@@ -38,6 +39,7 @@ std::string ToString(SimulationTermination t) {
     case SimulationTermination::kCompleted: return "completed";
     case SimulationTermination::kDiverged: return "diverged";
     case SimulationTermination::kUnresolved: return "unresolved";
+    case SimulationTermination::kTimeLimit: return "time_limit";
   }
   return "unknown";
 }
@@ -53,7 +55,8 @@ std::string ToString(SimulationIntegrator i) {
 SimulationTermination SimulationTerminationFromString(const std::string& s) {
   return roads::EnumFromString(s,
                                {SimulationTermination::kNotRun, SimulationTermination::kCompleted,
-                                SimulationTermination::kDiverged, SimulationTermination::kUnresolved},
+                                SimulationTermination::kDiverged, SimulationTermination::kUnresolved,
+                                 SimulationTermination::kTimeLimit},
                                ToString, "SimulationTermination");
 }
 

@@ -184,7 +184,30 @@ TEST(GainValidation, WithoutAPerformanceOutputTheNormIsZeroOnlyForAStableLoop) {
   EXPECT_FALSE(std::isfinite(beyond.max_hinf_norm));
   EXPECT_FALSE(beyond.hinf_within_gamma);
   EXPECT_FALSE(beyond.passed());
+
 }
+
+// A bump run stopped by its wall-clock limit (a command's --time-limit) decides nothing: the
+// frequency-domain criteria still hold, the validation is inconclusive, never failed or passed.
+TEST(GainValidation, ABumpRunStoppedByItsWallLimitIsInconclusive) {
+  const QuarterCar qc;
+  GainValidationOptions o;
+  o.bump_duration_s = 50.0;  // 50000 steps of 1 ms: the first check of the limit comes before the end
+  o.bump_wall_limit_s = 0.0;
+  const GainValidation v = ValidateGain(qc.g, qc.z, qc.y, test::ControllerI(), 0.026, 11.0, o);
+  EXPECT_EQ(v.bump_termination, "time_limit");
+  EXPECT_FALSE(v.bump_resolved);
+  EXPECT_FALSE(v.bump_bounded);
+  EXPECT_TRUE(v.margin_exceeds_tau_bar);
+  EXPECT_TRUE(v.hinf_within_gamma);
+  EXPECT_FALSE(v.passed());
+  EXPECT_TRUE(v.inconclusive());
+  o.bump_wall_limit_s = kInf;
+  EXPECT_TRUE(ValidateGain(qc.g, qc.z, qc.y, test::ControllerI(), 0.026, 11.0, o).passed());
+  o.bump_wall_limit_s = -1.0;
+  EXPECT_THROW(ValidateGain(qc.g, qc.z, qc.y, test::ControllerI(), 0.026, 11.0, o), std::invalid_argument);
+}
+
 
 }  // namespace
 }  // namespace tausynth::sim

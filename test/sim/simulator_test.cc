@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <complex>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -360,7 +361,39 @@ TEST(Disturbance, SampleInterpolationIsCubic) {
     d.Eval(t, &w);
     EXPECT_NEAR(w, f(t), 1e-13) << t;
   }
+
 }
+
+// SimulatorOptions::wall_limit_s: a run past its wall-clock limit stops with kTimeLimit at the
+// next check (every 4096 steps), with the outputs up to there equal to the unlimited run's; on
+// the delayed fast path and on the delay-free path.
+TEST(Simulator, WallLimitStopsTheRunWithTimeLimitAndKeepsItsPrefix) {
+  const QuarterCarParams qp;
+  const DelayedPlant g = QuarterCarPlant(qp);
+  const PlantOutputs o = QuarterCarOutputs(qp);
+  const Disturbance w = Disturbance::FromScalarFunction([](double t) { return std::sin(5 * t); });
+  for (double tau : {0.0, 0.02}) {
+    SCOPED_TRACE(tau);
+    SimulatorOptions so;
+    so.dt_s = 1e-4;
+    so.duration_s = 10.0;  // 100000 steps
+    const SimulationResult full = Simulate(g, o, ControllerI(), tau, w, so);
+    ASSERT_EQ(full.termination, SimulationTermination::kCompleted) << full.BriefReport();
+    so.wall_limit_s = 0.0;
+    const SimulationResult cut = Simulate(g, o, ControllerI(), tau, w, so);
+    EXPECT_EQ(cut.termination, SimulationTermination::kTimeLimit) << cut.BriefReport();
+    EXPECT_EQ(ToString(cut.termination), "time_limit");
+    EXPECT_NE(cut.message.find("wall-clock limit"), std::string::npos) << cut.message;
+    EXPECT_LE(cut.steps, 4096);  // the delay-free path checks at step 0, the delayed one at 4096
+    EXPECT_LT(cut.t_end_s, 0.5);
+    ASSERT_EQ(cut.y.cols(), cut.steps + 1);  // every step stored, and t = 0
+    ASSERT_LE(cut.y.cols(), full.y.cols());
+    EXPECT_EQ(cut.y, full.y.leftCols(cut.y.cols()));
+    so.wall_limit_s = -1.0;
+    EXPECT_THROW(Simulate(g, o, ControllerI(), tau, w, so), std::invalid_argument);
+  }
+}
+
 
 }  // namespace
 }  // namespace tausynth::sim

@@ -31,13 +31,15 @@ synth::SearchOptions MakeSearchOptions(const Config& config, const SearchRequest
   o.gamma_relative_tolerance = req.rel_tol;
   o.on_probe = req.on_probe;
   o.design.progress = req.progress;
-  o.stop = req.stop;
+  // The limit counts from here, and the validation of the result gets what is left of it.
+  o.stop = o.time_limit_s > 0.0 ? req.stop.WithTimeLimit(o.time_limit_s) : req.stop;
   return o;
 }
 
 // The JSON of a search (DESIGN.md: quantity, best_certified, not_found_beyond, design, solves,
 // wall_s), with the validated design and its conservatism.
-nlohmann::json SearchToJson(const Config& config, const SearchRequest& req, const synth::SearchSummary& s) {
+nlohmann::json SearchToJson(const Config& config, const SearchRequest& req, const synth::SearchSummary& s,
+                            const synth::StopToken& stop) {
   nlohmann::json j;
   j["quantity"] = synth::ToString(s.quantity);
   j["condition"] = s.condition;
@@ -74,7 +76,7 @@ nlohmann::json SearchToJson(const Config& config, const SearchRequest& req, cons
     if (HasProblemSections(config)) {
       // [controller] / [robust]: the design's fields as a design file has them (controller,
       // worst_case, robust; the validation of a gain loop and its true figures).
-      AttachDesignFields(config, *s.design, nlohmann::json::array(), req.validate, &d);
+      AttachDesignFields(config, *s.design, nlohmann::json::array(), req.validate, &d, nullptr, stop);
       j["controller"] = d["controller"];
       j["worst_case"] = d["worst_case"];
       j["conservatism"] = DelayMarginConservatism(d);
@@ -88,11 +90,11 @@ nlohmann::json SearchToJson(const Config& config, const SearchRequest& req, cons
       j["design"] = d;
       return j;
     }
-    if (req.validate) AttachValidation(config, *s.design, &d);
+    if (req.validate) AttachValidation(config, *s.design, &d, nullptr, stop);
     j["conservatism"] = DelayMarginConservatism(d);
     // The ratios against the gain's true figures: τ̄ over the delay where the true norm reaches γ
     // (a τ̄ search), γ over the true worst-case norm on [0, τ̄].
-    const nlohmann::json t = s.design->certified ? TrueNormJson(config, *s.design) : nlohmann::json(nullptr);
+    const nlohmann::json t = s.design->certified ? TrueNormJson(config, *s.design, stop) : nlohmann::json(nullptr);
     if (!t.is_null()) {
       if (j["conservatism"].is_null()) j["conservatism"] = nlohmann::json::object();
       j["conservatism"]["true_tau_limit_s"] = t["true_tau_limit_s"];
@@ -121,7 +123,7 @@ nlohmann::json SearchMaxTauBar(const Config& config, const SearchRequest& req) {
   const synth::SearchSummary s = HasProblemSections(config)
                                      ? synth::SearchMaxTauBar(ProblemOf(config), req.gamma, o)
                                      : synth::SearchMaxTauBar(ToSynthPlant(config.plant), req.gamma, o);
-  nlohmann::json j = SearchToJson(config, req, s);
+  nlohmann::json j = SearchToJson(config, req, s, o.stop);
   j["gamma"] = req.gamma;
   return j;
 }
@@ -131,7 +133,7 @@ nlohmann::json SearchMinGamma(const Config& config, const SearchRequest& req) {
   const synth::SearchSummary s = HasProblemSections(config)
                                      ? synth::SearchMinGamma(ProblemOf(config), req.tau_bar_s, o)
                                      : synth::SearchMinGamma(ToSynthPlant(config.plant), req.tau_bar_s, o);
-  nlohmann::json j = SearchToJson(config, req, s);
+  nlohmann::json j = SearchToJson(config, req, s, o.stop);
   j["tau_bar_s"] = req.tau_bar_s;
   if (s.estimate)
     j["min_gamma_nlp"] = {{"gamma", NumberOrNull(s.estimate->gamma)}, {"certified", s.estimate->certified},
@@ -147,7 +149,7 @@ nlohmann::json Frontier(const Config& config, const SearchRequest& req, const st
   for (const auto& p : f.points) {
     const synth::DesignResult& r = p.design;
     nlohmann::json d = DesignToJson(r);
-    if (req.validate && r.certified) AttachValidation(config, r, &d);
+    if (req.validate && r.certified) AttachValidation(config, r, &d, nullptr, o.stop);
     nlohmann::json pt = {{"tau_bar_s", p.tau_bar_s}, {"gamma_min", NumberOrNull(r.gamma)}, {"certified", r.certified},
                          {"method", r.method}};
     // The interval [0, certified_tau_bar_s] the point's design is certified on: beyond tau_bar_s

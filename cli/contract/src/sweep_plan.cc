@@ -258,7 +258,8 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
   try {
     const synth::Plant plant = ToSynthPlant(c.plant);
     synth::DesignOptions opts = MakeDesignOptions(c, o.solver);
-    opts.stop = o.stop;
+    // The point's limit counts from here; its validation gets what is left of it.
+    opts.stop = opts.time_limit_s > 0.0 ? o.stop.WithTimeLimit(opts.time_limit_s) : o.stop;
     opts.progress = o.progress;
     std::unique_lock<std::mutex> ipopt_turn(IpoptMutex(), std::defer_lock);
     if (opts.backend == synth::Backend::kIpopt) ipopt_turn.lock();
@@ -271,7 +272,7 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
       if (ipopt_turn.owns_lock()) ipopt_turn.unlock();
       nlohmann::json d = DesignToJson(r);
       MoveSolverTime(&d, &timing);
-      AttachDesignFields(c, r, cells, o.validate, &d);
+      AttachDesignFields(c, r, cells, o.validate, &d, nullptr, opts.stop);
       line.update(d);
       line["gamma"] = gamma;
       line["tau_bar_s"] = r.tau_bar_s;
@@ -283,7 +284,7 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
       if (ipopt_turn.owns_lock()) ipopt_turn.unlock();
       nlohmann::json d = DesignToJson(r);
       MoveSolverTime(&d, &timing);
-      if (o.validate) AttachValidation(c, r, &d);
+      if (o.validate) AttachValidation(c, r, &d, nullptr, opts.stop);
       if (o.validate && r.certified) d["conservatism"] = TrueNormJson(c, r);
       line.update(d);
       line["gamma"] = gamma;
@@ -293,7 +294,7 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
       so.design = opts;
       // The search's limit is the point's (--time-limit: of each point).
       so.time_limit_s = opts.time_limit_s;
-      so.stop = o.stop;
+      so.stop = opts.stop;
       so.design.time_limit_s = 0.0;
       if (grid.fixed_gain()) so.fixed_gain = *c.gain;
       so.method = grid.design_method();
@@ -309,12 +310,12 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
       if (s.design && problem) {
         nlohmann::json d = DesignToJson(*s.design);
         MoveSolverTime(&d, &timing);
-        AttachDesignFields(c, *s.design, nlohmann::json::array(), o.validate, &d);
+        AttachDesignFields(c, *s.design, nlohmann::json::array(), o.validate, &d, nullptr, opts.stop);
         line.update(d);
       } else if (s.design) {
         nlohmann::json d = DesignToJson(*s.design);
         MoveSolverTime(&d, &timing);
-        if (o.validate) AttachValidation(c, *s.design, &d);
+        if (o.validate) AttachValidation(c, *s.design, &d, nullptr, opts.stop);
         if (o.validate && s.design->certified) d["conservatism"] = TrueNormJson(c, *s.design);
         line.update(d);
       } else {

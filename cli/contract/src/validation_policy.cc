@@ -2,6 +2,7 @@
 
 #include "tausynth/contract/validation_policy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -13,7 +14,7 @@
 namespace tausynth::contract {
 
 bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohmann::json* j,
-                      sim::GainValidation* out) {
+                      sim::GainValidation* out, const synth::StopToken& stop) {
   if (r.K.size() == 0 || !r.K.allFinite()) {
     (*j)["validation"] = nullptr;
     return true;
@@ -21,14 +22,21 @@ bool AttachValidation(const Config& config, const synth::DesignResult& r, nlohma
   const double tau_bar = std::isfinite(r.tau_bar_s) ? r.tau_bar_s : 0.0;
   const double gamma = std::isfinite(r.gamma) ? r.gamma : INFINITY;
   const PlantConfig& p = config.plant;
-  const sim::GainValidation v = sim::ValidateGain(p.dynamics, p.performance, p.physical, r.K, tau_bar, gamma);
+  sim::GainValidationOptions vo;
+  const double left = stop.RemainingSeconds();
+  if (std::isfinite(left)) vo.bump_wall_limit_s = std::max(0.5, left);
+  const sim::GainValidation v = sim::ValidateGain(p.dynamics, p.performance, p.physical, r.K, tau_bar, gamma, vo);
   (*j)["validation"] = ValidationToJson(v);
   if (out) *out = v;
   // A validation that could not resolve the loop in the time domain (and found nothing else
   // against it) is inconclusive: it does not contradict the certificate.
   const bool consistent = !r.certified || v.passed() || v.inconclusive();
   (*j)["validation"]["agrees_with_certificate"] = consistent;
-  if (r.certified && v.inconclusive()) {
+  if (r.certified && v.inconclusive() && v.bump_termination == "time_limit") {
+    std::cerr << "tausynth: note: the bump run of the validation was stopped by the time limit (after "
+              << vo.bump_wall_limit_s << " s, dt " << v.bump_dt_s
+              << " s); the frequency-domain checks pass, the time-domain check is inconclusive.\n";
+  } else if (r.certified && v.inconclusive()) {
     std::cerr << "tausynth: note: the bump run of the validation could not resolve the loop at its step (dt "
               << v.bump_dt_s << " s, fastest rate " << v.bump_fastest_rate_per_s
               << " 1/s); the frequency-domain checks pass, the time-domain check is inconclusive.\n";
@@ -67,18 +75,22 @@ int CertifyGainJson(const Config& config, const Eigen::MatrixXd& K, double tau_b
   return r.certified ? 0 : 1;
 }
 
-nlohmann::json TrueNormJson(const Config& config, const synth::DesignResult& r) {
+nlohmann::json TrueNormJson(const Config& config, const synth::DesignResult& r, const synth::StopToken& stop) {
   const synth::Plant plant = ToSynthPlant(config.plant);
   if (r.K.size() == 0 || !r.K.allFinite() || !synth::HasDisturbanceBlock(plant) || !synth::HasOutputBlock(plant) ||
       !std::isfinite(r.gamma) || !std::isfinite(r.tau_bar_s))
     return nullptr;
   const synth::TrueNormFigures t =
-      r.true_norm ? *r.true_norm : synth::EvaluateTrueNorm(plant, r.K, r.gamma, r.tau_bar_s);
+      r.true_norm ? *r.true_norm : synth::EvaluateTrueNorm(plant, r.K, stop.StopRequested() ? NAN : r.gamma, r.tau_bar_s);
+  // The limit's scan is left out past the deadline (t.gamma NaN): null there means "not
+  // computed", which true_tau_limit_computed says; otherwise null is "never reached".
+  const bool computed = !std::isnan(t.gamma);
   return {{"true_max_hinf_norm", NumberOrNull(t.max_norm)},
           {"true_tau_limit_s", NumberOrNull(t.tau_limit_s)},
+          {"true_tau_limit_computed", computed},
           {"delay_margin_s", NumberOrNull(t.delay_margin_s)},
           {"tau_bar_over_true_limit", NumberOrNull(t.tau_ratio)},
-          {"gamma_over_true_norm", NumberOrNull(t.gamma_ratio)}};
+          {"gamma_over_true_norm", NumberOrNull(computed ? t.gamma_ratio : r.gamma / t.max_norm)}};
 }
 
 nlohmann::json DelayMarginConservatism(const nlohmann::json& design) {

@@ -68,6 +68,14 @@ DesignResult MinGammaLmi(const LmiFormulation& f, const Plant& plant, ConditionS
     if (std::isfinite(phase1.margin.raw) && phase1.margin.raw > 0.0) break;
     gamma *= 10.0;
   }
+  // No positive margin up to γ₀ 10⁴: the condition is infeasible at every γ (its margin grows
+  // with γ to a limit, which is then ≤ 0), and phases 2 and 3 would probe up to 10³ γ from a
+  // point that is not strictly feasible. The first phase's point is the (uncertified) answer.
+  if (!(std::isfinite(phase1.margin.raw) && phase1.margin.raw > 0.0) && !timed_out) {
+    phase1.summary.SetCounts(total);
+    phase1.summary.wall_time_s = std::chrono::duration<double>(DesignClock::now() - t0).count();
+    return phase1;
+  }
   spec.min_gamma = true;
   spec.gamma = kNaN;
   DesignOptions o2 = o;

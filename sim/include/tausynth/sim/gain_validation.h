@@ -10,6 +10,7 @@
 ///    a delay the step follows the fastest rate. A run that cannot resolve the loop is reported
 ///    as such (bump_resolved = false), which says nothing against the gain.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,10 @@ struct GainValidationOptions {
   /// Relative slack on norm <= γ: the accuracy of the frequency grid and its refinement, so that a
   /// design certified at exactly γ is not rejected by rounding. Must be finite and >= 0.
   double hinf_tolerance = 1e-6;
+  /// Wall-clock limit of the bump run, s (SimulatorOptions::wall_limit_s): a run stopped by it
+  /// decides nothing (bump_resolved = false, bump_termination "time_limit"). Must be >= 0;
+  /// +infinity (the default) is no limit.
+  double bump_wall_limit_s = std::numeric_limits<double>::infinity();
 
   /// Every field in range; names the first bad field.
   bool IsValid(std::string* why) const;
@@ -46,7 +51,8 @@ struct GainValidation {
   bool stable_on_grid = false;          ///< every grid point stable (without z: the margin test)
   bool hinf_within_gamma = false;       ///< max norm <= γ (1 + hinf_tolerance); true without z
   bool bump_bounded = false;            ///< bump response at τ = τ̄ completed and decays
-  /// The bump run resolved the loop (its termination is not "unresolved"); true without a run.
+  /// The bump run decided: it resolved the loop (its termination is not "unresolved") and was
+  /// not stopped by bump_wall_limit_s (not "time_limit"); true without a run.
   bool bump_resolved = true;
   std::string bump_termination = "not_run";  ///< SimulationTermination of the bump run
   std::string bump_integrator;               ///< SimulationIntegrator of the bump run ("" without)
@@ -57,7 +63,7 @@ struct GainValidation {
   /// Every criterion holds.
   bool passed() const { return margin_exceeds_tau_bar && stable_on_grid && hinf_within_gamma && bump_bounded; }
   /// Every criterion that could be decided holds, and one could not (the bump run did not
-  /// resolve the loop): the validation is inconclusive, not failed.
+  /// resolve the loop, or its time ran out): the validation is inconclusive, not failed.
   bool inconclusive() const { return !bump_resolved && margin_exceeds_tau_bar && stable_on_grid && hinf_within_gamma; }
 };
 

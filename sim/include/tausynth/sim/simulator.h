@@ -34,6 +34,7 @@
 /// The choice is reported (SimulationResult::integrator, fastest_rate_per_s).
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,9 @@ struct SimulatorOptions {
   /// The state is declared diverged when a component exceeds this in magnitude or is not finite.
   /// Must be > 0 (infinity allowed: only non-finite values count).
   double divergence_bound = 1e150;
+  /// Wall-clock limit of the run, s: past it the run stops with kTimeLimit (checked every 4096
+  /// steps). Must be >= 0; +infinity (the default) is no limit.
+  double wall_limit_s = std::numeric_limits<double>::infinity();
 
   /// Every field in range; names the first bad field.
   bool IsValid(std::string* why) const;
@@ -92,6 +96,7 @@ enum class SimulationTermination {
                 ///< unstable (or the step resolves it, so the growth is the loop's); results up to then
   kUnresolved,  ///< the step does not resolve the loop (dt ρ > kRk4ResolvedLimit with a delay, and
                 ///< the loop is not known to be unstable at τ): the run cannot be trusted at this dt
+  kTimeLimit,   ///< stopped by SimulatorOptions::wall_limit_s; results up to then
 };
 
 /// Which integrator stepped the run.

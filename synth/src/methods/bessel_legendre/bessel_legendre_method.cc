@@ -151,7 +151,8 @@ class BesselLegendreMethod final : public Method {
     b.termination = r->certified ? BracketTermination::kConverged : BracketTermination::kNoCertifiedPoint;
     b.message = r->certified ? "min gamma of the hierarchy (" + std::to_string(r->pieces()) + " pieces, order " +
                                    std::to_string(r->order) + ")"
-                             : "not certified: " + r->certificate_message;
+                             : r->certificate_message.empty() ? "no gain was certified"
+                                                               : "not certified: " + r->certificate_message;
     if (stop.StopRequested()) b.termination = BracketTermination::kTimeLimit;
     SearchSummary s = run.Finish(b, info().name);
     s.design = *r;

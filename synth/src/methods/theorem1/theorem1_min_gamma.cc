@@ -11,15 +11,20 @@
 
 #include "methods/theorem1/theorem1_min_gamma.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "methods/brl/brl_formulation.h"
 #include "methods/theorem1/theorem1_formulation.h"
 #include "tausynth/sim/spectra.h"
+#include "tausynth/synth/true_norm.h"
 
 namespace tausynth::synth {
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double Since(DesignClock::time_point t0) { return std::chrono::duration<double>(DesignClock::now() - t0).count(); }
 
@@ -64,6 +69,14 @@ DesignResult MinGammaFromBrlGains(const Plant& plant, double tau_bar_s, const De
     if (std::isfinite(gamma_above) && rung.gamma >= gamma_above) break;
     if (best.certified && rung.gamma >= best.gamma) break;  // a rung cannot certify below its own γ_b
     if (stop.StopRequested()) break;
+    // The true norm of the rung's loop on [0, τ̄] (sim, at the grid's delays) is a lower bound
+    // of any γ that Theorem 1 with K fixed certifies (the certificate is sound): a rung whose loop
+    // is unstable there, or whose norm is already at the best γ, is skipped without a solve.
+    // (A fixed-gain min γ of an infeasible rung escalates γ to 10⁵ and probes above it: 10 s at
+    // 8 states.)
+    const TrueNormFigures truth = EvaluateTrueNorm(plant, rung.K, kNaN, tau_bar_s);
+    const double bound = best.certified ? std::min(best.gamma, gamma_above) : gamma_above;
+    if (!(truth.max_norm < bound)) continue;
     ConditionSpec s;
     s.tau = tau_bar_s;
     s.K_fixed = rung.K;

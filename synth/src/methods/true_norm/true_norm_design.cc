@@ -316,7 +316,9 @@ DesignResult DesignTrueNormMinGamma(const Problem& problem, double tau_bar, cons
     MarkStopped(stop, &r.summary);
     return r;
   }
-  const double true_norm = WorstNorm(problem, gain.controller, tau_bar);
+  // Not evaluated when the call was stopped in the gain search (no certificate is tried then).
+  const bool certify = o.true_norm.certify && !stop.StopRequested();
+  const double true_norm = certify ? WorstNorm(problem, gain.controller, tau_bar) : kNaN;
   const std::vector<ClosedLoop> loops = VertexLoops(problem, gain.controller);
   // The gain's true norm J is known and no certificate can go below it: certify at
   // J (1 + tol) (automatic pieces), the order raised there up to max_order if it does not
@@ -329,7 +331,7 @@ DesignResult DesignTrueNormMinGamma(const Problem& problem, double tau_bar, cons
   bool done = false;
   double failed_f = 0.0;  // the largest factor tried that did not certify
   for (double f : {1.0, 2.0, 4.0, 8.0, 16.0, 32.0}) {
-    if (stop.StopRequested() || !o.true_norm.certify) break;
+    if (!certify || stop.StopRequested()) break;
     const double g = true_norm * (1.0 + f * tol);
     const int top = f == 1.0 ? std::max(o.order, o.true_norm.max_order) : o.order;
     for (int N = o.order; N <= top && !done; ++N) {

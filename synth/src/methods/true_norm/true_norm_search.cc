@@ -493,9 +493,15 @@ TrueNormGain MinimizeTrueNorm(const Problem& problem, double tau_bar, const std:
       }
       if (stop.StopRequested()) out.stopped = true;
       if (!std::isfinite(J1)) break;
+      // Stopped after a refinement round: the previous round's point, whose worst delays were
+      // found, is kept (the time limit bounds the call; a refinement costs as much as a solve).
+      if (out.stopped && ok) break;
       theta = theta1;
       double worst = kInf;
-      const auto peaks = WorstDelays(model, params.FromTheta(theta), taus, 8 * (o.tau_points - 1) + 1, &worst);
+      // Stopped in the first round: its worst delays from the constraint grid's resolution
+      // (refined around its peaks) instead of the 8-times finer grid.
+      const int fine = out.stopped ? o.tau_points : 8 * (o.tau_points - 1) + 1;
+      const auto peaks = WorstDelays(model, params.FromTheta(theta), taus, fine, &worst);
       J = worst;
       ok = std::isfinite(worst);
       if (!ok || !(worst > J1 * (1.0 + o.refine_tolerance)) || round == o.max_refinements || out.stopped) break;

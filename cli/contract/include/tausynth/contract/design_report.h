@@ -11,6 +11,7 @@
 
 #include "tausynth/contract/config.h"
 #include "tausynth/synth/design.h"
+#include "tausynth/synth/stop_token.h"
 
 namespace tausynth::contract {
 
@@ -23,6 +24,9 @@ struct DesignReportOptions {
   nlohmann::json cells;
   /// A plant-set min-γ design: at which τ̄ its gain was designed (DesignMinGammaOverCells); null otherwise.
   nlohmann::json gain_design;
+  /// The design's stop token: under a deadline (--time-limit) the validation's bump run gets
+  /// what is left of it (AttachValidation).
+  synth::StopToken stop;
 };
 
 struct DesignReport {
@@ -41,7 +45,8 @@ struct DesignReport {
 /// figures (`conservatism`). Without those sections: `worst_case` of the plain state feedback, the
 /// validation and the true figures. Returns false when a certified design fails its validation.
 bool AttachDesignFields(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells, bool validate,
-                        nlohmann::json* design, const nlohmann::json& gain_design = nullptr);
+                        nlohmann::json* design, const nlohmann::json& gain_design = nullptr,
+                        const synth::StopToken& stop = {});
 
 /// The design file of `r`, designed on `config`'s plant.
 DesignReport MakeDesignReport(const Config& config, const synth::DesignResult& r, const DesignReportOptions& options);
