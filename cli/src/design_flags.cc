@@ -23,7 +23,7 @@ void CheckSolverFlags(const SolverSettings& f, const GivenFlags& given, const st
     throw UsageError("--memory-limit: expected GB > 0, got " + std::to_string(*f.memory_limit_gb));
   if (given("--order")) CheckIntRange(f.order, 0, 12, "--order");
   if (given("--pieces")) CheckIntRange(f.pieces, 0, 64, "--pieces");
-  if (given("--solver")) ParseSolver(f.solver);
+  if (given("--solver") && f.solver != "auto") ParseSolver(f.solver);
   // Flags that would change nothing.
   given.RefuseUnless(f.solver == "ipopt", {"--ipopt-print-level"},
                      "without --solver ipopt (the barrier and the SDP solvers print nothing)");
@@ -49,7 +49,9 @@ void AddSolverFlags(CLI::App* sub, SolverSettings* f, bool* no_paper_seeds) {
                   "GB one backend solve may need, > 0 (default 4.29 = 4 GiB, or half the RAM if less): each\n"
                   "solve's memory is estimated before it runs and a larger one is refused (exit 2) with its figure");
   sub->add_option("--solver", f->solver,
-                  "barrier (default: LMI log-barrier Newton, Theorem 1 by alternating convex steps), ipopt\n"
+                  "auto (default: csdp for plants of " + std::to_string(kAutoSdpStates) + " states or more when this build has it,\n"
+                  "else barrier; the file's solver.backend says which ran), barrier (LMI log-barrier Newton,\n"
+                  "Theorem 1 by alternating convex steps), ipopt\n"
                   "(Ipopt on the nonlinear program: each LMI G < 0 as G + t I + S S^T = 0 over Cholesky factors\n"
                   "of the positive-definite variables and slack factors S, maximising the margin t), or an SDP\n"
                   "solver on the LMIs as a block SDP (Theorem 1 by alternating convex steps): csdp (CSDP), dsdp\n"

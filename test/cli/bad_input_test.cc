@@ -238,7 +238,7 @@ const std::vector<BadInput> kCases = {
     {"DesignZeroMaxIter", "design -c {qc} --max-iter 0 -o {out}", "--max-iter: must be an integer in [1, 1000000], got 0"},
     {"DesignNegativeRandomStarts", "design -c {qc} --random-starts -1 -o {out}", "--random-starts: must be an integer"},
     {"DesignNegativeTimeLimit", "design -c {qc} --time-limit -1 -o {out}", "--time-limit: must be a finite number >= 0"},
-    {"DesignUnknownSolver", "design -c {qc} --solver foo -o {out}", "--solver: expected one of barrier, ipopt, csdp, dsdp, sdpa, got 'foo'"},
+    {"DesignUnknownSolver", "design -c {qc} --solver foo -o {out}", "--solver: expected auto or one of barrier, ipopt, csdp, dsdp, sdpa, got 'foo'"},
     {"DesignPrintLevelWithBarrier", "design -c {qc} --ipopt-print-level 5 -o {out}", "--ipopt-print-level: has no effect without --solver ipopt"},
     {"DesignPrintLevelOutOfRange", "design -c {qc} --solver ipopt --ipopt-print-level 13 -o {out}", "--ipopt-print-level: must be an integer in [0, 12]"},
     {"DesignOrderWithTheorem1", "design -c {qc} --order 2 -o {out}", "--order: has no effect with method theorem1"},

@@ -14,6 +14,9 @@
 #include "../common/lagrange_plant.h"
 #include "../synth/riccati_reference.h"
 #include "tausynth/contract/config.h"
+#include "tausynth/contract/design_file.h"
+#include "tausynth/contract/errors.h"
+#include "tausynth/synth/solver_types.h"
 
 namespace tausynth::contract {
 namespace {
@@ -219,6 +222,29 @@ TEST(HalfCarSeatLagsExample, BrlMinGammaIsTheOptimumWithoutLags) {
   EXPECT_GT(run.certificate_margin, 0.0);
   EXPECT_GE(run.gamma, optimum * (1 - 1e-6));
   EXPECT_LT(run.gamma, optimum * (1 + 1e-3));
+  // The default --solver auto: CSDP at 12 states when the build has it (the file says so).
+  EXPECT_EQ(run.backend, synth::BackendAvailable(synth::Backend::kCsdp) ? "csdp" : "barrier");
+}
+
+// --solver auto resolves by the plant's state count (kAutoSdpStates); a named backend is kept.
+TEST(HalfCarSeatLagsExample, AutoSolverIsCsdpFromTwelveStatesAndTheBarrierBelowIt) {
+  const bool csdp = synth::BackendAvailable(synth::Backend::kCsdp);
+  ASSERT_EQ(kAutoSdpStates, 12);
+  EXPECT_EQ(AutoBackend(12), csdp ? synth::Backend::kCsdp : synth::Backend::kBarrier);
+  EXPECT_EQ(AutoBackend(30), csdp ? synth::Backend::kCsdp : synth::Backend::kBarrier);
+  EXPECT_EQ(AutoBackend(11), synth::Backend::kBarrier);
+  EXPECT_EQ(AutoBackend(4), synth::Backend::kBarrier);
+  SolverSettings s;
+  EXPECT_EQ(s.solver, "auto");
+  EXPECT_EQ(MakeDesignOptions(File(), s).backend, AutoBackend(12));
+  const Config qc = LoadConfig(std::string(TAUSYNTH_SOURCE_DIR) + "/data/quarter_car.toml");
+  EXPECT_EQ(MakeDesignOptions(qc, s).backend, synth::Backend::kBarrier);
+  s.solver = "barrier";
+  EXPECT_EQ(MakeDesignOptions(File(), s).backend, synth::Backend::kBarrier);
+  s.solver = "ipopt";
+  EXPECT_EQ(MakeDesignOptions(File(), s).backend, synth::Backend::kIpopt);
+  s.solver = "Auto";
+  EXPECT_THROW(MakeDesignOptions(File(), s), UsageError);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ struct BrlMinGammaRun {
   bool certified = false;
   double gamma = 0.0;
   double certificate_margin = 0.0;  ///< certificate_margin.scaled
+  std::string backend;              ///< solver.backend: the backend that ran
 };
 
 /// The delay-free minimal γ of `config` (without the simulator's validation, which is not what
@@ -32,6 +33,7 @@ inline BrlMinGammaRun RunBrlMinGamma(const TestTempDir& dir, const std::string& 
   run.certified = j.at("certified").get<bool>();
   run.gamma = j.at("gamma").get<double>();
   run.certificate_margin = j.at("certificate_margin").at("scaled").get<double>();
+  run.backend = j.at("solver").at("backend").get<std::string>();
   return run;
 }
 

@@ -37,7 +37,7 @@ def test_design_arguments(car):
         ts.design(car, time_limit=-1.0)
     with pytest.raises(ValueError, match="min_margin: must be >= 0"):
         ts.design(car, min_margin=-0.1)
-    with pytest.raises(ValueError, match="solver: expected 'barrier' or 'ipopt'"):
+    with pytest.raises(ValueError, match="solver: expected 'auto' or 'barrier' or 'ipopt' or 'csdp' or 'dsdp' or 'sdpa'"):
         ts.design(car, solver="mosek")
     with pytest.raises(ValueError, match="ipopt_print_level: needs solver='ipopt'"):
         ts.design(car, ipopt_print_level=3)

@@ -31,12 +31,17 @@ synth::Plant ToSynthPlant(const PlantConfig& p) {
   return s;
 }
 
+synth::Backend AutoBackend(int n) {
+  return n >= kAutoSdpStates && synth::BackendAvailable(synth::Backend::kCsdp) ? synth::Backend::kCsdp
+                                                                              : synth::Backend::kBarrier;
+}
+
 synth::Backend ParseSolver(const std::string& name) {
   synth::Backend b;
   try {
     b = synth::BackendFromString(name);
   } catch (const std::invalid_argument&) {
-    throw UsageError("--solver: expected one of " + synth::BackendNames() + ", got '" + name + "'");
+    throw UsageError("--solver: expected auto or one of " + synth::BackendNames() + ", got '" + name + "'");
   }
   if (!synth::BackendAvailable(b))
     throw UsageError("--solver " + name + ": not in this build (" + SolverAvailability() + ")");
@@ -73,7 +78,7 @@ synth::DesignOptions MakeDesignOptions(const Config& config, const SolverSetting
     o.memory_limit_bytes = *f.memory_limit_gb * 1e9;
   }
   o.brl_seed = f.brl_seed;
-  o.backend = ParseSolver(f.solver);
+  o.backend = f.solver == "auto" ? AutoBackend(config.plant.dynamics.n()) : ParseSolver(f.solver);
   o.sdp.max_iterations = f.max_iterations;
   if (f.paper_seeds && config.plant.type == "quarter_car") {
     o.seed_gains = {sim::PaperControllerI(), sim::PaperControllerII()};  // Section 5

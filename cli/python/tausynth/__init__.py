@@ -267,7 +267,7 @@ def _solver(method, seed, random_starts, max_iter, time_limit, solver, order, pi
          "random_starts": _c.integer(random_starts, 0, 1000, "random_starts"),
          "max_iterations": _c.integer(max_iter, 1, 1000000, "max_iter"),
          "time_limit_s": _c.non_negative(time_limit, "time_limit", "s (0 = none)"),
-         "solver": _c.choice(solver, ("barrier", "ipopt"), "solver"),
+         "solver": _c.choice(solver, ("auto", "barrier", "ipopt", "csdp", "dsdp", "sdpa"), "solver"),
          "paper_seeds": _c.boolean(paper_seeds, "paper_seeds"),
          "print_level": _c.integer(ipopt_print_level, 0, 12, "ipopt_print_level")}
     if s["print_level"] and solver != "ipopt":
@@ -288,7 +288,7 @@ def _progress_arg(progress):
 
 
 def design(plant, gamma=None, tau_bar=None, method=None, *, min_gamma=False, min_margin=None, order=None, pieces=None,
-           time_limit=0.0, seed=1, random_starts=2, max_iter=300, solver="barrier", paper_seeds=True,
+           time_limit=0.0, seed=1, random_starts=2, max_iter=300, solver="auto", paper_seeds=True,
            ipopt_print_level=0, validate=True, progress=None, controller=None, robust=None):
     """Synthesise, certify and validate a gain, as `tausynth design`.
 
@@ -435,7 +435,7 @@ def analyze(plant, K=None, taus=None, tau_max=None, points=None, *, controller=N
     return Analysis(_call("analyze", req))
 
 
-def certify(plant, K=None, gamma=None, tau_bar=None, method="theorem1", order=None, pieces=None, solver="barrier",
+def certify(plant, K=None, gamma=None, tau_bar=None, method="theorem1", order=None, pieces=None, solver="auto",
             max_iter=300, *, controller=None, robust=None, progress=None):
     """The certificate of a given gain at (gamma, tau_bar), as `tausynth analyze --certify`:
     Theorem 1 with K fixed (Eqs. 27, 19) or the Bessel-Legendre hierarchy (order=, pieces=).
@@ -479,7 +479,7 @@ def _search(kind, plant, method, gain, time_limit, seed, random_starts, max_iter
 
 
 def search_max_tau_bar(plant, gamma=None, method=None, gain=None, tol=1e-4, *, algorithm="nlopt", time_limit=0.0, seed=1,
-                       random_starts=2, max_iter=300, solver="barrier", order=None, pieces=None, paper_seeds=True,
+                       random_starts=2, max_iter=300, solver="auto", order=None, pieces=None, paper_seeds=True,
                        validate=True, progress=None):
     """The largest tau_bar certified at gamma, as `tausynth search --max-tau-bar` (gain=K: that
     gain's certificate, a true bracket). Returns a Search (best_certified, not_found_beyond, design,
@@ -492,7 +492,7 @@ def search_max_tau_bar(plant, gamma=None, method=None, gain=None, tol=1e-4, *, a
 
 
 def search_min_gamma(plant, tau_bar=None, method=None, gain=None, rel_tol=1e-3, *, algorithm="nlopt", time_limit=0.0,
-                     seed=1, random_starts=2, max_iter=300, solver="barrier", order=None, pieces=None, paper_seeds=True,
+                     seed=1, random_starts=2, max_iter=300, solver="auto", order=None, pieces=None, paper_seeds=True,
                      validate=True, progress=None):
     """The smallest gamma certified at tau_bar (s; 0 = the delay-free optimum), as `tausynth search
     --min-gamma`. Returns a Search."""
@@ -504,7 +504,7 @@ def search_min_gamma(plant, tau_bar=None, method=None, gain=None, rel_tol=1e-3, 
 
 
 def frontier(plant, tau_bar_max=None, points=20, method=None, gain=None, *, time_limit=0.0, seed=1, random_starts=2,
-             max_iter=300, solver="barrier", order=None, pieces=None, paper_seeds=True, validate=True, progress=None):
+             max_iter=300, solver="auto", order=None, pieces=None, paper_seeds=True, validate=True, progress=None):
     """gamma_min(tau_bar) at `points` points on [0, tau_bar_max] (s; default 2 x the plant's
     tau_bar), as `tausynth search --frontier`. Returns a Frontier (tau_bar, gamma_min arrays)."""
     if tau_bar_max is None:
@@ -567,7 +567,7 @@ def rms(plant, K, taus, method="exact", runs=None, seed=None):
 
 
 def sweep(config, out=None, jobs=1, resume=False, method=None, shard="0/1", *, seed=1, random_starts=2, max_iter=300,
-          solver="barrier", time_limit=0.0, paper_seeds=True, validate=True, progress=None):
+          solver="auto", time_limit=0.0, paper_seeds=True, validate=True, progress=None):
     """The command line's sweep engine on the config's [sweep] grid, as `tausynth sweep`: each
     finished point one JSON line appended (and fsync'ed) to out=, or kept in the result without
     out; resume=True continues out=. An interrupt (Ctrl-C) drops the running points and keeps every

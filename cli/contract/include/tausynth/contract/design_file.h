@@ -25,6 +25,17 @@ namespace tausynth::contract {
 /// The generalised plant of Eq. (4) from the config: A, B1, B2, and z = C1 x + D12 u(t − τ).
 synth::Plant ToSynthPlant(const PlantConfig& plant);
 
+/// From this many states on, "auto" is CSDP when the build has it (else the barrier). Measured on
+/// the 12-state half car with a seat and actuator lags (whole commands, 2-core machine): a
+/// Theorem 1 design at γ = 20, τ̄ = 20 ms takes 7.7 s with CSDP against 11.2 s with the barrier,
+/// its min γ at 20 ms 65 s against 104 s, at about half the memory (21 against 38 MB); on seeded
+/// random plants of 16 states the fixed-gain Theorem 1 solve 8.3 s against 30 s. At 4 states the
+/// two are level on the paper's searches (0.80 s each), and on random plants of 8 states or
+/// fewer the barrier is as fast or faster.
+inline constexpr int kAutoSdpStates = 12;
+/// The backend "auto" stands for on a plant of n states.
+synth::Backend AutoBackend(int n);
+
 /// The solver settings of design, search and sweep (the command line's solver flags, Python's
 /// keyword arguments). Every field is used as given (checked by MakeDesignOptions).
 struct SolverSettings {
@@ -34,10 +45,11 @@ struct SolverSettings {
   bool brl_seed = true;
   bool paper_seeds = true;  ///< quarter car: also start from the published gains
   int print_level = 0;
-  /// "barrier" (default): convex subproblems by the dense log-barrier Newton method, Theorem 1 by
-  /// alternating them; "ipopt": the NLP over Cholesky and slack factors, solved by Ipopt;
-  /// "csdp", "dsdp", "sdpa": the convex subproblems by an SDP library (synth::Backend).
-  std::string solver = "barrier";
+  /// "auto" (default): AutoBackend of the plant's state count; "barrier": convex subproblems by
+  /// the dense log-barrier Newton method, Theorem 1 by alternating them; "ipopt": the NLP over
+  /// Cholesky and slack factors, solved by Ipopt; "csdp", "dsdp", "sdpa": the convex subproblems
+  /// by an SDP library (synth::Backend).
+  std::string solver = "auto";
   /// --time-limit in s (0 = none): of the design; search: of the whole search; sweep: of each point.
   double time_limit_s = 0.0;
   /// --memory-limit in GB (> 0): the most one backend solve may need (estimated before it runs);
@@ -51,8 +63,9 @@ struct SolverSettings {
 /// The synth options of the settings and the config (seed gains: the published ones for the
 /// quarter car, and [gain] K). Throws UsageError naming the flag for an invalid value.
 synth::DesignOptions MakeDesignOptions(const Config& config, const SolverSettings& settings);
-/// The backend of a --solver name (synth::BackendFromString); throws UsageError naming --solver
-/// for an unknown name or a backend this build lacks.
+/// The backend of a --solver name (synth::BackendFromString; "auto" is AutoBackend of the plant
+/// and not taken here); throws UsageError naming --solver for an unknown name or a backend this
+/// build lacks.
 synth::Backend ParseSolver(const std::string& name);
 /// "barrier, ipopt, csdp, dsdp (not built), …": the backends of this build, for help and errors.
 std::string SolverAvailability();
