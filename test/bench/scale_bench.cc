@@ -22,7 +22,7 @@
 // Each operation runs in a forked child (its own peak RSS, and a crash cannot end the bench),
 // under --time-limit (the library's own limit: a stopped operation reports time_limit), once per
 // solver of --solvers (--solver: one; the backends of solver_types.h), on the same points (found
-// once per plant with the barrier). Side by side of the backends, e.g.:
+// once per plant with the backend of --solver auto). Side by side of the backends, e.g.:
 //   scale_bench --sizes 4,8,12,16 --count 5 --solvers barrier,ipopt,csdp,dsdp,sdpa \
 //     --ops brl_min_gamma,theorem1_fixed_gain,bl_certificate_N1,bl_certificate_N2
 #include <sys/resource.h>
@@ -120,7 +120,9 @@ struct Points {
   std::string why;
 };
 
-Points FindPoints(const Plant& p, const DesignOptions& o) {
+// The points of a plant; the Theorem 1 point (a fixed-gain certificate search, minutes at 24
+// states) only when an operation needs it (theorem1_point).
+Points FindPoints(const Plant& p, const DesignOptions& o, bool theorem1_point) {
   Points pt;
   const DesignResult opt = tausynth::synth::DesignMinGamma(p, "brl", 0.0, o);
   if (!opt.certified) {
@@ -140,6 +142,11 @@ Points FindPoints(const Plant& p, const DesignOptions& o) {
   pt.bl_tau = 0.5 * dm;
   const double worst = tausynth::synth::EvaluateTrueNorm(p, kb.K, NAN, pt.bl_tau, 11).max_norm;
   pt.bl_gamma = 1.1 * worst;
+  if (!theorem1_point) {
+    pt.ok = std::isfinite(pt.bl_gamma);
+    if (!pt.ok) pt.why = "no Bessel-Legendre point";
+    return pt;
+  }
   // The Theorem 1 point: where Theorem 1 with K_b fixed certifies (τ̄ from a tenth of the margin
   // down, γ from twice the true norm up).
   for (double frac : {0.1, 0.03, 0.01, 0.003}) {
@@ -331,10 +338,18 @@ int main(int argc, char** argv) {
   std::printf("%-8s %-26s %3s %-22s %10s %8s %7s %8s %9s %-16s %s\n", "solver", "plant", "n", "operation", "wall_s",
               "iters", "solves", "rss_MB", "certified", "status", "value");
   std::vector<Row> rows;
+  auto needs_theorem1_point = [](const std::string& op) { return op.rfind("theorem1_", 0) == 0 || op == "bl_design"; };
+  const bool theorem1_point = std::any_of(ops.begin(), ops.end(), needs_theorem1_point);
   for (const Named& pl : plants) {
-    const Points pt = FindPoints(pl.plant, DesignOptions());
+    // Found with the backend that --solver auto takes (CSDP from 12 states when built): the
+    // barrier's point search at 24 and 30 states takes longer than the operations.
+    DesignOptions po;
+    if (pl.plant.n() >= tausynth::contract::kAutoSdpStates &&
+        tausynth::synth::BackendAvailable(tausynth::synth::Backend::kCsdp))
+      po.backend = tausynth::synth::Backend::kCsdp;
+    const Points pt = FindPoints(pl.plant, po, theorem1_point);
     for (const std::string& op : ops) {
-      const bool needs_t1 = op.rfind("theorem1_", 0) == 0 || op == "bl_design";
+      const bool needs_t1 = needs_theorem1_point(op);
       if (!pt.ok || (needs_t1 && !std::isfinite(pt.tau_f))) {
         std::printf("%-26s %3d %-22s skipped: %s\n", pl.name.c_str(), pl.plant.n(), op.c_str(), pt.why.c_str());
         continue;
