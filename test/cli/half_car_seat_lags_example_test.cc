@@ -227,12 +227,13 @@ TEST(HalfCarSeatLagsExample, BrlMinGammaIsTheOptimumWithoutLags) {
 }
 
 // --solver auto resolves by the plant's state count (kAutoSdpStates); a named backend is kept.
-TEST(HalfCarSeatLagsExample, AutoSolverIsCsdpFromTwelveStatesAndTheBarrierBelowIt) {
+TEST(HalfCarSeatLagsExample, AutoSolverIsCsdpFromEightStatesAndTheBarrierBelowIt) {
   const bool csdp = synth::BackendAvailable(synth::Backend::kCsdp);
-  ASSERT_EQ(kAutoSdpStates, 12);
+  ASSERT_EQ(kAutoSdpStates, 8);
+  EXPECT_EQ(AutoBackend(8), csdp ? synth::Backend::kCsdp : synth::Backend::kBarrier);
   EXPECT_EQ(AutoBackend(12), csdp ? synth::Backend::kCsdp : synth::Backend::kBarrier);
   EXPECT_EQ(AutoBackend(30), csdp ? synth::Backend::kCsdp : synth::Backend::kBarrier);
-  EXPECT_EQ(AutoBackend(11), synth::Backend::kBarrier);
+  EXPECT_EQ(AutoBackend(7), synth::Backend::kBarrier);
   EXPECT_EQ(AutoBackend(4), synth::Backend::kBarrier);
   SolverSettings s;
   EXPECT_EQ(s.solver, "auto");

@@ -47,7 +47,7 @@ struct Block {
   bool sparse_left = false;
   // Work space of the Hessian, kept between Newton steps (no allocation per step).
   MatrixXd Vhat, M, Hk, Linv, W, U;
-  Eigen::VectorXd y;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Y;
 
   static int Packed(int row, int col, int m) { return col * m - col * (col - 1) / 2 + (row - col); }
 
@@ -354,38 +354,28 @@ BackendSummary BarrierBackend::Solve(const LmiProblem& lmi, const VectorXd& x0, 
         b.W.setIdentity(m, m);
         llt[k].solveInPlace(b.W);
         b.U.noalias() = b.W * b.V;
-        for (int i = 0; i < nv; ++i) {
-          double tr = 0.0;
-          for (const Block::Entry& e : b.entries[i]) tr += e.weight * b.W(e.row, e.col);
-          g[b.vars[i]] -= tr;
-        }
-        // Column by column: y = W F_j W packed (contiguous, in cache), then ⟨F_i, W F_j W⟩ for
-        // i ≥ j by F_i's entries; the Hessian block is symmetric, so the upper half is the same.
-        const int mm = m * (m + 1) / 2;
-        b.y.resize(mm);
-        for (int j = 0; j < nv; ++j) {
-          b.y.setZero();
-          double* y = b.y.data();
+        b.Y.setZero(m * (m + 1) / 2, nv);
+        for (int j = 0; j < nv; ++j)
           for (int l = b.start[j]; l < b.start[j + 1]; ++l) {
             const double lam = b.lambda[l];
             const double* u = b.U.col(l).data();
             int row = 0;
             for (int col = 0; col < m; ++col) {
               const double lu = lam * u[col];
-              double* yc = y + row - col;
-              for (int rr = col; rr < m; ++rr) yc[rr] += lu * u[rr];
-              row += m - col;
+              for (int rr = col; rr < m; ++rr) b.Y(row++, j) += lu * u[rr];
             }
           }
-          const int vj = b.vars[j];
-          for (int i = j; i < nv; ++i) {
-            double h = 0.0;
-            for (const Block::Entry& e : b.entries[i]) h += e.weight * y[e.packed];
-            const int vi = b.vars[i];
-            H(vi, vj) += h;
-            if (i != j) H(vj, vi) += h;
+        b.Hk.setZero(nv, nv);
+        for (int i = 0; i < nv; ++i) {
+          double tr = 0.0;
+          for (const Block::Entry& e : b.entries[i]) {
+            tr += e.weight * b.W(e.row, e.col);
+            b.Hk.row(i) += e.weight * b.Y.row(e.packed);
           }
+          g[b.vars[i]] -= tr;
         }
+        for (int j = 0; j < nv; ++j)
+          for (int i = 0; i < nv; ++i) H(b.vars[i], b.vars[j]) += 0.5 * (b.Hk(i, j) + b.Hk(j, i));
         continue;
       }
       // A_i = L⁻¹ F_i L⁻ᵀ = Σ_l λ_l v̂_l v̂_lᵀ with v̂ = L⁻¹ v: ∂(−log det F)/∂y_i = −tr A_i,

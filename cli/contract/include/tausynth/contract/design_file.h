@@ -25,14 +25,15 @@ namespace tausynth::contract {
 /// The generalised plant of Eq. (4) from the config: A, B1, B2, and z = C1 x + D12 u(t − τ).
 synth::Plant ToSynthPlant(const PlantConfig& plant);
 
-/// From this many states on, "auto" is CSDP when the build has it (else the barrier). Measured on
-/// the 12-state half car with a seat and actuator lags (whole commands, 2-core machine): a
-/// Theorem 1 design at γ = 20, τ̄ = 20 ms takes 7.7 s with CSDP against 11.2 s with the barrier,
-/// its min γ at 20 ms 65 s against 104 s, at about half the memory (21 against 38 MB); on seeded
-/// random plants of 16 states the fixed-gain Theorem 1 solve 8.3 s against 30 s. At 4 states the
-/// two are level on the paper's searches (0.80 s each), and on random plants of 8 states or
-/// fewer the barrier is as fast or faster.
-inline constexpr int kAutoSdpStates = 12;
+/// From this many states on, "auto" is CSDP when the build has it (else the barrier). Measured
+/// (whole commands, 2-core machine): on the 8-state half car the decentralised static output
+/// design (data/examples/half_car_decentralised.toml) takes 40 s with CSDP against 187 s with the
+/// barrier, the Theorem 1 max τ̄ at γ = 8 34 s against 60 s and its min γ at 20 ms 12.6 s against
+/// 16 s; scale_bench's Bessel–Legendre certificates at 8 states are 3 to 5 times faster with CSDP;
+/// on the 12-state half car with a seat and actuator lags a Theorem 1 design at γ = 20,
+/// τ̄ = 20 ms takes 7.7 s against 11.2 s and its min γ 65 s against 104 s, at about half the
+/// memory. At 4 states the barrier is as fast or faster (the paper's searches: 0.80 s each).
+inline constexpr int kAutoSdpStates = 8;
 /// The backend "auto" stands for on a plant of n states.
 synth::Backend AutoBackend(int n);
 
