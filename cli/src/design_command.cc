@@ -99,7 +99,7 @@ int RunDesign(DesignCommandOptions o) {
   ProgressReporter progress("design", o.common.quiet);
   opts.progress = progress.Sink();
   // --time-limit counts from here, for the design, its cells and the validation's bump run.
-  if (opts.time_limit_s > 0.0) opts.stop = opts.stop.WithTimeLimit(opts.time_limit_s);
+  opts.stop = opts.stop.WithTimeLimit(opts.time_limit_s);  // 0: no limit, the token as it is
   synth::DesignResult r;
   nlohmann::json cells, gain_design;
   if (problem_mode) {
@@ -150,7 +150,7 @@ int RunDesign(DesignCommandOptions o) {
       std::printf("true figures of the gain: max norm on [0, tau_bar] %s, norm reaches gamma at %s; tau_bar / that %s, "
                   "gamma / true norm %s\n",
                   c["true_max_hinf_norm"].dump().c_str(),
-                  c["true_tau_limit_s"].is_null() ? (c.value("true_tau_limit_computed", true) ? "never" : "not computed (time limit)") : Ms(c["true_tau_limit_s"].get<double>(), 3).c_str(),
+                  TrueLimitText(c).c_str(),
                   c["tau_bar_over_true_limit"].dump().c_str(), c["gamma_over_true_norm"].dump().c_str());
     }
     std::printf("%s", problem_mode ? ProblemText(d).c_str() : WorstCaseText(d).c_str());

@@ -50,7 +50,8 @@ void AddSolverFlags(CLI::App* sub, SolverSettings* f, bool* no_paper_seeds) {
                   "solve's memory is estimated before it runs and a larger one is refused (exit 2) with its figure");
   sub->add_option("--solver", f->solver,
                   "auto (default: csdp for plants of " + std::to_string(kAutoSdpStates) + " states or more when this build has it,\n"
-                  "else barrier; the file's solver.backend says which ran), barrier (LMI log-barrier Newton,\n"
+                  "else barrier; the file's solver.backend says which ran, for Theorem 1's alternation its solver.message),\n"
+                  "barrier (LMI log-barrier Newton,\n"
                   "Theorem 1 by alternating convex steps), ipopt\n"
                   "(Ipopt on the nonlinear program: each LMI G < 0 as G + t I + S S^T = 0 over Cholesky factors\n"
                   "of the positive-definite variables and slack factors S, maximising the margin t), or an SDP\n"
@@ -75,10 +76,15 @@ void PrintCertifySummary(const nlohmann::json& j) {
     const auto& k = c["conservatism"];
     std::printf("true figures: norm reaches gamma at tau = %s (tau_bar / that = %s), max norm on [0, tau_bar] %s "
                 "(gamma / that = %s)\n",
-                k["true_tau_limit_s"].is_null() ? (k.value("true_tau_limit_computed", true) ? "never" : "not computed (time limit)") : Ms(k["true_tau_limit_s"].get<double>(), 3).c_str(),
+                TrueLimitText(k).c_str(),
                 k["tau_bar_over_true_limit"].dump().c_str(), k["true_max_hinf_norm"].dump().c_str(),
                 k["gamma_over_true_norm"].dump().c_str());
   }
+}
+
+std::string TrueLimitText(const nlohmann::json& c) {
+  if (!c["true_tau_limit_s"].is_null()) return Ms(c["true_tau_limit_s"].get<double>(), 3);
+  return c.value("true_tau_limit_computed", true) ? "never" : "not computed (time limit)";
 }
 
 }  // namespace tausynth::cli

@@ -28,4 +28,8 @@ void AddSolverFlags(CLI::App* sub, SolverSettings* flags, bool* no_paper_seeds);
 
 void PrintCertifySummary(const nlohmann::json& j);
 
+/// Where the true norm reaches γ, from a `conservatism` object (TrueNormJson): the delay, "never",
+/// or "not computed (time limit)".
+std::string TrueLimitText(const nlohmann::json& conservatism);
+
 }  // namespace tausynth::cli

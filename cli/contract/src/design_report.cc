@@ -2,46 +2,42 @@
 
 #include "tausynth/contract/design_report.h"
 
-#include <cmath>
-
 #include "tausynth/contract/design_file.h"
 #include "tausynth/contract/design_warnings.h"
 #include "tausynth/contract/output.h"
 #include "tausynth/contract/problem_config.h"
 #include "tausynth/contract/problem_results.h"
 #include "tausynth/contract/validation_policy.h"
-#include "tausynth/synth/true_norm.h"
 
 namespace tausynth::contract {
 
 bool AttachDesignFields(const Config& config, const synth::DesignResult& r, const nlohmann::json& cells, bool validate,
                         nlohmann::json* d, const nlohmann::json& gain_design, const synth::StopToken& stop) {
-  // [controller] and [robust]: the controller object, the set's claim and its worst case.
-  // A plain state feedback's worst delay and its true figures are one evaluation (the true
-  // figures at γ of a certified design, validated; past the stop's deadline without the scan for
-  // where the norm reaches γ, so true_tau_limit_s is null then).
-  synth::DesignResult with_truth;
-  const synth::DesignResult* rr = &r;
-  if (!HasProblemSections(config) && validate && r.certified && !r.true_norm && r.K.size() && r.K.allFinite() &&
-      std::isfinite(r.gamma) && std::isfinite(r.tau_bar_s)) {
-    const synth::Plant plant = ToSynthPlant(config.plant);
-    if (synth::HasDisturbanceBlock(plant) && synth::HasOutputBlock(plant) && r.K.rows() == plant.m() &&
-        r.K.cols() == plant.n()) {
-      with_truth = r;
-      with_truth.true_norm = synth::EvaluateTrueNorm(plant, r.K, stop.StopRequested() ? NAN : r.gamma, r.tau_bar_s);
-      rr = &with_truth;
-    }
-  }
-  if (HasProblemSections(config)) AttachProblem(config, r, cells, d, gain_design);
-  else (*d)["worst_case"] = WorstCaseJson(config, *rr);  // the plain state feedback's worst delay
   // The simulator's validation is of the nominal plant's loop u = K x(t - tau) (K = F C2 for a
   // static output feedback); a dynamic controller's loop is not a gain, and its true figures are
   // synth's (true_norm, worst_case).
   const bool gain_loop = r.controller.type != synth::ControllerType::kDynamicOutput;
+  // A certified, validated gain's true figures (TrueNormJson) are evaluated once: a plain state
+  // feedback's worst delay is read from them too.
+  nlohmann::json conservatism;
+  synth::DesignResult with_truth;
+  const synth::DesignResult* rr = &r;
+  if (validate && r.certified && gain_loop) {
+    synth::TrueNormFigures t;
+    conservatism = TrueNormJson(config, r, stop, &t);
+    if (!conservatism.is_null() && !r.true_norm) {
+      with_truth = r;
+      with_truth.true_norm = t;
+      rr = &with_truth;
+    }
+  }
+  // [controller] and [robust]: the controller object, the set's claim and its worst case.
+  if (HasProblemSections(config)) AttachProblem(config, r, cells, d, gain_design);
+  else (*d)["worst_case"] = WorstCaseJson(config, *rr);  // the plain state feedback's worst delay
   bool consistent = true;
   if (validate && gain_loop) consistent = AttachValidation(config, r, d, nullptr, stop);
   if (!gain_loop) (*d)["validation"] = nullptr;
-  if (validate && r.certified && gain_loop) (*d)["conservatism"] = TrueNormJson(config, *rr);
+  if (validate && r.certified && gain_loop) (*d)["conservatism"] = conservatism;
   return consistent;
 }
 

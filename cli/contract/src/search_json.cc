@@ -32,7 +32,7 @@ synth::SearchOptions MakeSearchOptions(const Config& config, const SearchRequest
   o.on_probe = req.on_probe;
   o.design.progress = req.progress;
   // The limit counts from here, and the validation of the result gets what is left of it.
-  o.stop = o.time_limit_s > 0.0 ? req.stop.WithTimeLimit(o.time_limit_s) : req.stop;
+  o.stop = req.stop.WithTimeLimit(o.time_limit_s);  // 0: no limit, the token as it is
   return o;
 }
 

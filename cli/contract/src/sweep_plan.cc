@@ -259,7 +259,7 @@ nlohmann::json SolveSweepPoint(const SweepGrid& grid, long index, const SweepRun
     const synth::Plant plant = ToSynthPlant(c.plant);
     synth::DesignOptions opts = MakeDesignOptions(c, o.solver);
     // The point's limit counts from here; its validation gets what is left of it.
-    opts.stop = opts.time_limit_s > 0.0 ? o.stop.WithTimeLimit(opts.time_limit_s) : o.stop;
+    opts.stop = o.stop.WithTimeLimit(opts.time_limit_s);  // 0: no limit, the token as it is
     opts.progress = o.progress;
     std::unique_lock<std::mutex> ipopt_turn(IpoptMutex(), std::defer_lock);
     if (opts.backend == synth::Backend::kIpopt) ipopt_turn.lock();

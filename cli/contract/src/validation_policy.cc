@@ -75,7 +75,8 @@ int CertifyGainJson(const Config& config, const Eigen::MatrixXd& K, double tau_b
   return r.certified ? 0 : 1;
 }
 
-nlohmann::json TrueNormJson(const Config& config, const synth::DesignResult& r, const synth::StopToken& stop) {
+nlohmann::json TrueNormJson(const Config& config, const synth::DesignResult& r, const synth::StopToken& stop,
+                            synth::TrueNormFigures* figures) {
   const synth::Plant plant = ToSynthPlant(config.plant);
   if (r.K.size() == 0 || !r.K.allFinite() || !synth::HasDisturbanceBlock(plant) || !synth::HasOutputBlock(plant) ||
       !std::isfinite(r.gamma) || !std::isfinite(r.tau_bar_s))
@@ -85,6 +86,7 @@ nlohmann::json TrueNormJson(const Config& config, const synth::DesignResult& r, 
   // The limit's scan is left out past the deadline (t.gamma NaN): null there means "not
   // computed", which true_tau_limit_computed says; otherwise null is "never reached".
   const bool computed = !std::isnan(t.gamma);
+  if (figures) *figures = t;
   return {{"true_max_hinf_norm", NumberOrNull(t.max_norm)},
           {"true_tau_limit_s", NumberOrNull(t.tau_limit_s)},
           {"true_tau_limit_computed", computed},

@@ -121,7 +121,7 @@ BackendSummary BilinearAlternation::Solve(const LmiProblem& lmi, const Eigen::Ve
     sum.termination = !out_of_time ? SolveTermination::kConverged
                       : request.stop.reason() == StopReason::kCancelled ? SolveTermination::kUserStop
                                                                          : SolveTermination::kTimeLimit;
-    sum.message = "alternating barrier (" + std::to_string(sum.convex_solves) + " convex solves" +
+    sum.message = "alternating " + ToString(convex_.backend) + " (" + std::to_string(sum.convex_solves) + " convex solves" +
                   (out_of_time ? ", time limit)" : ")");
     sum.margin = lmi.Margin(best);
     sum.objective = minm ? lmi.objective().Evaluate(best) : -sum.margin;

@@ -41,7 +41,9 @@ int CertifyGainJson(const Config& config, const Eigen::MatrixXd& K, double tau_b
 /// γ), "delay_margin_s", "tau_bar_over_true_limit", "gamma_over_true_norm"}; null without an H∞
 /// channel or a gain. Past the deadline of `stop` (a command's --time-limit) the scan for where
 /// the norm reaches γ is left out: true_tau_limit_s and tau_bar_over_true_limit are null.
-nlohmann::json TrueNormJson(const Config& config, const synth::DesignResult& r, const synth::StopToken& stop = {});
+/// `figures` (may be null) receives the figures the JSON was made from.
+nlohmann::json TrueNormJson(const Config& config, const synth::DesignResult& r, const synth::StopToken& stop = {},
+                            synth::TrueNormFigures* figures = nullptr);
 
 /// The conservatism of a validated design's JSON against its validation: {"delay_margin_s",
 /// "max_true_hinf_norm", "tau_bar_over_delay_margin", "gamma_over_true_norm"}; null without a
